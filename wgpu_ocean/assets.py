@@ -1,0 +1,539 @@
+"""Procedural, seeded, deterministic assets: the textures and the terrain the frame reads.
+
+The original renderer loaded a star and a nebula cubemap made offline by a space-skybox
+generator, a hand-painted 1-D sky gradient, a tiling noise texture for the water bumps and
+a scanned mountain mesh. Here each of them is generated from a seed with numpy alone:
+
+=================================  ==========================  ===============================
+builder                            returns                      feeds
+=================================  ==========================  ===============================
+``star_cubemap(size, seed)``       (6, size, size, 4) uint8    sky pass, stars layer
+``nebula_cubemap(size, seed)``     (6, size, size, 4) uint8    sky pass, cloud layer
+``sky_gradient(width)``            (width, 4) uint8            sky pass, atmosphere/sun layer
+``noise_heightmap(size, seed)``    (size, size) float32 0..1   water vertex shader, bumps
+``terrain_heightfield(res, seed)`` (res, res) float32 max 1    terrain mesh
+=================================  ==========================  ===============================
+
+Conventions
+-----------
+* Cubemaps are in the WebGPU/Vulkan cube-map convention, faces in the order
+  +X, -X, +Y, -Y, +Z, -Z, row 0 = the top row of a face image (first in memory); see
+  :func:`cube_face_directions`. The uint8 colour assets hold sRGB-encoded values with
+  alpha 255: upload them as ``rgba8unorm-srgb`` so sampling returns linear colour.
+* Determinism: everything is computed in float64 from ``np.random.default_rng(seed)``
+  draws, with no threads and no BLAS. The noise and the two float32 height fields use only
+  +, -, *, /, floor, abs, sqrt, min/max and integer table look-ups, which are exact IEEE
+  operations, so they are bit-identical on any machine. The uint8 colour assets pass through
+  ``np.power`` for the sRGB curve, which numpy may evaluate on different SIMD paths
+  (differing in the last ulp); that can flip a uint8 only when a value sits within an ulp of
+  a rounding tie, which in practice does not happen.
+
+Loading (the one way the rest of the project should use)
+--------------------------------------------------------
+``asset(name, **args)`` looks the builder up in :data:`BUILDERS` ("stars", "nebula",
+"sky_gradient", "noise", "terrain"), fills in its defaults, and returns the array from the
+``.npy`` cache (see :func:`cached`), building and storing it on a miss. The builders can
+also be called directly; they never touch the cache.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import inspect
+import itertools
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+try:  # Python 3.11+
+    import tomllib
+except ModuleNotFoundError:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
+
+from wgpu_ocean.resources import data_file
+
+# Bump whenever a builder's output changes for the same arguments: it is part of every
+# cache key, so stale files are simply never looked up again.
+ASSET_VERSION = 1
+
+
+# --------------------------------------------------------------------------------------
+# Colour helpers
+# --------------------------------------------------------------------------------------
+
+# Rec.709 luma weights, on linear colour (the renderer's cloud intensity uses the same).
+_LUMA = np.array([0.2126, 0.7152, 0.0722])
+
+
+def _luma(linear: np.ndarray) -> np.ndarray:
+    """Rec.709 luma of (..., 3) linear colour, written out (no BLAS matmul: fixed order)."""
+    return _LUMA[0] * linear[..., 0] + _LUMA[1] * linear[..., 1] + _LUMA[2] * linear[..., 2]
+
+
+def _srgb_encode(linear: np.ndarray) -> np.ndarray:
+    """Linear 0..1 -> sRGB display 0..1 (the standard piecewise curve)."""
+    x = np.clip(linear, 0.0, 1.0)
+    out = 12.92 * x
+    curve = x > 0.0031308  # only these need the (slow) power; the star sky is mostly below
+    out[curve] = 1.055 * np.power(x[curve], 1.0 / 2.4) - 0.055
+    return out
+
+
+def _srgb_decode(display: np.ndarray) -> np.ndarray:
+    """sRGB display 0..1 -> linear 0..1."""
+    x = np.clip(display, 0.0, 1.0)
+    out = x / 12.92
+    curve = x > 0.04045
+    out[curve] = np.power((x[curve] + 0.055) / 1.055, 2.4)
+    return out
+
+
+def _to_unorm8(display: np.ndarray) -> np.ndarray:
+    """0..1 floats -> uint8, rounding half up (exact, unlike a float32 cast)."""
+    return np.floor(np.clip(display, 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
+
+
+def _rgba8(display_rgb: np.ndarray) -> np.ndarray:
+    """(..., 3) sRGB display floats -> (..., 4) uint8 with alpha 255."""
+    rgb = _to_unorm8(display_rgb)
+    alpha = np.full(rgb.shape[:-1] + (1,), 255, dtype=np.uint8)
+    return np.concatenate([rgb, alpha], axis=-1)
+
+
+# --------------------------------------------------------------------------------------
+# Cube-map geometry
+# --------------------------------------------------------------------------------------
+
+# Per face, in the order +X, -X, +Y, -Y, +Z, -Z: the major axis and its sign, then which
+# axis (and sign) the face's u (columns, "sc") and v (rows, "tc") run along. This is the
+# Vulkan spec's cube-map face selection table, e.g. +X: direction (1, -v, -u), so u runs
+# along -z and v along -y. It is used both ways: texel -> direction and direction -> texel.
+_FACES = (
+    # (major axis, sign, (u axis, u sign), (v axis, v sign))
+    (0, +1.0, (2, -1.0), (1, -1.0)),  # +X: ( 1, -v, -u)
+    (0, -1.0, (2, +1.0), (1, -1.0)),  # -X: (-1, -v,  u)
+    (1, +1.0, (0, +1.0), (2, +1.0)),  # +Y: ( u,  1,  v)
+    (1, -1.0, (0, +1.0), (2, -1.0)),  # -Y: ( u, -1, -v)
+    (2, +1.0, (0, +1.0), (1, -1.0)),  # +Z: ( u, -v,  1)
+    (2, -1.0, (0, -1.0), (1, -1.0)),  # -Z: (-u, -v, -1)
+)
+
+
+def cube_face_directions(size: int) -> np.ndarray:
+    """Unit direction of every texel centre: shape (6, size, size, 3) float64.
+
+    Entry [f, j, i] is face f (+X, -X, +Y, -Y, +Z, -Z), row j (0 = top row of the face
+    image), column i, with u = 2(i + 0.5)/size - 1 and v = 2(j + 0.5)/size - 1, mapped by
+    the Vulkan/WebGPU table (+X: (1, -v, -u), -X: (-1, -v, u), +Y: (u, 1, v),
+    -Y: (u, -1, -v), +Z: (u, -v, 1), -Z: (-u, -v, -1)) and normalised. The GPU sky pass
+    renders each face with the same formula, so texel (f, j, i) here is texel (f, j, i) there.
+    """
+    c = (2.0 * (np.arange(size) + 0.5)) / size - 1.0
+    v, u = np.meshgrid(c, c, indexing="ij")  # v varies along rows j, u along columns i
+    dirs = np.zeros((6, size, size, 3))
+    for f, (axis, sign, (ua, us), (va, vs)) in enumerate(_FACES):
+        dirs[f, ..., axis] = sign
+        dirs[f, ..., ua] = us * u
+        dirs[f, ..., va] = vs * v
+    x, y, z = dirs[..., 0], dirs[..., 1], dirs[..., 2]
+    return dirs / np.sqrt(x * x + y * y + z * z)[..., None]
+
+
+# --------------------------------------------------------------------------------------
+# Noise
+# --------------------------------------------------------------------------------------
+
+
+class _GradientNoise:
+    """Perlin gradient noise in any dimension, from a seeded permutation and gradient table.
+
+    Lattice corners are hashed through a 256-entry permutation (as in Perlin's "improved
+    noise") to one of 256 random unit gradients; the corner contributions are blended with
+    the quintic fade 6t^5 - 15t^4 + 10t^3. All of it is exact arithmetic and table look-ups,
+    so it is bit-identical everywhere. Values lie roughly in [-1, 1] (mostly [-0.7, 0.7]).
+    """
+
+    def __init__(self, rng: np.random.Generator, dim: int):
+        self.dim = dim
+        perm = rng.permutation(256)
+        self.perm = np.concatenate([perm, perm])  # doubled so perm[perm[a] + b] needs no wrap
+        grads = _random_unit_vectors(rng, 256, dim)
+        self.grads = [np.ascontiguousarray(grads[:, a]) for a in range(dim)]  # per component
+
+    def __call__(self, p: np.ndarray, period: int | None = None) -> np.ndarray:
+        """Noise at points p (..., dim). With ``period`` (an integer <= 256) the lattice
+        wraps every ``period`` cells on every axis, so the noise tiles with that period."""
+        # Per axis: the two lattice indices (wrapped, then folded into the table), the
+        # offsets from both corners, and the fade weight.
+        idx, offs, fades = [], [], []
+        for a in range(self.dim):
+            cell = np.floor(p[..., a])
+            frac = p[..., a] - cell
+            i0 = cell.astype(np.int64)
+            i1 = i0 + 1
+            if period:
+                i0, i1 = i0 % period, i1 % period
+            idx.append((i0 & 255, i1 & 255))
+            offs.append((frac, frac - 1.0))
+            fades.append(frac * frac * frac * (frac * (frac * 6.0 - 15.0) + 10.0))
+
+        # Hash every corner: h = perm[... perm[perm[i_0] + i_1] ... + i_last], built one axis
+        # at a time; corners are listed with axis 0 most significant.
+        hashes = [self.perm[idx[0][0]], self.perm[idx[0][1]]]
+        for a in range(1, self.dim):
+            hashes = [self.perm[h + idx[a][c]] for h in hashes for c in (0, 1)]
+
+        # Corner contributions: gradient . (p - corner).
+        values = []
+        for k, h in enumerate(hashes):
+            corner = [(k >> (self.dim - 1 - a)) & 1 for a in range(self.dim)]
+            dot = self.grads[0][h] * offs[0][corner[0]]
+            for a in range(1, self.dim):
+                dot = dot + self.grads[a][h] * offs[a][corner[a]]
+            values.append(dot)
+
+        # Blend the corners with the fade weights, last axis first (adjacent pairs).
+        for a in reversed(range(self.dim)):
+            f = fades[a]
+            values = [v0 + (v1 - v0) * f for v0, v1 in zip(values[0::2], values[1::2])]
+        return values[0]
+
+
+def _random_unit_vectors(rng: np.random.Generator, n: int, dim: int) -> np.ndarray:
+    """n uniformly distributed unit vectors in `dim` dimensions, by rejection sampling in
+    the cube (only arithmetic and sqrt, so no libm/SIMD differences between machines)."""
+    out = np.empty((0, dim))
+    while len(out) < n:
+        cand = rng.random((2 * n, dim)) * 2.0 - 1.0
+        r2 = cand[:, 0] * cand[:, 0]
+        for a in range(1, dim):
+            r2 = r2 + cand[:, a] * cand[:, a]
+        keep = (r2 <= 1.0) & (r2 > 1e-6)
+        out = np.concatenate([out, cand[keep] / np.sqrt(r2[keep])[:, None]])
+    return out[:n]
+
+
+def _fbm(noise: _GradientNoise, p: np.ndarray, octaves: int, offsets: np.ndarray,
+         period: int | None = None, ridged: bool = False) -> np.ndarray:
+    """Fractal sum: octave k has frequency 2^k and amplitude 2^-k (exact powers of two).
+
+    Each octave is shifted by its own offset so the octaves' lattices do not line up.
+    ``period`` is the lattice period of octave 0 (doubled with the frequency, so the sum
+    tiles with the base period). ``ridged`` sums (1 - |n|)^2 instead, weighting every octave
+    by the previous one, which gives sharp, branching crests (rocky ridges).
+    """
+    total = np.zeros(p.shape[:-1])
+    amplitude, frequency, weight = 1.0, 1.0, 1.0
+    for k in range(octaves):
+        n = noise(p * frequency + offsets[k], period * int(frequency) if period else None)
+        if ridged:
+            ridge = 1.0 - np.abs(n) * 1.6  # |n| rarely exceeds ~0.6, so this spans ~[0, 1]
+            ridge = np.clip(ridge, 0.0, 1.0)
+            ridge = ridge * ridge * weight
+            weight = np.clip(ridge * 2.0, 0.0, 1.0)
+            total = total + amplitude * ridge
+        else:
+            total = total + amplitude * n
+        amplitude *= 0.5
+        frequency *= 2.0
+    return total
+
+
+def _rank_uniform(x: np.ndarray) -> np.ndarray:
+    """Replace every value by its rank, scaled to (0, 1): the empirical CDF, which makes
+    the values uniformly spread while keeping their order (so the shapes stay)."""
+    order = np.argsort(x.ravel(), kind="stable")
+    out = np.empty(x.size)
+    out[order] = (np.arange(x.size) + 0.5) / x.size
+    return out.reshape(x.shape)
+
+
+def _smoothstep(x: np.ndarray) -> np.ndarray:
+    x = np.clip(x, 0.0, 1.0)
+    return x * x * (3.0 - 2.0 * x)
+
+
+# --------------------------------------------------------------------------------------
+# Star cubemap
+# --------------------------------------------------------------------------------------
+
+STAR_COUNT = 4000
+# Linear background: near-black with a hint of blue (sRGB about (4, 4, 7) / 255), so the
+# night sky is not a dead 0 and the stars sit on something.
+_STAR_BACKGROUND = np.array([0.0011, 0.0012, 0.0021])
+# Colour temperature range, linear, from hot bluish to cool orange-white.
+_STAR_BLUE = np.array([0.62, 0.74, 1.00])
+_STAR_ORANGE = np.array([1.00, 0.80, 0.58])
+
+
+def star_cubemap(size: int = 512, seed: int = 1) -> np.ndarray:
+    """A night sky of a few thousand stars: (6, size, size, 4) uint8 RGBA, sRGB, alpha 255.
+
+    Stars are uniformly random directions on the sphere, so there is no clustering at face
+    seams or poles. Peak brightness follows a power law (b = b0 / U, U uniform: many faint
+    stars, a few dozen bright ones that saturate and look bigger); colour is a random mix of
+    bluish and orange-white. Each star is a soft dot, kernel (1 - r^2/R^2)^2 with R from about
+    1 to 2 texels growing with brightness. A star is splatted onto every face whose (extended)
+    plane it projects onto near the face, so a dot on an edge continues onto the neighbour.
+    """
+    rng = np.random.default_rng(seed)
+    dirs = _random_unit_vectors(rng, STAR_COUNT, 3)
+    brightness = np.minimum(0.012 / (1.0 - rng.random(STAR_COUNT)), 3.0)  # 1 - U is in (0, 1]
+    temperature = rng.random(STAR_COUNT)[:, None]
+    colour = brightness[:, None] * (_STAR_BLUE + (_STAR_ORANGE - _STAR_BLUE) * temperature)
+    radius = np.clip(0.85 + 0.5 * np.sqrt(brightness / 0.05), 0.85, 2.0)  # in texels
+
+    linear = np.zeros((6, size, size, 3))
+    for f, (axis, sign, (ua, us), (va, vs)) in enumerate(_FACES):
+        major = sign * dirs[:, axis]
+        front = major > 0.05  # stars behind the plane (or nearly in it) cannot land here
+        m, d = major[front], dirs[front]
+        u, v = us * d[:, ua] / m, vs * d[:, va] / m
+        # Continuous texel coordinates: texel centres at integers, as cube_face_directions.
+        x = (u + 1.0) * (size / 2.0) - 0.5
+        y = (v + 1.0) * (size / 2.0) - 0.5
+        near = (x > -3.0) & (x < size + 2.0) & (y > -3.0) & (y < size + 2.0)
+        x, y = x[near], y[near]
+        c, r = colour[front][near], radius[front][near]
+        cx, cy = np.floor(x + 0.5).astype(np.int64), np.floor(y + 0.5).astype(np.int64)
+        for oy in range(-2, 3):
+            for ox in range(-2, 3):
+                ix, iy = cx + ox, cy + oy
+                dist2 = (ix - x) ** 2 + (iy - y) ** 2
+                w = np.clip(1.0 - dist2 / (r * r), 0.0, None)
+                ok = (w > 0) & (ix >= 0) & (ix < size) & (iy >= 0) & (iy < size)
+                # add.at accumulates overlapping stars in index order: deterministic.
+                np.add.at(linear[f], (iy[ok], ix[ok]), (w[ok] * w[ok])[:, None] * c[ok])
+    return _rgba8(_srgb_encode(linear + _STAR_BACKGROUND))
+
+
+# --------------------------------------------------------------------------------------
+# Nebula cubemap
+# --------------------------------------------------------------------------------------
+
+# Tints (sRGB display values) the nebula drifts between: blue, violet, pink.
+_NEBULA_TINTS = np.array([[0.55, 0.68, 1.00], [0.72, 0.60, 1.00], [1.00, 0.64, 0.88]])
+_NEBULA_SATURATION = 0.6
+
+
+def nebula_cubemap(size: int = 256, seed: int = 1) -> np.ndarray:
+    """Coloured nebula clouds: (6, size, size, 4) uint8 RGBA, sRGB, alpha 255.
+
+    The renderer reads it as grey intensity C = sRGB-encode(Rec.709 luma(linear colour)) and
+    calls C > 1 - cloudProportion cloud, so C is what is designed here: 6-octave fBm of 3-D
+    gradient noise evaluated at the sphere directions of the texels (seamless across faces,
+    large blobs from the low octaves, fine detail from the high ones), remapped by its
+    empirical CDF so C is uniform on (0, 1) (60% of texels above 0.4: the default cloud
+    proportion 0.6 covers 60% of the sky). The colour is then chosen so that its luma is
+    exactly linear(C): a slowly varying blue/violet/pink tint, desaturated towards white
+    where full saturation would need a channel above 1.
+    """
+    rng = np.random.default_rng(seed)
+    noise = _GradientNoise(rng, 3)
+    offsets = rng.random((6, 3)) * 64.0
+    tint_offsets = rng.random((3, 3)) * 64.0
+    dirs = cube_face_directions(size)
+
+    # Intensity: base frequency 1.6 on the unit sphere gives a handful of large clouds.
+    intensity = _rank_uniform(_fbm(noise, dirs * 1.6, 6, offsets))
+
+    # Tint parameter t in [0, 1] from a smooth 3-octave field, piecewise blue->violet->pink.
+    t = _fbm(noise, dirs * 1.1, 3, tint_offsets)
+    t = ((t - t.min()) / (t.max() - t.min()))[..., None]
+    tints = _srgb_decode(_NEBULA_TINTS)
+    tints = tints / _luma(tints)[:, None]  # each tint now has luma 1 (to rounding)
+    low = tints[0] + (tints[1] - tints[0]) * np.clip(2.0 * t, 0.0, 1.0)
+    tint = low + (tints[2] - tints[1]) * np.clip(2.0 * t - 1.0, 0.0, 1.0)
+
+    # colour = Y * (white + s * (tint - white)) keeps luma(colour) = Y for any s (luma is
+    # linear and white, tint both have luma 1); cap s so no channel exceeds 1.
+    luma = _srgb_decode(intensity)[..., None]
+    excess = np.max(tint, axis=-1, keepdims=True) - 1.0
+    s_max = (1.0 / np.maximum(luma, 1e-12) - 1.0) / np.maximum(excess, 1e-12)
+    s = np.minimum(_NEBULA_SATURATION, s_max)
+    linear = luma * (1.0 + s * (tint - 1.0))
+    return _rgba8(_srgb_encode(linear))
+
+
+# --------------------------------------------------------------------------------------
+# Sky gradient
+# --------------------------------------------------------------------------------------
+
+
+def _gradient_stops(table: list[dict]) -> tuple[np.ndarray, np.ndarray]:
+    heights = np.array([float(stop["sun_height"]) for stop in table])
+    colours = np.array([[float(c) for c in stop["color"]] for stop in table])
+    if colours.shape[1:] != (3,) or np.any(np.diff(heights) <= 0):
+        raise ValueError("sky_gradient.toml: stops need color = [r, g, b] and increasing sun_height")
+    return heights, colours
+
+
+def sky_gradient(width: int = 256) -> np.ndarray:
+    """The 1-D sky gradient texture: (width, 4) uint8 RGBA, sRGB display values, alpha 255.
+
+    Stops are data, in ``assets/sky_gradient.toml`` (``[[peak]]`` and ``[[horizon]]`` tables
+    of ``sun_height`` and ``color``), interpolated linearly in sun height. Texel k has centre
+    u = (k + 0.5) / width. The left half (u < 0.5) holds the sun-peak colour for sun height
+    L.y = 4u - 1 (the shader's a1 = 0.25 (L.y + 1)); the right half holds the horizon colour
+    for L.y = 3 - 4u (a2 = 1 - a1: u = 0.5 is noon, u = 1 is midnight).
+    """
+    with open(data_file("assets", "sky_gradient.toml"), "rb") as f:
+        table = tomllib.load(f)
+    u = (np.arange(width) + 0.5) / width
+    left = u < 0.5
+    sun_height = np.where(left, 4.0 * u - 1.0, 3.0 - 4.0 * u)
+    rgb = np.empty((width, 3))
+    for half, key in ((left, "peak"), (~left, "horizon")):
+        heights, colours = _gradient_stops(table[key])
+        for ch in range(3):
+            rgb[half, ch] = np.interp(sun_height[half], heights, colours[:, ch])
+    return _rgba8(rgb)
+
+
+# --------------------------------------------------------------------------------------
+# Height fields
+# --------------------------------------------------------------------------------------
+
+
+def noise_heightmap(size: int = 256, seed: int = 3) -> np.ndarray:
+    """Tiling fractal noise for the water bumps: (size, size) float32 in [0, 1].
+
+    6 octaves of 2-D gradient noise whose lattice wraps exactly once per tile (4 cells at the
+    base octave, 128 at the finest), so with repeat addressing there is no seam. Remapped by
+    min/max to exactly [0, 1]; the distribution is symmetric, centred near 0.5 (the shader
+    maps it to [-1, 1]).
+    """
+    rng = np.random.default_rng(seed)
+    noise = _GradientNoise(rng, 2)
+    base_period = 4
+    offsets = rng.random((6, 2)) * 256.0
+    c = np.arange(size) * (base_period / size)
+    yy, xx = np.meshgrid(c, c, indexing="ij")
+    n = _fbm(noise, np.stack([xx, yy], axis=-1), 6, offsets, period=base_period)
+    return ((n - n.min()) / (n.max() - n.min())).astype(np.float32)
+
+
+TERRAIN_BORDER_HEIGHT = -0.35
+
+
+def terrain_heightfield(resolution: int = 257, seed: int = 7) -> np.ndarray:
+    """A mountain island: (resolution, resolution) float32 heights, max exactly 1.0.
+
+    Row index = z, column = x, over a square; the renderer scales by terrain.height and adds
+    its base offset. Shape: a radial profile around a peak slightly off centre (cone-like near
+    the top, smoothly levelling out to a flat seabed at the borders), roughened by ridged fBm
+    that fades out towards the sea floor. Affinely normalised so the peak is 1.0 and the border
+    averages TERRAIN_BORDER_HEIGHT (-0.35) (all border values below about -0.25), which
+    leaves roughly 37-40% of the area above 0.
+    """
+    rng = np.random.default_rng(seed)
+    noise = _GradientNoise(rng, 2)
+    centre = (rng.random(2) - 0.5) * 0.2  # up to 0.1 off the middle, in [-1, 1] units
+    offsets = rng.random((6, 2)) * 256.0
+    c = np.linspace(-1.0, 1.0, resolution)
+    z, x = np.meshgrid(c, c, indexing="ij")
+    dx, dz = x - centre[0], z - centre[1]
+    r = np.sqrt(dx * dx + dz * dz)  # 0 at the peak, 1 where the seabed starts
+
+    # Radial profile: mostly linear (a cone, so it reads as a mountain, not a dome) plus some
+    # smoothstep (so it meets the flat seabed without a crease). 1 at the peak, 0 beyond r=1.
+    rc = np.clip(r, 0.0, 1.0)
+    profile = 1.0 - (0.7 * rc + 0.3 * _smoothstep(rc))
+    ridges = _fbm(noise, np.stack([x, z], axis=-1) * 2.5, 6, offsets, ridged=True)
+    ridges = ridges / ridges.max()  # 0..1
+    # Ridges modulate the mountain by +-15%, and leave a faint (4%) texture on the seabed.
+    h = profile * (0.7 + 0.3 * ridges) + 0.04 * ridges * (1.0 - profile)
+
+    border = np.concatenate([h[0, :], h[-1, :], h[1:-1, 0], h[1:-1, -1]])
+    # Border mean via a sorted cumulative sum: a fixed summation order, so exact everywhere.
+    border_mean = np.cumsum(np.sort(border))[-1] / border.size
+    top = h.max()
+    h = (h - border_mean) * ((1.0 - TERRAIN_BORDER_HEIGHT) / (top - border_mean))
+    h = h + TERRAIN_BORDER_HEIGHT
+    return h.astype(np.float32)
+
+
+# --------------------------------------------------------------------------------------
+# Cache and loading
+# --------------------------------------------------------------------------------------
+
+
+def cache_dir() -> Path:
+    """``$WGPU_OCEAN_CACHE`` if set (and not empty), else ``~/.cache/wgpu-ocean``."""
+    env = os.environ.get("WGPU_OCEAN_CACHE")
+    return Path(env) if env else Path.home() / ".cache" / "wgpu-ocean"
+
+
+def cache_path(name: str, args: dict) -> Path:
+    """Where ``cached(name, args, ...)`` keeps its file: name + a hash of args and version."""
+    key = json.dumps({"args": args, "version": ASSET_VERSION}, sort_keys=True)
+    digest = hashlib.sha256(key.encode("utf-8")).hexdigest()[:16]
+    return cache_dir() / f"{name}-{digest}.npy"
+
+
+def cached(name: str, args: dict, build: Callable[[], np.ndarray]) -> np.ndarray:
+    """Return ``build()``, memoised on disk as ``<cache_dir>/<name>-<hash>.npy``.
+
+    ``args`` must be JSON-serialisable; together with ASSET_VERSION it forms the key. The
+    file is written to a temporary name in the same folder and then moved into place with
+    os.replace, so a reader never sees a half-written file. An unreadable (corrupt) file is
+    rebuilt; a missing or read-only cache folder just means building every time.
+    """
+    path = cache_path(name, args)
+    try:
+        return np.load(path, allow_pickle=False)
+    except (OSError, ValueError, EOFError):
+        pass  # missing, unreadable or truncated: build it
+    array = build()
+    tmp = None
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{name}-", suffix=".tmp", dir=path.parent)
+        with os.fdopen(fd, "wb") as f:
+            np.save(f, array, allow_pickle=False)
+        os.replace(tmp, path)
+        tmp = None
+    except OSError:
+        pass  # cannot write the cache: the built array is still good
+    finally:
+        if tmp is not None:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+    return array
+
+
+# The registry asset() dispatches through.
+BUILDERS: dict[str, Callable[..., np.ndarray]] = {
+    "stars": star_cubemap,
+    "nebula": nebula_cubemap,
+    "sky_gradient": sky_gradient,
+    "noise": noise_heightmap,
+    "terrain": terrain_heightfield,
+}
+# Not worth caching: builds in well under a millisecond, and depends on a data file the
+# cache key would not see.
+_UNCACHED = {"sky_gradient"}
+
+
+def asset(name: str, **args) -> np.ndarray:
+    """The asset ``name`` (a key of BUILDERS) built with ``args``, through the disk cache.
+
+    Defaults are filled in before hashing, so ``asset("stars")`` and
+    ``asset("stars", size=512, seed=1)`` share one cache file.
+    """
+    try:
+        builder = BUILDERS[name]
+    except KeyError:
+        raise KeyError(f"unknown asset {name!r}; known: {sorted(BUILDERS)}") from None
+    bound = inspect.signature(builder).bind(**args)
+    bound.apply_defaults()
+    kwargs = dict(bound.arguments)
+    if name in _UNCACHED:
+        return builder(**kwargs)
+    return cached(name, kwargs, lambda: builder(**kwargs))
