@@ -1,0 +1,99 @@
+"""Water: the projected grid, displaced by Gerstner waves, bumps and bounce, shaded in nine layers.
+
+Reads: the frame and water uniforms, the noise heightmap, the sky cube, the local reflection and
+refraction targets and the depth pre-pass (1x1 "nothing" stand-ins when those passes are skipped).
+Writes: the main colour target, alpha-blended, and its depth.
+Runs: inside the main pass, whenever the camera's frustum meets the water's slab.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import wgpu
+
+from .. import assets
+from ..shaders import load_wgsl, struct_dtype
+from .main_pass import ALPHA_BLEND, depth_state
+
+HEIGHTMAP_SIZE = 256
+
+
+def grid_indices(n: int) -> np.ndarray:
+    """Two triangles per cell of an n x n vertex grid whose vertex id is row * n + column."""
+    i = np.arange(n - 1, dtype=np.uint32)
+    a = (i[:, None] * n + i[None, :]).ravel()  # top-left vertex of each cell
+    return np.stack([a, a + 1, a + n, a + 1, a + n + 1, a + n], axis=1).ravel()
+
+
+def upload_heightmap(ctx):
+    """The bump heightmap, float32 where the adapter can filter it, else float16."""
+    heights = assets.asset("noise", size=HEIGHTMAP_SIZE)
+    if ctx.has("float32-filterable"):
+        fmt, data = wgpu.TextureFormat.r32float, heights.astype(np.float32)
+    else:
+        fmt, data = wgpu.TextureFormat.r16float, heights.astype(np.float16)
+    texture = ctx.device.create_texture(label="bump heightmap", size=(HEIGHTMAP_SIZE, HEIGHTMAP_SIZE, 1), format=fmt,
+                                        usage=wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_DST)
+    ctx.device.queue.write_texture({"texture": texture}, np.ascontiguousarray(data),
+                                   {"bytes_per_row": HEIGHTMAP_SIZE * data.itemsize}, (HEIGHTMAP_SIZE, HEIGHTMAP_SIZE, 1))
+    return texture.create_view()
+
+
+class WaterSurface:
+    name = "water"
+
+    def __init__(self, ctx, color_format, heightmap_view, bump_sampler):
+        device = ctx.device
+        self.device = device
+        module = device.create_shader_module(code=load_wgsl("water.wgsl"))
+        self.pipeline = device.create_render_pipeline(
+            label="water",
+            layout="auto",
+            vertex={"module": module, "entry_point": "vs_main"},
+            fragment={"module": module, "entry_point": "fs_main",
+                      "targets": [{"format": color_format, "blend": ALPHA_BLEND}]},
+            # The projector can mirror the grid, so its winding says nothing about facing.
+            primitive={"topology": "triangle-list", "cull_mode": "none"},
+            depth_stencil=depth_state(True),
+        )
+        self.uniforms = device.create_buffer(size=struct_dtype("Water").itemsize,
+                                             usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
+        self.heightmap = heightmap_view
+        self.bump_sampler = bump_sampler
+        self.grid_n = None
+        self.index_buffer = None
+        self.bind_group = None
+        self.visible = False
+
+    def _ensure_grid(self, n: int) -> None:
+        if n != self.grid_n:
+            indices = grid_indices(n)
+            self.index_buffer = self.device.create_buffer_with_data(data=indices, usage=wgpu.BufferUsage.INDEX)
+            self.index_count = len(indices)
+            self.grid_n = n
+
+    def bind(self, frame_buffer, sky_sampler, sky_cube, reflection, refraction, scene_depth) -> None:
+        self.bind_group = self.device.create_bind_group(layout=self.pipeline.get_bind_group_layout(0), entries=[
+            {"binding": 0, "resource": {"buffer": frame_buffer}},
+            {"binding": 1, "resource": {"buffer": self.uniforms}},
+            {"binding": 2, "resource": self.bump_sampler},
+            {"binding": 3, "resource": self.heightmap},
+            {"binding": 4, "resource": sky_sampler},
+            {"binding": 5, "resource": sky_cube},
+            {"binding": 6, "resource": reflection},
+            {"binding": 7, "resource": refraction},
+            {"binding": 8, "resource": scene_depth},
+        ])
+
+    def update(self, uniforms: np.ndarray, visible: bool) -> None:
+        self.visible = visible
+        self._ensure_grid(int(uniforms["grid_n"]))
+        self.device.queue.write_buffer(self.uniforms, 0, uniforms.tobytes())
+
+    def draw(self, rpass) -> None:
+        if not self.visible:
+            return
+        rpass.set_pipeline(self.pipeline)
+        rpass.set_bind_group(0, self.bind_group)
+        rpass.set_index_buffer(self.index_buffer, wgpu.IndexFormat.uint32)
+        rpass.draw_indexed(self.index_count)

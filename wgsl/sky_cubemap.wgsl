@@ -1,0 +1,64 @@
+// Sky cubemap: the original's four blended layers, composed in one fragment per cube texel.
+// The layers are blended in display values, as the original's 8-bit framebuffer did, to keep its
+// look; the face is stored in linear light (rgba16float) for the passes that sample it.
+#include "common.wgsl"
+
+@group(0) @binding(0) var<uniform> sky: SkyLayers;
+@group(0) @binding(1) var sky_sampler: sampler;
+@group(0) @binding(2) var stars: texture_cube<f32>;
+@group(0) @binding(3) var nebula: texture_cube<f32>;
+@group(0) @binding(4) var gradient: texture_2d<f32>;
+
+@vertex
+fn vs_main(@builtin(vertex_index) vertex_index: u32) -> @builtin(position) vec4<f32> {
+    return fullscreen_position(vertex_index);
+}
+
+fn gradient_at(u: f32) -> vec3<f32> {
+    return textureSampleLevel(gradient, sky_sampler, vec2<f32>(u, 0.5), 0.0).rgb;
+}
+
+// Layer 2: atmosphere and sun from the 1-D gradient (left half: sun peak, right half: horizon).
+fn atmosphere(n: vec3<f32>, l: vec3<f32>) -> vec4<f32> {
+    let a1 = 0.25 * (l.y + 1.0);
+    let peak = gradient_at(a1);
+    let horizon = mix(gradient_at(1.0 - a1), vec3<f32>(0.0), sky.horizon_darkness);
+    let d = dot(n, l);
+    var color: vec3<f32>;
+    if (d >= 0.0) {
+        color = mix(horizon, peak, d);
+    } else {
+        color = mix(horizon, vec3<f32>(0.0), abs(d) * (1.0 - abs(l.y)));
+    }
+    if (d > 0.0) {
+        color += vec3<f32>(sky.sun_strength * pow(d, sky.sun_shininess));
+    }
+    let night = select(1.0, (l.y + 1.0) / 1.1, l.y < 0.1);
+    return vec4<f32>(color, max(night, (d + 1.0) / 2.0));
+}
+
+// Layer 3: clouds where the nebula's grey intensity exceeds 1 - proportion; overcast greys the rest.
+fn clouds(n: vec3<f32>, l: vec3<f32>) -> vec4<f32> {
+    let neb = srgb_to_linear(textureSampleLevel(nebula, sky_sampler, n, 0.0).rgb);
+    let c = linear_to_srgb(vec3<f32>(dot(neb, vec3<f32>(0.2126, 0.7152, 0.0722)))).x;
+    let p = sky.cloud_proportion;
+    let daylight = clamp(l.y, 0.0, 1.0) * sky.overcast;
+    if (p > 0.0 && c > 1.0 - p) {
+        let grey = vec3<f32>(clamp(l.y, 0.2, 1.0));
+        return vec4<f32>(mix(grey, vec3<f32>(c), daylight), (c - (1.0 - p)) / p);
+    }
+    return vec4<f32>(vec3<f32>(0.5), daylight);
+}
+
+@fragment
+fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    let n = cube_direction(sky.face, position.xy / sky.face_size);
+    let l = sky.sun_dir.xyz;
+    var color = textureSampleLevel(stars, sky_sampler, n, 0.0).rgb;
+    let atm = atmosphere(n, l);
+    color = mix(color, atm.rgb, clamp(atm.a, 0.0, 1.0));
+    let cloud = clouds(n, l);
+    color = mix(color, cloud.rgb, clamp(cloud.a, 0.0, 1.0));
+    color = mix(color, sky.fog_color.rgb, sky.fog_color.a);
+    return vec4<f32>(srgb_to_linear(clamp(color, vec3<f32>(0.0), vec3<f32>(1.0))), 1.0);
+}
