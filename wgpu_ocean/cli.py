@@ -1,0 +1,117 @@
+"""Command line: ``wgpu-ocean render`` (and the subcommands other modules add).
+
+Every bad input (scene file, --set value, size, adapter) ends in one line on stderr naming what
+was wrong and what is allowed, exit status 2, and no image written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from .gpu import ADAPTER_CHOICES, AdapterError
+from .params import ParamError, apply_overrides, default_scene, load_scene
+
+EXIT_USAGE = 2
+
+
+class UsageError(Exception):
+    """Bad input found after argument parsing; printed as one line, exit status 2."""
+
+
+def positive_size(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer number of pixels") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value} is not allowed: at least 1 pixel")
+    return value
+
+
+def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--scene", type=Path, help="TOML scene file (default: the original's scene)")
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                        help="override one parameter, e.g. sky.time_of_day=18 or waves.0.amplitude=0.2")
+    parser.add_argument("--adapter", choices=ADAPTER_CHOICES, default=None,
+                        help="force a GPU or the CPU (lavapipe) adapter; also WGPU_OCEAN_ADAPTER")
+
+
+def scene_from_args(args):
+    scene = load_scene(args.scene) if args.scene else default_scene()
+    return apply_overrides(scene, args.overrides)
+
+
+def write_png(path: Path, image) -> None:
+    """Write atomically: a failed or interrupted write leaves no half-written file."""
+    import imageio.v3 as iio
+
+    path = path.resolve()
+    if path.suffix.lower() != ".png":
+        raise UsageError(f"--out {path} is not allowed: the file name must end in .png")
+    if not path.parent.is_dir():
+        raise UsageError(f"--out {path}: folder {path.parent} does not exist")
+    fd, tmp = tempfile.mkstemp(suffix=".png", dir=path.parent)
+    os.close(fd)
+    try:
+        iio.imwrite(tmp, image, extension=".png")
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+
+
+def cmd_render(args) -> int:
+    scene = scene_from_args(args)
+    if args.out.suffix.lower() != ".png":
+        raise UsageError(f"--out {args.out} is not allowed: the file name must end in .png")
+    from .renderer import Renderer
+
+    renderer = Renderer(args.width, args.height, adapter=args.adapter)
+    print(f"adapter: {renderer.ctx.description}")
+    image = renderer.render(scene)
+    # The first frame pays for one-off work (pipelines, assets, the sky cube); time a second one.
+    start = time.perf_counter()
+    image = renderer.render(scene)
+    frame_ms = (time.perf_counter() - start) * 1000.0
+    write_png(args.out, image[..., :3])
+    print(f"frame: {frame_ms:.1f} ms ({args.width}x{args.height}, passes: {', '.join(renderer.stats.passes)})")
+    print(f"wrote {args.out}")
+    return 0
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line (and still exit status 2)."""
+
+    def error(self, message: str):
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = OneLineParser(prog="wgpu-ocean", description="Real-time ocean renderer on wgpu.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
+    render = sub.add_parser("render", help="render one frame to a PNG")
+    add_scene_arguments(render)
+    render.add_argument("--width", type=positive_size, default=1024)
+    render.add_argument("--height", type=positive_size, default=1024)
+    render.add_argument("--out", type=Path, default=Path("ocean.png"), help="PNG to write (default ocean.png)")
+    render.set_defaults(run=cmd_render)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.run(args)
+    except (ParamError, AdapterError, UsageError, ValueError) as error:
+        print(f"wgpu-ocean: error: {error}", file=sys.stderr)
+        return EXIT_USAGE
+
+
+if __name__ == "__main__":
+    sys.exit(main())
