@@ -86,7 +86,8 @@ class Renderer:
             usage=wgpu.TextureUsage.RENDER_ATTACHMENT | wgpu.TextureUsage.COPY_SRC | wgpu.TextureUsage.TEXTURE_BINDING,
         )
         self.depth_target = self.device.create_texture(
-            label="depth", size=(width, height, 1), format=DEPTH_FORMAT, usage=wgpu.TextureUsage.RENDER_ATTACHMENT,
+            label="depth", size=(width, height, 1), format=DEPTH_FORMAT,
+            usage=wgpu.TextureUsage.RENDER_ATTACHMENT | wgpu.TextureUsage.COPY_SRC,
         )
         self._bound_cube = None
 
@@ -143,3 +144,12 @@ class Renderer:
         image = np.frombuffer(data, dtype=np.uint8).reshape(self.height, self.width, 4).copy()
         self.stats.cpu_ms = (time.perf_counter() - start) * 1000.0
         return image
+
+    def read_depth(self) -> np.ndarray:
+        """The last frame's depth (height, width) float32: reversed-Z, near / view depth, 0 where only sky."""
+        data = self.device.queue.read_texture(
+            {"texture": self.depth_target, "aspect": wgpu.TextureAspect.depth_only},
+            {"bytes_per_row": self.width * 4, "rows_per_image": self.height},
+            (self.width, self.height, 1),
+        )
+        return np.frombuffer(data, dtype=np.float32).reshape(self.height, self.width).copy()
