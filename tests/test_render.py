@@ -1,0 +1,184 @@
+"""The foundation frame: GPU surface against the float64 reference, horizon, determinism, bad input."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from wgpu_ocean import cli
+from wgpu_ocean.camera import Camera
+from wgpu_ocean.frame import frame_uniforms, water_uniforms
+from wgpu_ocean.params import WaveParams, apply_overrides, default_scene
+from wgpu_ocean.projected_grid import grid_corners
+from wgpu_ocean.readback import SurfaceReadback
+from wgpu_ocean.renderer import Renderer
+from wgpu_ocean.waves import displace, displacement_bound
+
+SIZE = 192
+
+
+@pytest.fixture(scope="module")
+def renderer(gpu):
+    return Renderer(SIZE, SIZE, ctx=gpu)
+
+
+def flat(scene):
+    """The scene with bumps and bounce off: what is left is the Gerstner sum alone."""
+    return apply_overrides(scene, ["water.bump_height=0", "water.bounce_amplitude=0"])
+
+
+WAVE_SETS = {
+    "default": default_scene().waves,
+    "steep four": [WaveParams(0.3, 0.8, 1.3, 1.0, (1.0, 0.2)), WaveParams(0.2, 0.5, 0.7, 1.0, (-0.3, 1.0)),
+                   WaveParams(0.1, 1.0, 3.0, 1.0, (0.6, -0.8)), WaveParams(0.05, 0.9, 9.0, 1.0, (-1.0, -1.0))],
+    "one oblique": [WaveParams(1.0, 0.2, 0.5, 0.5, (3.0, 4.0))],
+}
+
+
+# float32 positions about 100 units from the camera and float32 sin/cos of phases up to ~100 rad:
+# a few 1e-5 in practice; 5e-4 leaves room for other GPUs' transcendentals.
+POSITION_TOLERANCE = 5e-4
+
+
+@pytest.mark.parametrize("t", [0.0, 7.3, 12345.678])
+@pytest.mark.parametrize("wave_set", WAVE_SETS)
+def test_gpu_displacement_matches_float64_reference(renderer, wave_set, t):
+    scene = flat(default_scene())
+    scene.waves = list(WAVE_SETS[wave_set])
+    scene.time = t
+    rng = np.random.default_rng(1)
+    camera_xz = np.array([scene.camera.position[0], scene.camera.position[2]])
+    xz = camera_xz + rng.uniform(-100.0, 100.0, size=(500, 2))
+    gpu_points = SurfaceReadback(renderer).positions(scene, xz)
+    reference = displace(scene.waves, xz, t)
+    assert np.max(np.abs(gpu_points - reference)) < POSITION_TOLERANCE
+    # The comparison means something only if the waves actually moved the points.
+    assert np.max(np.abs(reference[:, 1])) > 0.01
+
+
+def test_gpu_displacement_far_from_origin(renderer):
+    """Camera-relative upload: at x = 1e6 the surface is as exact as at the origin."""
+    scene = flat(apply_overrides(default_scene(), ["camera.position=1000000,4,-250000", "time=5"]))
+    xz = np.array([1e6, -2.5e5]) + np.random.default_rng(2).uniform(-50, 50, size=(200, 2))
+    assert np.max(np.abs(SurfaceReadback(renderer).positions(scene, xz) - displace(scene.waves, xz, 5.0))) < POSITION_TOLERANCE
+
+
+def horizon_row(camera: Camera, height: int) -> float:
+    """Image row (0 = top) of the true horizon, the plane seen at infinite distance."""
+    ndc_y = -math.tan(math.radians(camera.pitch)) / math.tan(math.radians(camera.fov) / 2.0)
+    return (1.0 - ndc_y) / 2.0 * height
+
+
+@pytest.mark.parametrize("pitch", [0.0, -10.0, 12.0])
+def test_sky_above_water_below_at_the_predicted_horizon(renderer, pitch):
+    scene = apply_overrides(default_scene(), [f"camera.pitch={pitch}"])
+    renderer.render(scene)
+    water = renderer.read_depth() > 0.0
+    row = horizon_row(renderer.camera(scene), SIZE)
+    first_water_row = np.argmax(water, axis=0)
+    assert water.any(axis=0).all(), "every column reaches water"
+    # Pixel rows are sampled at centres (r + 0.5): the first covered row is the one whose centre is below the horizon.
+    assert np.all(np.abs(first_water_row + 0.5 - row) <= 1.0), (row, np.unique(first_water_row))
+    assert not water[: int(row) - 1].any(), "no water above the horizon"
+    assert water[int(row) + 2:].all(), "no gaps in the water below the horizon"
+
+
+def test_render_is_deterministic_and_finite(renderer, gpu):
+    scene = default_scene()
+    a = renderer.render(scene)
+    b = renderer.render(scene)
+    c = Renderer(SIZE, SIZE, ctx=gpu).render(scene)
+    assert a.shape == (SIZE, SIZE, 4) and a.dtype == np.uint8
+    assert a.tobytes() == b.tobytes() == c.tobytes()
+    camera = renderer.camera(scene)
+    corners = grid_corners(camera, displacement_bound(scene), SIZE)
+    for block in (frame_uniforms(scene, camera, SIZE, SIZE), water_uniforms(scene, camera, corners, scene.water.grid)):
+        for name in block.dtype.names:
+            assert np.all(np.isfinite(block[name])), name
+
+
+def test_default_frame_looks_like_sky_over_sea(renderer):
+    image = renderer.render(default_scene())[..., :3].astype(float)
+    sky, sea = image[: SIZE // 3], image[SIZE * 2 // 3:]
+    assert sky.mean() > sea.mean() + 20, "daylight sky brighter than the deep water"
+    assert sea[..., 2].mean() > sea[..., 0].mean() + 20, "the sea is blue"
+    assert sea.std() > 3, "waves give the water structure"
+
+
+def test_sky_cube_renders_only_when_its_inputs_change(renderer):
+    scene = default_scene()
+    renderer.render(scene)
+    renderer.render(apply_overrides(scene, ["time=3", "camera.yaw=-60"]))
+    assert "sky_cubemap" not in renderer.stats.passes
+    renderer.render(apply_overrides(scene, ["sky.time_of_day=17"]))
+    assert "sky_cubemap" in renderer.stats.passes
+
+
+def test_no_water_when_the_frustum_misses_it(renderer):
+    scene = apply_overrides(default_scene(), ["camera.position=0,50,0", "camera.pitch=89"])
+    image = renderer.render(scene)
+    assert not (renderer.read_depth() > 0).any()
+    assert image[..., 3].min() == 255
+
+
+def run_cli(argv) -> int:
+    """The exit status of ``wgpu-ocean argv``, whether argparse exits or main returns."""
+    try:
+        return cli.main(argv)
+    except SystemExit as exit:
+        return exit.code
+
+
+BAD_INPUTS = [
+    (["--set", "sky.tim_of_day=3"], "sky.tim_of_day"),
+    (["--set", "sky.time_of_day=abc"], "sky.time_of_day"),
+    (["--set", "sky.time_of_day=30"], "0..24"),
+    (["--set", "fog.near=0.8", "--set", "fog.far=0.5"], "fog.near"),
+    (["--set", "waves.0.direction=0,0"], "waves.0.direction"),
+    (["--set", "camera.position=1,2"], "camera.position"),
+    (["--set", "novalue"], "novalue"),
+    (["--width", "0"], "width"),
+    (["--width", "abc"], "width"),
+]
+
+
+@pytest.mark.parametrize("argv,named", BAD_INPUTS)
+def test_bad_input_is_one_clear_line_exit_2_and_no_image(tmp_path, capsys, argv, named):
+    out = tmp_path / "frame.png"
+    assert run_cli(["render", "--out", str(out), *argv]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and named in err, err
+    assert not out.exists()
+
+
+def test_bad_scene_file(tmp_path, capsys):
+    scene = tmp_path / "bad.toml"
+    scene.write_text("[sky]\ntime_of_day = = 3\n")
+    out = tmp_path / "frame.png"
+    assert cli.main(["render", "--scene", str(scene), "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "bad.toml" in err and "TOML" in err
+    assert not out.exists()
+
+
+def test_render_command_writes_png(tmp_path, capsys):
+    import imageio.v3 as iio
+
+    out = tmp_path / "frame.png"
+    assert cli.main(["render", "--width", "64", "--height", "48", "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "adapter:" in printed and "frame:" in printed
+    assert iio.imread(out).shape == (48, 64, 3)
+
+
+def test_adapter_choice(capsys, tmp_path):
+    import wgpu
+
+    has_gpu = any(a.info["adapter_type"] != "CPU" for a in wgpu.gpu.enumerate_adapters_sync())
+    code = cli.main(["render", "--adapter", "gpu", "--width", "8", "--height", "8", "--out", str(tmp_path / "g.png")])
+    if has_gpu:
+        assert code == 0
+    else:
+        assert code == 2 and "no GPU adapter" in capsys.readouterr().err
