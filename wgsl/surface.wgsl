@@ -19,14 +19,22 @@ fn gerstner(xz: vec2<f32>) -> vec3<f32> {
     return p;
 }
 
-// d(position)/dx and d(position)/dz of the Gerstner surface, exact, for the normal.
-fn gerstner_tangents(xz: vec2<f32>) -> array<vec3<f32>, 2> {
+// How much of a ripple of the given wavelength a pixel of the given world footprint can show:
+// 1 while the pixel is under a quarter wavelength, 0 once it spans a whole one. Normals whose
+// detail falls between pixels only sparkle (the horizon's aliasing); fading them leaves the mean.
+fn resolvable(wavelength: f32, footprint: f32) -> f32 {
+    return 1.0 - smoothstep(0.25 * wavelength, wavelength, footprint);
+}
+
+// d(position)/dx and d(position)/dz of the Gerstner surface, exact, each wave's slope faded by
+// how well a pixel of `footprint` world units resolves it.
+fn gerstner_tangents(xz: vec2<f32>, footprint: f32) -> array<vec3<f32>, 2> {
     var dx = vec3<f32>(1.0, 0.0, 0.0);
     var dz = vec3<f32>(0.0, 0.0, 1.0);
     for (var i = 0u; i < water.wave_count; i++) {
         let a = water.wave_a[i];
         let theta = wave_theta(i, xz);
-        let wa = a.w * a.z;
+        let wa = a.w * a.z * resolvable(2.0 * PI / a.w, footprint);
         let qs = water.wave_b[i].x * wa * sin(theta);
         let c = wa * cos(theta);
         dx += vec3<f32>(-qs * a.x * a.x, c * a.x, -qs * a.x * a.y);
@@ -48,14 +56,16 @@ fn surface_position(xz: vec2<f32>) -> vec3<f32> {
     return gerstner(xz) + vec3<f32>(0.0, bump_height(xz) + water.bounce, 0.0);
 }
 
-// Upward unit normal at rest position xz: exact Gerstner tangents plus the bump slope, whose
-// derivative is taken over one heightmap texel.
-fn surface_normal(xz: vec2<f32>) -> vec3<f32> {
-    let t = gerstner_tangents(xz);
+// Upward unit normal at rest position xz, for a pixel covering `footprint` world units: exact
+// Gerstner tangents plus the bump slope, whose derivative is taken over one heightmap texel
+// (the noise's finest detail is a few texels across).
+fn surface_normal(xz: vec2<f32>, footprint: f32) -> vec3<f32> {
+    let t = gerstner_tangents(xz, footprint);
     let texel = 1.0 / (f32(textureDimensions(heightmap).x) * max(water.bump.z, 1e-6));
     let h0 = bump_height(xz);
-    let hx = (bump_height(xz + vec2<f32>(texel, 0.0)) - h0) / texel;
-    let hz = (bump_height(xz + vec2<f32>(0.0, texel)) - h0) / texel;
+    let fade = resolvable(4.0 * texel, footprint);
+    let hx = fade * (bump_height(xz + vec2<f32>(texel, 0.0)) - h0) / texel;
+    let hz = fade * (bump_height(xz + vec2<f32>(0.0, texel)) - h0) / texel;
     let dx = t[0] + vec3<f32>(0.0, hx, 0.0);
     let dz = t[1] + vec3<f32>(0.0, hz, 0.0);
     return normalize(cross(dz, dx));

@@ -65,7 +65,9 @@ fn fs_main(in: VertexOut) -> FragmentOut {
     let to_eye = frame.eye.xyz - in.position;
     let distance = length(to_eye);
     let v = to_eye / max(distance, 1e-6);
-    var n = surface_normal(in.rest_xz);
+    // The pixel's footprint on the water, from the rest positions' screen-space derivatives.
+    let footprint = length(fwidth(in.rest_xz));
+    var n = surface_normal(in.rest_xz, footprint);
     if (dot(n, v) < 0.0) {
         n = -n;  // seen from under the water
     }
