@@ -56,7 +56,7 @@ class CameraParams:
     pitch: float = param(0.0, "elevation in degrees above the horizon", -89.0, 89.0)
     fov: float = param(72.0, "vertical field of view in degrees", 15.0, 105.0)
     near: float = param(0.1, "near clip plane distance", 1e-4, 10.0)
-    far: float = param(100.0, "far clip plane distance; fog near/far are fractions of it", 1.0, 1e5)
+    far: float = param(100.0, "the original's far plane: fog near/far are fractions of it (the water still reaches the horizon)", 1.0, 1e5)
 
 
 @dataclass
