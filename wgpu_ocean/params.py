@@ -534,3 +534,8 @@ def params_markdown() -> str:
             allowed = _range_text(s.lo, s.hi)
         lines.append(f"| `{s.key}` | {_format_value(s.default)} | {allowed} | {s.doc} |")
     return "\n".join(lines) + "\n"
+
+
+if __name__ == "__main__":
+    # README's parameter table: python -m wgpu_ocean.params
+    print(params_markdown())
