@@ -64,16 +64,19 @@ fn linear_to_srgb(c: vec3<f32>) -> vec3<f32> {
     return select(hi, lo, c <= vec3<f32>(0.0031308));
 }
 
-// A deterministic per-pixel offset of up to +-half an 8-bit step in sRGB space, so smooth
-// gradients (sky, deep water) do not band when the sRGB target quantises them.
+// A deterministic per-pixel offset of about +-half an 8-bit step of the sRGB target, so smooth
+// gradients (sky, deep water) do not band when it quantises them. The step is converted to linear
+// light with the sRGB curve's slope, approximated by 2.2 sqrt(c) (the exact curve costs six pow()
+// a pixel, a large share of the frame on a software rasteriser; the dither needs no exact step).
 fn dithered(linear: vec3<f32>, pixel: vec2<f32>, amplitude: f32) -> vec3<f32> {
     let p = vec2<u32>(pixel);
     var h = p.x * 1973u + p.y * 9277u + 89173u;
     h = (h << 13u) ^ h;
     h = h * (h * h * 15731u + 789221u) + 1376312589u;
     let noise = f32(h & 0xffffu) / 65535.0 - 0.5;
-    let encoded = linear_to_srgb(clamp(linear, vec3<f32>(0.0), vec3<f32>(1.0))) + noise * amplitude / 255.0;
-    return srgb_to_linear(clamp(encoded, vec3<f32>(0.0), vec3<f32>(1.0)));
+    let c = clamp(linear, vec3<f32>(0.0), vec3<f32>(1.0));
+    let slope = max(2.2 * sqrt(c), vec3<f32>(1.0 / 12.92));
+    return max(c + slope * (noise * amplitude / 255.0), vec3<f32>(0.0));
 }
 
 // Fog amount: 0 before fog_near, the fog density after fog_far, linear in distance / far between.
