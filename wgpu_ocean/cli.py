@@ -84,6 +84,37 @@ def cmd_render(args) -> int:
     return 0
 
 
+def window_size(text: str) -> tuple[int, int]:
+    width, sep, height = text.lower().partition("x")
+    if not sep:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a size: allowed WxH, e.g. 1024x1024")
+    return positive_size(width), positive_size(height)
+
+
+def cmd_view(args) -> int:
+    scene = scene_from_args(args)
+    if args.screenshot is not None:
+        if args.frames is None:
+            raise UsageError("--screenshot needs --frames N: it saves the last of N frames")
+        if args.screenshot.suffix.lower() != ".png":
+            raise UsageError(f"--screenshot {args.screenshot} is not allowed: the file name must end in .png")
+        if not args.screenshot.resolve().parent.is_dir():
+            raise UsageError(f"--screenshot {args.screenshot}: folder {args.screenshot.resolve().parent} does not exist")
+    from . import viewer
+
+    missing = viewer.missing_modules()
+    if missing:
+        raise UsageError(f"view needs {' and '.join(missing)}: pip install 'wgpu-ocean[viewer]'")
+    script = viewer.load_script(args.script) if args.script else None
+    shown = viewer.run(scene, args.size, adapter=args.adapter, panel=not args.no_panel, frames=args.frames,
+                       screenshot=args.screenshot, script=script)
+    print(f"adapter: {shown.renderer.ctx.description}")
+    print(shown.summary())
+    if args.screenshot is not None:
+        print(f"wrote {args.screenshot}")
+    return 0
+
+
 class OneLineParser(argparse.ArgumentParser):
     """argparse, but a usage error is one line (and still exit status 2)."""
 
@@ -100,6 +131,17 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("--height", type=positive_size, default=1024)
     render.add_argument("--out", type=Path, default=Path("ocean.png"), help="PNG to write (default ocean.png)")
     render.set_defaults(run=cmd_render)
+    view = sub.add_parser("view", help="open the interactive viewer window")
+    add_scene_arguments(view)
+    view.add_argument("--size", type=window_size, default=(1024, 1024), metavar="WxH",
+                      help="window size in pixels (default 1024x1024)")
+    view.add_argument("--frames", type=positive_size, metavar="N", help="draw N frames, then exit")
+    view.add_argument("--screenshot", type=Path, metavar="PATH.png",
+                      help="with --frames: save the last frame's 3-D image (no panel) as PNG")
+    view.add_argument("--script", type=Path, metavar="FILE",
+                      help="replay timed input events from a TOML file (format: wgpu_ocean/viewer.py)")
+    view.add_argument("--no-panel", action="store_true", help="hide the ImGui parameter panel")
+    view.set_defaults(run=cmd_view)
     return parser
 
 
