@@ -1,7 +1,9 @@
 """The projected grid (Johanson 2004): four homogeneous corners of the visible water, in float64.
 
 Each frame the camera frustum (padded by 1.2 in x and y) is intersected with the slab
-|y| <= bound that the displaced surface can occupy. A "projector" camera, like the viewer but
+|y| <= bound that the displaced surface can occupy, and widened by the waves' horizontal reach:
+a Gerstner wave moves rest points sideways by up to Q A, so the rest point drawn at a visible
+spot can lie that far outside the frustum (at the edges of a narrow view, a gap otherwise). A "projector" camera, like the viewer but
 lifted at least bound + 1 above the plane and aimed down at it, parametrises the plane: the
 intersection points, flattened to y = 0 and seen through the projector, give an x/y range, and
 the unit square's corners mapped through that range back onto y = 0 are the grid's corners.
@@ -51,8 +53,9 @@ def frustum_corners(camera: Camera, far: float) -> np.ndarray:
     return np.array(corners)
 
 
-def slab_points(corners: np.ndarray, bound: float) -> np.ndarray:
-    """Frustum corners inside |y| <= bound and frustum edges crossing y = +-bound, flattened to y = 0."""
+def slab_points(corners: np.ndarray, bound: float, horizontal: float = 0.0) -> np.ndarray:
+    """Frustum corners inside |y| <= bound and frustum edges crossing y = +-bound, flattened to y = 0,
+    each widened to the corners of a square of half-side ``horizontal`` (which holds its disc)."""
     points = [c for c in corners if abs(c[1]) <= bound]
     for i, j in _CUBE_EDGES:
         a, b = corners[i], corners[j]
@@ -67,6 +70,9 @@ def slab_points(corners: np.ndarray, bound: float) -> np.ndarray:
         return np.empty((0, 3))
     points = np.array(points)
     points[:, 1] = 0.0
+    if horizontal > 0.0:
+        square = np.array([[-1.0, 0.0, -1.0], [1.0, 0.0, -1.0], [-1.0, 0.0, 1.0], [1.0, 0.0, 1.0]]) * horizontal
+        points = (points[:, None, :] + square[None]).reshape(-1, 3)
     return points
 
 
@@ -87,9 +93,13 @@ def projector_matrix(camera: Camera, bound: float) -> np.ndarray:
     return reversed_z_projection(camera.fov, camera.aspect, camera.near) @ view
 
 
-def grid_corners(camera: Camera, bound: float, viewport_height: int) -> np.ndarray | None:
-    """Homogeneous camera-relative corners (4, 4) for (u, v) = (0,0), (1,0), (0,1), (1,1); None if no water is in view."""
-    points = slab_points(frustum_corners(camera, grid_far(camera, bound, viewport_height)), bound)
+def grid_corners(camera: Camera, bound: float, viewport_height: int, horizontal: float = 0.0) -> np.ndarray | None:
+    """Homogeneous camera-relative corners (4, 4) for (u, v) = (0,0), (1,0), (0,1), (1,1); None if no water is in view.
+
+    ``bound`` is the surface's vertical reach (waves.displacement_bound), ``horizontal`` its
+    sideways reach (waves.horizontal_bound).
+    """
+    points = slab_points(frustum_corners(camera, grid_far(camera, bound, viewport_height)), bound, horizontal)
     if len(points) == 0:
         return None
     m = projector_matrix(camera, bound)

@@ -116,7 +116,7 @@ class Renderer:
         self._bind()
 
         camera = self.camera(scene)
-        corners = grid_corners(camera, wavemath.displacement_bound(scene), self.height)
+        corners = grid_corners(camera, wavemath.displacement_bound(scene), self.height, wavemath.horizontal_bound(scene))
         self.device.queue.write_buffer(self.frame_buffer, 0, frame_uniforms(scene, camera, self.width, self.height).tobytes())
         self.water.update(water_uniforms(scene, camera, corners, scene.water.grid), corners is not None)
 

@@ -91,3 +91,8 @@ def displacement_bound(scene) -> float:
     """The largest |y| the surface can reach: the slab the projected grid must cover."""
     amplitudes = sum(w.amplitude for w in scene.waves)
     return amplitudes + scene.water.bump_height + scene.water.bounce_amplitude
+
+
+def horizontal_bound(scene) -> float:
+    """The farthest the waves move a rest point sideways: sum of Q_i A_i with the uploaded Q_i."""
+    return sum(w.q * w.amplitude for w in prepare(scene.waves))
