@@ -78,8 +78,13 @@ def bounce_offset(water, t: float) -> float:
     return water.bounce_amplitude * math.sin(2.0 * math.pi * math.fmod(phase, 1.0))
 
 
-def water_uniforms(scene, camera: Camera, corners: np.ndarray | None, grid_n: int) -> np.ndarray:
+# What the water fragment writes for each view mode (the VIEW_* constants of common.wgsl).
+WATER_VIEWS = {"normals": 1, "fresnel": 2, "alpha": 3}
+
+
+def water_uniforms(scene, camera: Camera, corners: np.ndarray | None, grid_n: int, view: str = "final") -> np.ndarray:
     u = np.zeros((), dtype=struct_dtype("Water"))
+    u["view"] = WATER_VIEWS.get(view, 0)
     if corners is not None:
         u["corners"] = corners
     prepared = wavemath.prepare(scene.waves)

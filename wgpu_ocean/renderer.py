@@ -1,10 +1,30 @@
 """The renderer: owns the GPU targets and passes, and runs the frame as a short list of passes.
 
-    sky_cubemap   -> sky cube            only when the sky or fog changed
-    main          -> colour + depth      sky background, scene objects, water
+    sky_cubemap    -> sky cube              only when the sky or fog changed
+    reflection     -> local reflection      only when some object rises above the water
+    refraction     -> local refraction      only when some object reaches below the water
+    depth_prepass  -> scene depth           only when the scene has objects
+    main           -> colour + depth        sky background, scene objects, water
+    (debug         -> colour                instead of main, for the full-screen debug views)
 
-Screen-sized targets are (re)built in one place, :meth:`Renderer.resize`. Rendering is
-camera-relative (see camera.py); all per-frame CPU math is float64 (frame.py, projected_grid.py).
+A skipped pass leaves the water reading a 1x1 stand-in ("nothing there"). Screen-sized targets
+are (re)built in one place, :meth:`Renderer.resize`; the local reflection/refraction targets are
+``water.local_scale`` of the screen. Rendering is camera-relative (see camera.py); all per-frame
+CPU math is float64 (frame.py, projected_grid.py, meshes.py). A steady frame only writes
+uniform buffers: it creates no buffers, bind groups or pipelines.
+
+Interface (for the CLI and the viewer):
+
+* ``Renderer(width, height, adapter=None, ctx=None, color_format=...)``
+* ``encode(scene, color_view) -> command buffer``: record one frame; submit it yourself.
+* ``collect_stats() -> FrameStats``: after that submit, waits for the GPU and fills
+  ``stats.pass_ms`` (per-pass GPU milliseconds, or the frame's CPU time as ``"frame"``).
+* ``render(scene) -> (h, w, 4) uint8``: encode, submit, read back, collect the stats.
+* ``resize(width, height)``.
+* ``view_mode``: one of :data:`VIEWS` (``"final"`` by default); ``wireframe``: a set of
+  :data:`WIREFRAME_PARTS` drawn as lines (needs the ``polygon-mode-line`` feature,
+  ``can_wireframe`` says if it is there). Both are plain attributes, read every frame.
+* ``stats``: the :class:`FrameStats` of the last frame.
 """
 
 from __future__ import annotations
@@ -19,19 +39,29 @@ from . import waves as wavemath
 from .camera import Camera
 from .frame import frame_uniforms, water_uniforms
 from .gpu import GpuContext, create_context
+from .passes import debug, depth_prepass, reflection, refraction
+from .passes.debug import DebugView
 from .passes.main_pass import DEPTH_FORMAT, SkyBackground
+from .passes.objects import LOCAL_COLOR_FORMAT, SceneObjects
 from .passes.sky_cubemap import SkyCubemapPass
 from .passes.water import WaterSurface, upload_heightmap
 from .projected_grid import grid_corners
 from .shaders import struct_dtype
+from .timing import PassTimer
 
 OFFSCREEN_FORMAT = wgpu.TextureFormat.rgba8unorm_srgb
+VIEWS = ("final", "reflection", "refraction", "depth", "normals", "fresnel", "alpha")
+WIREFRAME_PARTS = ("water", "terrain", "objects")
 
 
 @dataclass
 class FrameStats:
+    """What the last frame did: the passes that ran, in order, and how long each took."""
+
     passes: list[str] = field(default_factory=list)
-    cpu_ms: float = 0.0
+    pass_ms: dict[str, float] = field(default_factory=dict)
+    timing: str = "cpu"  # "gpu-timestamps": pass_ms per pass from the GPU; "cpu": pass_ms["frame"] only
+    cpu_ms: float = 0.0  # render(): submit to read-back, on the CPU clock
 
 
 class Renderer:
@@ -48,16 +78,25 @@ class Renderer:
         self.bump_sampler = device.create_sampler(mag_filter="linear", min_filter="linear",
                                                   address_mode_u="repeat", address_mode_v="repeat")
         self.sky_cubemap = SkyCubemapPass(device)
-        self.background = SkyBackground(device, color_format)
+        self.background = SkyBackground(device, color_format, self.frame_buffer, self.sky_sampler)
         self.water = WaterSurface(self.ctx, color_format, upload_heightmap(self.ctx), self.bump_sampler)
+        self.objects = SceneObjects(self.ctx, color_format, self.frame_buffer)
         self._nothing_color, self._nothing_depth = self._nothing_targets()
-        self._bound_cube = None
-        self.stats = FrameStats()
+        self.debug = DebugView(device, color_format, self.frame_buffer, self._nothing_color, self._nothing_depth)
+        self.timer = PassTimer(self.ctx)
+        self.view_mode = "final"
+        self.wireframe: set[str] = set()
+        self._water_groups = {}
+        self.stats = FrameStats(timing=self.timer.kind)
         self.width = self.height = 0
+        self.local_scale = 1.0
         self.resize(width, height)
 
-    # -- targets -------------------------------------------------------------------------------
+    @property
+    def can_wireframe(self) -> bool:
+        return self.ctx.has("polygon-mode-line")
 
+    # -- targets -------------------------------------------------------------------------------
     def _nothing_targets(self):
         """1x1 stand-ins for skipped passes: no local reflection/refraction, nothing behind the water."""
         usage = wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.RENDER_ATTACHMENT
@@ -72,34 +111,62 @@ class Renderer:
         self.device.queue.submit([encoder.finish()])
         return color.create_view(), depth.create_view()
 
-    def resize(self, width: int, height: int) -> None:
-        """Rebuild every screen-sized target; the one place that depends on the viewport size."""
+    def resize(self, width: int, height: int, local_scale: float | None = None) -> None:
+        """Rebuild every size-dependent target; the one place that depends on the viewport size."""
         limit = self.device.limits["max-texture-dimension-2d"]
         for name, value in (("width", width), ("height", height)):
             if not isinstance(value, int) or not 1 <= value <= limit:
                 raise ValueError(f"{name} = {value!r} is not allowed: an integer 1..{limit} pixels")
-        if (width, height) == (self.width, self.height):
+        local_scale = self.local_scale if local_scale is None else local_scale
+        if (width, height, local_scale) == (self.width, self.height, self.local_scale):
             return
-        self.width, self.height = width, height
+        self.width, self.height, self.local_scale = width, height, local_scale
+        attach = wgpu.TextureUsage.RENDER_ATTACHMENT
+        sampled = attach | wgpu.TextureUsage.TEXTURE_BINDING
+
+        def target(label, size, fmt, usage):
+            return self.device.create_texture(label=label, size=(*size, 1), format=fmt, usage=usage).create_view()
+
         self.color_target = self.device.create_texture(
             label="colour", size=(width, height, 1), format=self.color_format,
-            usage=wgpu.TextureUsage.RENDER_ATTACHMENT | wgpu.TextureUsage.COPY_SRC | wgpu.TextureUsage.TEXTURE_BINDING,
+            usage=sampled | wgpu.TextureUsage.COPY_SRC,
         )
-        self.depth_target = self.device.create_texture(
-            label="depth", size=(width, height, 1), format=DEPTH_FORMAT,
-            usage=wgpu.TextureUsage.RENDER_ATTACHMENT | wgpu.TextureUsage.COPY_SRC,
-        )
-        self._bound_cube = None
+        self.color_view = self.color_target.create_view()
+        screen = (width, height)
+        local = (max(1, round(width * local_scale)), max(1, round(height * local_scale)))
+        self.depth_target = self.device.create_texture(label="depth", size=(width, height, 1), format=DEPTH_FORMAT,
+                                                       usage=attach | wgpu.TextureUsage.COPY_SRC)
+        self.depth_view = self.depth_target.create_view()
+        self.scene_depth_view = target("scene depth", screen, DEPTH_FORMAT, sampled)
+        self.reflection_view = target("local reflection", local, LOCAL_COLOR_FORMAT, sampled)
+        self.refraction_view = target("local refraction", local, LOCAL_COLOR_FORMAT, sampled)
+        self.local_depth_view = target("local depth", local, DEPTH_FORMAT, attach)
+        self._water_groups = {}
+        self.debug.forget_targets()
 
-    def _bind(self) -> None:
-        """Bind groups that name targets; rebuilt only when a target they name was replaced."""
-        cube = self.sky_cubemap.cube
-        if cube is self._bound_cube:
-            return
-        self.background.bind(self.frame_buffer, self.sky_sampler, cube)
-        self.water.bind(self.frame_buffer, self.sky_sampler, cube, self._nothing_color, self._nothing_color,
-                        self._nothing_depth)
-        self._bound_cube = cube
+    def _water_group(self, ran: dict[str, bool]):
+        """The water's bind group for the targets this frame made (stand-ins for skipped passes)."""
+        inputs = (
+            self.sky_cubemap.cube,
+            self.reflection_view if ran[reflection.NAME] else self._nothing_color,
+            self.refraction_view if ran[refraction.NAME] else self._nothing_color,
+            self.scene_depth_view if ran[depth_prepass.NAME] else self._nothing_depth,
+        )
+        key = tuple(id(view) for view in inputs)
+        if key not in self._water_groups:
+            group = self.water.bind(self.frame_buffer, self.sky_sampler, *inputs)
+            self._water_groups[key] = (group, inputs)  # the views stay alive while their id is a key
+        return self._water_groups[key][0]
+
+    def _check_modes(self) -> None:
+        if self.view_mode not in VIEWS:
+            raise ValueError(f"view {self.view_mode!r} is not allowed: choose one of {', '.join(VIEWS)}")
+        unknown = set(self.wireframe) - set(WIREFRAME_PARTS)
+        if unknown:
+            raise ValueError(f"wireframe {', '.join(sorted(unknown))} is not allowed: "
+                             f"choose from {', '.join(WIREFRAME_PARTS)}")
+        if self.wireframe and not self.can_wireframe:
+            raise ValueError("wireframe needs the polygon-mode-line feature, which this adapter lacks")
 
     # -- the frame -----------------------------------------------------------------------------
 
@@ -108,41 +175,83 @@ class Renderer:
 
     def encode(self, scene, color_view) -> wgpu.GPUCommandBuffer:
         """Record one frame of ``scene`` into ``color_view``; returns the command buffer to submit."""
-        passes = []
-        encoder = self.device.create_command_encoder(label="frame")
-        if self.sky_cubemap.needs_update(scene):
-            self.sky_cubemap.record(encoder, scene)
-            passes.append(self.sky_cubemap.name)
-        self._bind()
-
+        self._check_modes()
+        self.resize(self.width, self.height, scene.water.local_scale)
         camera = self.camera(scene)
+        self.objects.update(scene, camera.origin)
         corners = grid_corners(camera, wavemath.displacement_bound(scene), self.height, wavemath.horizontal_bound(scene))
         self.device.queue.write_buffer(self.frame_buffer, 0, frame_uniforms(scene, camera, self.width, self.height).tobytes())
-        self.water.update(water_uniforms(scene, camera, corners, scene.water.grid), corners is not None)
+        self.water.update(water_uniforms(scene, camera, corners, scene.water.grid, self.view_mode), corners is not None)
+        ran = {m.NAME: m.needed(self.objects) for m in (reflection, refraction, depth_prepass)}
 
+        encoder = self.device.create_command_encoder(label="frame")
+        self.timer.begin()
+        passes = []
+        if self.sky_cubemap.needs_update(scene):
+            self.sky_cubemap.record(encoder, scene, self.timer)
+            passes.append(self.sky_cubemap.name)
+        if ran[reflection.NAME]:
+            reflection.record(encoder, self.objects, self.reflection_view, self.local_depth_view, self.timer)
+            passes.append(reflection.NAME)
+        if ran[refraction.NAME]:
+            refraction.record(encoder, self.objects, self.refraction_view, self.local_depth_view, self.timer)
+            passes.append(refraction.NAME)
+        if ran[depth_prepass.NAME]:
+            depth_prepass.record(encoder, self.objects, self.scene_depth_view, self.timer)
+            passes.append(depth_prepass.NAME)
+        if self.view_mode in debug.VIEWS:
+            self._record_debug(encoder, color_view, ran)
+            passes.append(debug.NAME)
+        else:
+            self._record_main(encoder, color_view, ran)
+            passes.append("main")
+        self.timer.resolve(encoder)
+        self.stats = FrameStats(passes=passes, timing=self.timer.kind)
+        return encoder.finish()
+
+    def _record_main(self, encoder, color_view, ran) -> None:
+        """Sky background, scene objects, then the alpha-blended water, in one pass."""
         rpass = encoder.begin_render_pass(
             color_attachments=[{"view": color_view, "load_op": "clear", "store_op": "store", "clear_value": (0, 0, 0, 1)}],
-            depth_stencil_attachment={"view": self.depth_target.create_view(), "depth_load_op": "clear",
+            depth_stencil_attachment={"view": self.depth_view, "depth_load_op": "clear",
                                       "depth_store_op": "store", "depth_clear_value": 0.0},
+            timestamp_writes=self.timer.writes("main"),
         )
-        self.background.draw(rpass)
-        self.water.draw(rpass)
+        self.background.draw(rpass, self.sky_cubemap.cube)
+        self.objects.draw(rpass, "main", frozenset(self.wireframe))
+        self.water.draw(rpass, self._water_group(ran), "water" in self.wireframe)
         rpass.end()
-        passes.append("main")
-        self.stats = FrameStats(passes=passes)
-        return encoder.finish()
+
+    def _record_debug(self, encoder, color_view, ran) -> None:
+        sources = {"reflection": (self.reflection_view, ran[reflection.NAME]),
+                   "refraction": (self.refraction_view, ran[refraction.NAME]),
+                   "depth": (self.scene_depth_view, ran[depth_prepass.NAME])}
+        view, made = sources[self.view_mode]
+        nothing = self._nothing_depth if self.view_mode == "depth" else self._nothing_color
+        self.debug.record(encoder, self.view_mode, view if made else nothing, color_view, self.timer)
+
+    def collect_stats(self, cpu_ms: float | None = None) -> FrameStats:
+        """Fill ``stats.pass_ms`` for the submitted frame: GPU times per pass from timestamps
+        (waits for the GPU), else ``cpu_ms`` (the caller's CPU time around submit) as "frame"."""
+        if self.timer.enabled:
+            self.stats.pass_ms = self.timer.read()
+        elif cpu_ms is not None:
+            self.stats.pass_ms = {"frame": cpu_ms}
+        return self.stats
 
     def render(self, scene) -> np.ndarray:
         """The frame as an (height, width, 4) uint8 sRGB array; nothing touches the disk."""
         start = time.perf_counter()
-        self.device.queue.submit([self.encode(scene, self.color_target.create_view())])
+        self.device.queue.submit([self.encode(scene, self.color_view)])
         data = self.device.queue.read_texture(
             {"texture": self.color_target},
             {"bytes_per_row": self.width * 4, "rows_per_image": self.height},
             (self.width, self.height, 1),
         )
         image = np.frombuffer(data, dtype=np.uint8).reshape(self.height, self.width, 4).copy()
-        self.stats.cpu_ms = (time.perf_counter() - start) * 1000.0
+        cpu_ms = (time.perf_counter() - start) * 1000.0
+        self.collect_stats(cpu_ms)
+        self.stats.cpu_ms = cpu_ms
         return image
 
     def read_depth(self) -> np.ndarray:

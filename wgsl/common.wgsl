@@ -46,8 +46,34 @@ struct Water {
     soft_edge_depth: f32,
     wave_count: u32,
     grid_n: u32,                    // vertices per side
+    view: u32,                      // what the water fragment writes: VIEW_* below
+    pad0: f32,
+}
+
+// Water.view: the shaded water, or one of its inputs shown opaque (the debug views).
+const VIEW_SHADED: u32 = 0u;
+const VIEW_NORMALS: u32 = 1u;   // world normal as colour, n * 0.5 + 0.5
+const VIEW_FRESNEL: u32 = 2u;   // the Fresnel factor as grey
+const VIEW_ALPHA: u32 = 3u;     // the soft-edge alpha as grey
+
+// One scene mesh (terrain or OBJ): world = anchor + scale * local, made camera-relative on the CPU.
+struct Model {
+    offset: vec4<f32>,          // anchor - camera origin (float64 on the CPU), w unused
+    scale: vec4<f32>,           // per-axis scale of the local vertices, w unused
+    color: vec4<f32>,           // linear rgb; a = 1: flat colour, a = 0: terrain bands by height and slope
+    terrain_height: f32,        // world height the bands are fractions of
     pad0: f32,
     pad1: f32,
+    pad2: f32,
+}
+
+// One variant of the scene-object draw: main, local reflection, local refraction, depth pre-pass.
+struct ObjectPass {
+    scale: vec4<f32>,           // applied to world positions: (1, -1, 1) mirror, (1, 0.75, 1) refraction
+    clip_side: f32,             // keep side * world y >= 0 (before the scale); 0 keeps everything
+    pad0: f32,
+    pad1: f32,
+    pad2: f32,
 }
 
 const PI: f32 = 3.14159265358979;

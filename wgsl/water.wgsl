@@ -108,5 +108,11 @@ fn fs_main(in: VertexOut) -> FragmentOut {
 
     var out: FragmentOut;
     out.color = vec4<f32>(dithered(color, pixel.xy, frame.dither), alpha);
+    switch water.view {
+        case VIEW_NORMALS: { out.color = vec4<f32>(srgb_to_linear(n * 0.5 + 0.5), 1.0); }
+        case VIEW_FRESNEL: { out.color = vec4<f32>(srgb_to_linear(vec3<f32>(fresnel)), 1.0); }
+        case VIEW_ALPHA: { out.color = vec4<f32>(srgb_to_linear(vec3<f32>(alpha)), 1.0); }
+        default: {}
+    }
     return out;
 }

@@ -25,9 +25,10 @@ def depth_state(write: bool, compare: str = "greater") -> dict:
 class SkyBackground:
     """The sky cube behind everything: no depth write, so every later draw passes in front."""
 
-    def __init__(self, device, color_format):
+    def __init__(self, device, color_format, frame_buffer, sampler):
         module = device.create_shader_module(code=load_wgsl("sky_background.wgsl"))
         self.device = device
+        self.frame_buffer, self.sampler = frame_buffer, sampler
         self.pipeline = device.create_render_pipeline(
             label="sky background",
             layout="auto",
@@ -36,16 +37,16 @@ class SkyBackground:
             primitive={"topology": "triangle-list"},
             depth_stencil=depth_state(False, "always"),
         )
-        self.bind_group = None
+        self.bound_cube = self.bind_group = None
 
-    def bind(self, frame_buffer, sampler, sky_cube) -> None:
-        self.bind_group = self.device.create_bind_group(layout=self.pipeline.get_bind_group_layout(0), entries=[
-            {"binding": 0, "resource": {"buffer": frame_buffer}},
-            {"binding": 1, "resource": sampler},
-            {"binding": 2, "resource": sky_cube},
-        ])
-
-    def draw(self, rpass) -> None:
+    def draw(self, rpass, sky_cube) -> None:
+        if sky_cube is not self.bound_cube:  # a new cube (size or seed changed): bind it once
+            self.bind_group = self.device.create_bind_group(layout=self.pipeline.get_bind_group_layout(0), entries=[
+                {"binding": 0, "resource": {"buffer": self.frame_buffer}},
+                {"binding": 1, "resource": self.sampler},
+                {"binding": 2, "resource": sky_cube},
+            ])
+            self.bound_cube = sky_cube
         rpass.set_pipeline(self.pipeline)
         rpass.set_bind_group(0, self.bind_group)
         rpass.draw(3)

@@ -45,25 +45,48 @@ class WaterSurface:
     def __init__(self, ctx, color_format, heightmap_view, bump_sampler):
         device = ctx.device
         self.device = device
-        module = device.create_shader_module(code=load_wgsl("water.wgsl"))
-        self.pipeline = device.create_render_pipeline(
-            label="water",
-            layout="auto",
-            vertex={"module": module, "entry_point": "vs_main"},
-            fragment={"module": module, "entry_point": "fs_main",
-                      "targets": [{"format": color_format, "blend": ALPHA_BLEND}]},
-            # The projector can mirror the grid, so its winding says nothing about facing.
-            primitive={"topology": "triangle-list", "cull_mode": "none"},
-            depth_stencil=depth_state(True),
-        )
+        self.color_format = color_format
+        self.module = device.create_shader_module(code=load_wgsl("water.wgsl"))
+        both = wgpu.ShaderStage.VERTEX | wgpu.ShaderStage.FRAGMENT
+        # Explicit, so the fill and wireframe pipelines share bind groups.
+        self.layout = device.create_bind_group_layout(entries=[
+            {"binding": 0, "visibility": both, "buffer": {"type": "uniform"}},
+            {"binding": 1, "visibility": both, "buffer": {"type": "uniform"}},
+            {"binding": 2, "visibility": both, "sampler": {"type": "filtering"}},
+            {"binding": 3, "visibility": both, "texture": {"sample_type": "float"}},
+            {"binding": 4, "visibility": both, "sampler": {"type": "filtering"}},
+            {"binding": 5, "visibility": both, "texture": {"sample_type": "float", "view_dimension": "cube"}},
+            {"binding": 6, "visibility": both, "texture": {"sample_type": "float"}},
+            {"binding": 7, "visibility": both, "texture": {"sample_type": "float"}},
+            {"binding": 8, "visibility": both, "texture": {"sample_type": "depth"}},
+        ])
+        self.pipeline_layout = device.create_pipeline_layout(bind_group_layouts=[self.layout])
+        self.pipelines = {}
         self.uniforms = device.create_buffer(size=struct_dtype("Water").itemsize,
                                              usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
         self.heightmap = heightmap_view
         self.bump_sampler = bump_sampler
         self.grid_n = None
         self.index_buffer = None
-        self.bind_group = None
         self.visible = False
+
+    def pipeline(self, wireframe: bool = False):
+        """The fill pipeline, or the wireframe one (``polygon-mode-line``), built on first use."""
+        if wireframe not in self.pipelines:
+            # The projector can mirror the grid, so its winding says nothing about facing.
+            primitive = {"topology": "triangle-list", "cull_mode": "none"}
+            if wireframe:
+                primitive["polygon_mode"] = "line"
+            self.pipelines[wireframe] = self.device.create_render_pipeline(
+                label="water wireframe" if wireframe else "water",
+                layout=self.pipeline_layout,
+                vertex={"module": self.module, "entry_point": "vs_main"},
+                fragment={"module": self.module, "entry_point": "fs_main",
+                          "targets": [{"format": self.color_format, "blend": ALPHA_BLEND}]},
+                primitive=primitive,
+                depth_stencil=depth_state(True),
+            )
+        return self.pipelines[wireframe]
 
     def _ensure_grid(self, n: int) -> None:
         if n != self.grid_n:
@@ -72,8 +95,9 @@ class WaterSurface:
             self.index_count = len(indices)
             self.grid_n = n
 
-    def bind(self, frame_buffer, sky_sampler, sky_cube, reflection, refraction, scene_depth) -> None:
-        self.bind_group = self.device.create_bind_group(layout=self.pipeline.get_bind_group_layout(0), entries=[
+    def bind(self, frame_buffer, sky_sampler, sky_cube, reflection, refraction, scene_depth):
+        """A bind group over these inputs; the renderer keeps one per combination it uses."""
+        return self.device.create_bind_group(layout=self.layout, entries=[
             {"binding": 0, "resource": {"buffer": frame_buffer}},
             {"binding": 1, "resource": {"buffer": self.uniforms}},
             {"binding": 2, "resource": self.bump_sampler},
@@ -90,10 +114,10 @@ class WaterSurface:
         self._ensure_grid(int(uniforms["grid_n"]))
         self.device.queue.write_buffer(self.uniforms, 0, uniforms.tobytes())
 
-    def draw(self, rpass) -> None:
+    def draw(self, rpass, bind_group, wireframe: bool = False) -> None:
         if not self.visible:
             return
-        rpass.set_pipeline(self.pipeline)
-        rpass.set_bind_group(0, self.bind_group)
+        rpass.set_pipeline(self.pipeline(wireframe))
+        rpass.set_bind_group(0, bind_group)
         rpass.set_index_buffer(self.index_buffer, wgpu.IndexFormat.uint32)
         rpass.draw_indexed(self.index_count)

@@ -1,0 +1,162 @@
+"""Scene objects on the GPU: the terrain and OBJ meshes, and the four ways they are drawn.
+
+Reads: meshes.Placement list for this frame, the frame uniforms. Writes nothing by itself: its
+``draw(rpass, variant)`` records into a pass that reflection.py, refraction.py, depth_prepass.py
+or the main pass begins. One shader (wgsl/objects.wgsl), four pipelines:
+
+    main         lit and fogged, depth tested and written
+    reflection   mirrored (1, -1, 1), keeps y >= 0, front faces clockwise (the mirror flips them)
+    refraction   squashed (1, 0.75, 1), keeps y <= 0
+    depth        the main draw with no colour output, for the water's depth delta
+
+Keeping a side of the water plane uses the ``clip-distances`` feature where the adapter has it,
+else a fragment discard (same pixels). Geometry is uploaded once per mesh; each frame writes
+only the small Model uniforms (placement relative to the camera origin, in float64 first).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import wgpu
+
+from ..frame import srgb_to_linear
+from ..meshes import GeometryCache, scene_placements
+from ..shaders import load_wgsl, struct_dtype
+from .main_pass import depth_state
+
+# The local reflection/refraction targets hold linear colour, sRGB-encoded for 8-bit precision.
+LOCAL_COLOR_FORMAT = wgpu.TextureFormat.rgba8unorm_srgb
+
+VARIANTS = {
+    # name: (world scale, side of y = 0 kept: +1 above, -1 below, 0 all, front face)
+    "main": ((1.0, 1.0, 1.0), 0.0, "ccw"),
+    "reflection": ((1.0, -1.0, 1.0), 1.0, "cw"),
+    "refraction": ((1.0, 0.75, 1.0), -1.0, "ccw"),
+    "depth": ((1.0, 1.0, 1.0), 0.0, "ccw"),
+}
+VERTEX_LAYOUT = {
+    "array_stride": 24,
+    "attributes": [{"format": "float32x3", "offset": 0, "shader_location": 0},
+                   {"format": "float32x3", "offset": 12, "shader_location": 1}],
+}
+UNIFORM = wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST
+VISIBLE = wgpu.ShaderStage.VERTEX | wgpu.ShaderStage.FRAGMENT
+
+
+def _uniform_entry(binding: int) -> dict:
+    return {"binding": binding, "visibility": VISIBLE, "buffer": {"type": "uniform"}}
+
+
+def clip_defines(hardware: bool) -> dict[str, str]:
+    if not hardware:
+        return {"CLIP_ENABLE": "", "CLIP_FIELD": "", "CLIP_WRITE": ""}
+    return {
+        "CLIP_ENABLE": "enable clip_distances;",
+        "CLIP_FIELD": "@builtin(clip_distances) clip_distances: array<f32, 1>,",
+        "CLIP_WRITE": "out.clip_distances[0] = out.kept;",
+    }
+
+
+class _GpuMesh:
+    def __init__(self, device, geometry):
+        self.vertices = device.create_buffer_with_data(data=geometry.vertex_data(), usage=wgpu.BufferUsage.VERTEX)
+        self.indices = device.create_buffer_with_data(data=geometry.indices, usage=wgpu.BufferUsage.INDEX)
+        self.index_count = len(geometry.indices)
+
+
+class SceneObjects:
+    def __init__(self, ctx, color_format, frame_buffer):
+        device = self.device = ctx.device
+        self.color_format = color_format
+        self.hardware_clip = ctx.has("clip-distances")
+        self.can_wireframe = ctx.has("polygon-mode-line")
+        self.module = device.create_shader_module(code=load_wgsl("objects.wgsl", clip_defines(self.hardware_clip)))
+        pass_layout = device.create_bind_group_layout(entries=[_uniform_entry(0), _uniform_entry(1)])
+        self.model_layout = device.create_bind_group_layout(entries=[_uniform_entry(0)])
+        self.layout = device.create_pipeline_layout(bind_group_layouts=[pass_layout, self.model_layout])
+        self.pass_groups = {}
+        for name, (scale, side, _) in VARIANTS.items():
+            u = np.zeros((), dtype=struct_dtype("ObjectPass"))
+            u["scale"] = (*scale, 0.0)
+            u["clip_side"] = side
+            buffer = device.create_buffer_with_data(data=u.tobytes(), usage=UNIFORM)
+            self.pass_groups[name] = device.create_bind_group(layout=pass_layout, entries=[
+                {"binding": 0, "resource": {"buffer": frame_buffer}},
+                {"binding": 1, "resource": {"buffer": buffer}},
+            ])
+        self.pipelines = {}
+        self.cache = GeometryCache()
+        self.gpu_meshes: dict[tuple, _GpuMesh] = {}
+        self.slots = []  # (placement, gpu mesh, model buffer, model bind group), in draw order
+        self.placements = []
+
+    def pipeline(self, variant: str, wireframe: bool = False):
+        """The pipeline of one draw variant; built on first use, then reused every frame."""
+        key = (variant, wireframe)
+        if key not in self.pipelines:
+            _, side, front_face = VARIANTS[variant]
+            primitive = {"topology": "triangle-list", "cull_mode": "back", "front_face": front_face}
+            if wireframe:
+                primitive = {**primitive, "cull_mode": "none", "polygon_mode": "line"}
+            fragment = None
+            if variant != "depth":
+                fragment = {"module": self.module, "entry_point": "fs_main", "targets": [{"format": self._format(variant)}],
+                            "constants": {"discard_clip": float(side != 0.0 and not self.hardware_clip)}}
+            self.pipelines[key] = self.device.create_render_pipeline(
+                label=f"objects {variant}", layout=self.layout,
+                vertex={"module": self.module, "entry_point": "vs_main", "buffers": [VERTEX_LAYOUT]},
+                primitive=primitive, depth_stencil=depth_state(True), fragment=fragment,
+            )
+        return self.pipelines[key]
+
+    def _format(self, variant: str):
+        return self.color_format if variant == "main" else LOCAL_COLOR_FORMAT
+
+    # -- per frame -----------------------------------------------------------------------------
+
+    def update(self, scene, origin: np.ndarray) -> None:
+        """Sync the mesh list with the scene (new buffers only when it changed), write placements."""
+        placements = scene_placements(scene, self.cache)
+        if [p.key for p in placements] != [p.key for p, *_ in self.slots]:
+            self.slots = []
+            for p in placements:
+                if p.key not in self.gpu_meshes:
+                    self.gpu_meshes[p.key] = _GpuMesh(self.device, self.cache.get(p.key))
+                buffer = self.device.create_buffer(size=struct_dtype("Model").itemsize, usage=UNIFORM)
+                group = self.device.create_bind_group(layout=self.model_layout,
+                                                      entries=[{"binding": 0, "resource": {"buffer": buffer}}])
+                self.slots.append((p, self.gpu_meshes[p.key], buffer, group))
+        self.placements = placements
+        for p, (_, _, buffer, _) in zip(placements, self.slots):
+            self.device.queue.write_buffer(buffer, 0, model_uniforms(p, scene, origin).tobytes())
+
+    @property
+    def any_above_water(self) -> bool:
+        return any(p.y_range[1] > 0.0 for p in self.placements)
+
+    @property
+    def any_below_water(self) -> bool:
+        return any(p.y_range[0] < 0.0 for p in self.placements)
+
+    def draw(self, rpass, variant: str, wireframe: frozenset = frozenset()) -> None:
+        for placement, mesh, _, group in self.slots:
+            kind = "terrain" if placement.color is None else "objects"
+            rpass.set_pipeline(self.pipeline(variant, variant == "main" and kind in wireframe))
+            rpass.set_bind_group(0, self.pass_groups[variant])
+            rpass.set_bind_group(1, group)
+            rpass.set_vertex_buffer(0, mesh.vertices)
+            rpass.set_index_buffer(mesh.indices, wgpu.IndexFormat.uint32)
+            rpass.draw_indexed(mesh.index_count)
+
+
+
+def model_uniforms(placement, scene, origin: np.ndarray) -> np.ndarray:
+    u = np.zeros((), dtype=struct_dtype("Model"))
+    u["offset"] = (*(np.asarray(placement.anchor, dtype=np.float64) - origin), 0.0)
+    u["scale"] = (*placement.scale, 0.0)
+    if placement.color is None:
+        u["color"] = (0.0, 0.0, 0.0, 0.0)
+        u["terrain_height"] = scene.terrain.height
+    else:
+        u["color"] = (*srgb_to_linear(placement.color), 1.0)
+    return u

@@ -1,0 +1,58 @@
+"""Per-pass GPU times from timestamp queries, or the CPU time of the whole frame without them.
+
+Each render pass asks ``writes(name)`` for its ``timestamp_writes``: a begin and an end stamp.
+After the frame is submitted, ``read()`` waits for the GPU (a small buffer read-back) and sums
+end - begin per name (the sky cube's six faces add up to one entry). The stamps are nanoseconds
+(WebGPU's unit; on lavapipe the tick period is 1 ns, checked against a CPU clock by
+tests/test_local_effects.py). The query set and buffers are made once; a frame creates nothing.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import wgpu
+
+MAX_PASSES = 16
+TICK_NS = 1.0
+
+
+class PassTimer:
+    def __init__(self, ctx):
+        self.enabled = ctx.has("timestamp-query")
+        self.device = ctx.device
+        self.names: list[str] = []
+        if self.enabled:
+            self.query_set = self.device.create_query_set(type=wgpu.QueryType.timestamp, count=2 * MAX_PASSES)
+            self.resolve_buffer = self.device.create_buffer(
+                size=16 * MAX_PASSES, usage=wgpu.BufferUsage.QUERY_RESOLVE | wgpu.BufferUsage.COPY_SRC)
+
+    @property
+    def kind(self) -> str:
+        return "gpu-timestamps" if self.enabled else "cpu"
+
+    def begin(self) -> None:
+        self.names = []
+
+    def writes(self, name: str, index: int = 0) -> dict | None:
+        """``timestamp_writes`` for one render pass (``index`` tells repeated passes apart)."""
+        if not self.enabled or len(self.names) == MAX_PASSES:
+            return None
+        i = len(self.names)
+        self.names.append(name)
+        return {"query_set": self.query_set, "beginning_of_pass_write_index": 2 * i,
+                "end_of_pass_write_index": 2 * i + 1}
+
+    def resolve(self, encoder) -> None:
+        if self.enabled and self.names:
+            encoder.resolve_query_set(self.query_set, 0, 2 * len(self.names), self.resolve_buffer, 0)
+
+    def read(self) -> dict[str, float]:
+        """Milliseconds per pass name of the last submitted frame (waits for the GPU)."""
+        if not self.enabled or not self.names:
+            return {}
+        stamps = np.frombuffer(self.device.queue.read_buffer(self.resolve_buffer, 0, 16 * len(self.names)),
+                               dtype=np.uint64).reshape(-1, 2)
+        ms: dict[str, float] = {}
+        for name, (begin, end) in zip(self.names, stamps):
+            ms[name] = ms.get(name, 0.0) + (int(end) - int(begin)) * TICK_NS / 1e6
+        return ms

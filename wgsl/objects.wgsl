@@ -1,0 +1,84 @@
+{{CLIP_ENABLE}}
+// Scene objects (terrain and OBJ meshes): half-Lambert lit by the sun, fogged like the water.
+// One shader for all four draws (main, local reflection, local refraction, depth pre-pass): the
+// ObjectPass uniform scales the world position (mirror or refraction squash) and says which side
+// of the water plane to keep, by a hardware clip distance or, without that feature, a discard.
+#include "common.wgsl"
+
+@group(0) @binding(0) var<uniform> frame: Frame;
+@group(0) @binding(1) var<uniform> pass_info: ObjectPass;
+@group(1) @binding(0) var<uniform> model: Model;
+
+// True where the adapter lacks clip-distances: the fragment discards instead.
+override discard_clip: bool = false;
+
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+}
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    {{CLIP_FIELD}}
+    @location(0) position: vec3<f32>,   // camera-relative, after the pass's scale
+    @location(1) normal: vec3<f32>,     // the object's own world normal (unmirrored)
+    @location(2) world_y: f32,          // before the pass's scale
+    @location(3) kept: f32,             // >= 0 on the side of the water this pass keeps
+}
+
+// VertexOut as the fragment sees it (clip distances are a vertex output only).
+struct FragmentIn {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) world_y: f32,
+    @location(3) kept: f32,
+}
+
+@vertex
+fn vs_main(in: VertexIn) -> VertexOut {
+    let world = model.offset.xyz + model.scale.xyz * in.position;
+    let p = world * pass_info.scale.xyz;
+    var out: VertexOut;
+    out.clip = frame.view_proj * vec4<f32>(p, 1.0);
+    out.position = p;
+    // Normals of a scaled mesh follow the inverse scale. The reflection shades with the object's
+    // own normal (the mirrored normal flipped back), so a mirrored face shows the face's colour.
+    out.normal = in.normal / model.scale.xyz;
+    out.world_y = world.y;
+    out.kept = pass_info.clip_side * world.y;
+    {{CLIP_WRITE}}
+    return out;
+}
+
+// Terrain bands by height (fractions of the terrain's height) and slope: sand, grass, rock, snow,
+// and a dark seabed deeper down, so the mesh's border does not show through the water.
+fn terrain_color(height: f32, up: f32) -> vec3<f32> {
+    let sand = srgb_to_linear(vec3<f32>(0.76, 0.70, 0.50));
+    let grass = srgb_to_linear(vec3<f32>(0.30, 0.45, 0.18));
+    let rock = srgb_to_linear(vec3<f32>(0.42, 0.38, 0.34));
+    let snow = srgb_to_linear(vec3<f32>(0.95, 0.95, 0.97));
+    let seabed = srgb_to_linear(vec3<f32>(0.22, 0.24, 0.22));
+    var c = mix(sand, seabed, smoothstep(-0.04, -0.25, height));
+    c = mix(c, grass, smoothstep(0.04, 0.10, height));
+    c = mix(c, rock, smoothstep(0.80, 0.65, up) * smoothstep(0.0, 0.06, height));
+    c = mix(c, snow, smoothstep(0.62, 0.72, height) * smoothstep(0.55, 0.75, up));
+    return c;
+}
+
+@fragment
+fn fs_main(in: FragmentIn) -> @location(0) vec4<f32> {
+    if (discard_clip && in.kept < 0.0) {
+        discard;
+    }
+    let n = normalize(in.normal);
+    var base = model.color.rgb;
+    if (model.color.a == 0.0) {
+        base = terrain_color(in.world_y / max(model.terrain_height, 1e-6), n.y);
+    }
+    let sun = frame.sun_dir.xyz;
+    let lit = base * (dot(n, sun) + 1.0) * 0.5;
+    let distance = length(in.position - frame.eye.xyz);
+    let color = mix(lit, frame.fog_color.rgb, fog_amount(frame, distance));
+    return vec4<f32>(dithered(color, in.clip.xy, frame.dither), 1.0);
+}
