@@ -73,7 +73,8 @@ def horizon_row(camera: Camera, height: int) -> float:
 
 @pytest.mark.parametrize("pitch", [0.0, -10.0, 12.0])
 def test_sky_above_water_below_at_the_predicted_horizon(renderer, pitch):
-    scene = apply_overrides(default_scene(), [f"camera.pitch={pitch}"])
+    # The terrain writes depth too (and rises above the horizon): the open sea alone here.
+    scene = apply_overrides(default_scene(), [f"camera.pitch={pitch}", "terrain.enabled=false"])
     renderer.render(scene)
     water = renderer.read_depth() > 0.0
     row = horizon_row(renderer.camera(scene), SIZE)
