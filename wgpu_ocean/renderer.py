@@ -67,6 +67,9 @@ class FrameStats:
 class Renderer:
     """Renders scenes (params.Scene) into an offscreen target or a given texture view."""
 
+    VIEW_MODES = VIEWS
+    WIREFRAME_PARTS = WIREFRAME_PARTS
+
     def __init__(self, width: int = 1024, height: int = 1024, adapter: str | None = None,
                  ctx: GpuContext | None = None, color_format=OFFSCREEN_FORMAT):
         self.ctx = ctx or create_context(adapter)

@@ -97,7 +97,7 @@ class SceneObjects:
             _, side, front_face = VARIANTS[variant]
             primitive = {"topology": "triangle-list", "cull_mode": "back", "front_face": front_face}
             if wireframe:
-                primitive = {**primitive, "cull_mode": "none", "polygon_mode": "line"}
+                primitive = {**primitive, "cull_mode": "none", "polygon_mode": "Line"}  # "Line", as wgpu-py maps it
             fragment = None
             if variant != "depth":
                 fragment = {"module": self.module, "entry_point": "fs_main", "targets": [{"format": self._format(variant)}],

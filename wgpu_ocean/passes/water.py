@@ -76,7 +76,7 @@ class WaterSurface:
             # The projector can mirror the grid, so its winding says nothing about facing.
             primitive = {"topology": "triangle-list", "cull_mode": "none"}
             if wireframe:
-                primitive["polygon_mode"] = "line"
+                primitive["polygon_mode"] = "Line"  # wgpu-py 0.32 maps only "Line"; "line" silently fills
             self.pipelines[wireframe] = self.device.create_render_pipeline(
                 label="water wireframe" if wireframe else "water",
                 layout=self.pipeline_layout,
