@@ -7,6 +7,7 @@ was wrong and what is allowed, exit status 2, and no image written.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import sys
 import tempfile
@@ -69,9 +70,15 @@ def cmd_render(args) -> int:
     scene = scene_from_args(args)
     if args.out.suffix.lower() != ".png":
         raise UsageError(f"--out {args.out} is not allowed: the file name must end in .png")
-    from .renderer import Renderer
+    from .renderer import VIEWS, WIREFRAME_PARTS, Renderer
 
+    if args.view not in VIEWS:
+        raise UsageError(f"--view {args.view!r} is not allowed: choose one of {', '.join(VIEWS)}")
+    wireframe = {part.strip() for part in args.wireframe.split(",") if part.strip()} if args.wireframe else set()
+    if wireframe - set(WIREFRAME_PARTS):
+        raise UsageError(f"--wireframe {args.wireframe!r} is not allowed: a comma list of {', '.join(WIREFRAME_PARTS)}")
     renderer = Renderer(args.width, args.height, adapter=args.adapter)
+    renderer.view_mode, renderer.wireframe = args.view, wireframe
     print(f"adapter: {renderer.ctx.description}")
     image = renderer.render(scene)
     # The first frame pays for one-off work (pipelines, assets, the sky cube); time a second one.
@@ -79,8 +86,16 @@ def cmd_render(args) -> int:
     image = renderer.render(scene)
     frame_ms = (time.perf_counter() - start) * 1000.0
     write_png(args.out, image[..., :3])
-    print(f"frame: {frame_ms:.1f} ms ({args.width}x{args.height}, passes: {', '.join(renderer.stats.passes)})")
+    stats = renderer.stats
+    print(f"frame: {frame_ms:.1f} ms ({args.width}x{args.height}, passes: {', '.join(stats.passes)})")
     print(f"wrote {args.out}")
+    if args.stats:
+        # The timed frame is the second: the sky cube pass ran only in the first (its inputs did not change).
+        report = {"adapter": renderer.ctx.description, "width": args.width, "height": args.height,
+                  "view": args.view, "passes": stats.passes, "timing": stats.timing,
+                  "pass_ms": stats.pass_ms, "frame_cpu_ms": frame_ms}
+        args.stats.write_text(json.dumps(report, indent=2) + "\n")
+        print(f"wrote {args.stats}")
     return 0
 
 
@@ -136,6 +151,13 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("--width", type=positive_size, default=1024)
     render.add_argument("--height", type=positive_size, default=1024)
     render.add_argument("--out", type=Path, default=Path("ocean.png"), help="PNG to write (default ocean.png)")
+    render.add_argument("--view", default="final",
+                        help="final (default), or a debug view: reflection, refraction (the local targets), "
+                             "depth (the depth pre-pass), normals, fresnel, alpha (the water's soft edges)")
+    render.add_argument("--wireframe", default="", metavar="PARTS",
+                        help="draw these as lines: a comma list of water, terrain, objects")
+    render.add_argument("--stats", type=Path, metavar="FILE.json",
+                        help="write the passes that ran and each pass's GPU time (or the CPU frame time)")
     render.set_defaults(run=cmd_render)
     view = sub.add_parser("view", help="open the interactive viewer window")
     add_scene_arguments(view)
