@@ -397,7 +397,8 @@ class Viewer:
             if not self.set_param(d["key"], d["value"]):
                 raise ScriptError(f"script event at t = {event.t}: {self.error}")
         elif event.type == "resize":
-            self._resize_window(d["width"], d["height"])
+            # As a real resize, between frames: this frame's swap-chain texture keeps its size.
+            self.loop.call_soon(self._resize_window, d["width"], d["height"])
         elif event.type == "screenshot":
             self.captures.append((Path(d["path"]), d.get("panel", False)))
         elif event.type == "save_scene":

@@ -1,0 +1,218 @@
+"""The viewer: camera controls, scripted sessions, screenshots against `render`, resize and minimise.
+
+Windows open under a virtual X server this module starts on a free display (skipped, with the
+reason, only where Xvfb is not installed). Each viewer run is a subprocess of the checkout this file
+is in, on the fixed-step clock of --frames/--script, so results do not depend on machine speed.
+Screenshots of the 3-D frame must equal `render`'s PNG to within 1 level in every channel.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import imageio.v3 as iio
+import numpy as np
+import pytest
+
+from wgpu_ocean.camera import forward_vector
+from wgpu_ocean.params import CameraParams, load_scene
+from wgpu_ocean.viewer import CameraController, ScriptError, load_script
+
+ROOT = Path(__file__).resolve().parents[1]
+TOLERANCE = 1  # 8-bit levels per channel between a viewer screenshot and render's image
+FAST = ["--set", "water.grid=129"]  # a coarser grid keeps lavapipe frames short; same frame in both
+
+
+@pytest.fixture(scope="module")
+def display():
+    xvfb = shutil.which("Xvfb")
+    if xvfb is None:
+        pytest.skip("Xvfb is not installed (apt-get install xvfb): the viewer tests need an X server")
+    number = next(n for n in range(90, 200) if not Path(f"/tmp/.X{n}-lock").exists()
+                  and not Path(f"/tmp/.X11-unix/X{n}").exists())
+    server = subprocess.Popen([xvfb, f":{number}", "-screen", "0", "1280x1024x24", "-nolisten", "tcp"],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 10
+    while not Path(f"/tmp/.X11-unix/X{number}").exists():
+        if server.poll() is not None or time.monotonic() > deadline:
+            server.kill()
+            pytest.fail(f"Xvfb :{number} did not start")
+        time.sleep(0.05)
+    yield f":{number}"
+    server.terminate()
+    server.wait(10)
+
+
+def wgpu_ocean(display, *args, timeout=60):
+    env = dict(os.environ, DISPLAY=display, PYTHONPATH=str(ROOT))
+    result = subprocess.run([sys.executable, "-m", "wgpu_ocean.cli", *map(str, args)], env=env, text=True,
+                            capture_output=True, timeout=timeout)
+    assert result.returncode == 0, result.stderr[-3000:]
+    # lavapipe's one harmless line aside, a clean run says nothing on stderr about errors.
+    noise = [line for line in result.stderr.splitlines() if "XDG_RUNTIME_DIR" not in line]
+    assert not any("error" in line.lower() or "Traceback" in line for line in noise), result.stderr
+    return result
+
+
+def run_script(display, tmp_path, text, *args):
+    script = tmp_path / "script.toml"
+    script.write_text(text)
+    return wgpu_ocean(display, "view", "--script", script, *args)
+
+
+def image(path):
+    return iio.imread(path).astype(np.int16)
+
+
+def rendered(display, tmp_path, width, height, *args):
+    out = tmp_path / "render.png"
+    wgpu_ocean(display, "render", "--width", width, "--height", height, "--out", out, *args)
+    return image(out)
+
+
+def assert_same(a, b):
+    assert a.shape == b.shape
+    assert np.abs(a - b).max() <= TOLERANCE
+
+
+# --- the pure camera controller --------------------------------------------------------------
+
+
+def test_held_key_moves_by_speed_times_time():
+    controller, camera = CameraController(), CameraParams()
+    moved = camera
+    for _ in range(30):
+        moved = controller.update(moved, 1 / 30, {"w"})
+    expected = np.array(camera.position) + controller.speed * forward_vector(camera.yaw, camera.pitch)
+    assert np.allclose(moved.position, expected)
+    fast = controller.update(camera, 0.5, {"w"}, fast=True)
+    assert math.isclose(np.linalg.norm(np.subtract(fast.position, camera.position)),
+                        controller.speed * controller.fast_factor * 0.5)
+    assert controller.update(camera, 0.5, {"w", "s"}) == camera
+    right = controller.update(camera, 1.0, {"d"})
+    assert np.allclose(right.position, (controller.speed, 4.0, 70.0))  # yaw -90 looks down -Z: right is +X
+    up = controller.update(camera, 1.0, {"e"})
+    assert np.allclose(up.position, (0.0, 4.0 + controller.speed, 70.0))
+
+
+def test_drag_and_scroll():
+    controller, camera = CameraController(), CameraParams()
+    turned = controller.drag(camera, 40, -20)
+    assert (turned.yaw, turned.pitch) == (-70.0, 10.0)
+    assert controller.drag(camera, 0, -1000).pitch == 89.0
+    assert -360 < controller.drag(camera, 2000, 0).yaw < 360
+    assert controller.scroll(camera, 1).fov == 82.0
+    assert controller.scroll(camera, -10).fov == 15.0
+    assert controller.scroll(camera, 10).fov == 105.0
+
+
+@pytest.mark.parametrize("text, message", [
+    ('[[events]]\nt = 0\ntype = "jump"', "type = 'jump' is not allowed"),
+    ('[[events]]\nt = -1\ntype = "quit"', "t = -1 is not allowed"),
+    ('[[events]]\nt = 0\ntype = "drag"\ndx = 3', "field 'dy' is missing"),
+    ('[[events]]\nt = 0\ntype = "resize"\nwidth = 0\nheight = 5', "both > 0, or 0x0"),
+    ('dt = 0\n', "dt = 0 is not allowed"),
+])
+def test_bad_scripts_are_one_line_errors(tmp_path, text, message):
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    with pytest.raises(ScriptError, match=message) as error:
+        load_script(path)
+    assert "\n" not in str(error.value)
+
+
+def test_view_without_its_extra_is_a_one_line_error():
+    code = ("import sys; sys.modules['imgui_bundle'] = None; from wgpu_ocean.cli import main; "
+            "sys.exit(main(['view', '--frames', '1']))")
+    result = subprocess.run([sys.executable, "-c", code], env=dict(os.environ, PYTHONPATH=str(ROOT)),
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2
+    assert result.stderr.count("\n") == 1 and "pip install 'wgpu-ocean[viewer]'" in result.stderr
+
+
+# --- the window ------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("panel", [[], ["--no-panel"]], ids=["panel shown", "panel hidden"])
+def test_screenshot_matches_render(display, tmp_path, panel):
+    """The screenshot is the 3-D frame, taken before the panel is drawn over it."""
+    still = [*FAST, "--set", "water.animate=false"]
+    shot = tmp_path / "view.png"
+    wgpu_ocean(display, "view", "--size", "256x256", "--frames", 30, "--screenshot", shot, *still, *panel)
+    assert_same(image(shot), rendered(display, tmp_path, 256, 256, *still))
+
+
+def test_scripted_keys_drag_and_scroll(display, tmp_path):
+    dt, speed, fast = 0.05, CameraController().speed, CameraController().fast_factor
+    saves = {name: tmp_path / f"{name}.toml" for name in ("walk", "run", "drag", "narrow", "wide")}
+    run_script(display, tmp_path, f"""
+dt = {dt}
+events = [
+  {{ t = 0.0, type = "key_down", key = "w" }},
+  {{ t = 1.0, type = "key_up", key = "w" }},
+  {{ t = 1.0, type = "save_scene", path = "{saves['walk']}" }},
+  {{ t = 1.0, type = "key_down", key = "Shift" }},
+  {{ t = 1.0, type = "key_down", key = "w" }},
+  {{ t = 1.5, type = "key_up", key = "w" }},
+  {{ t = 1.5, type = "key_up", key = "Shift" }},
+  {{ t = 1.5, type = "save_scene", path = "{saves['run']}" }},
+  {{ t = 1.6, type = "drag", dx = 40, dy = -20 }},
+  {{ t = 1.6, type = "save_scene", path = "{saves['drag']}" }},
+  {{ t = 1.7, type = "scroll", notches = -10 }},
+  {{ t = 1.7, type = "save_scene", path = "{saves['narrow']}" }},
+  {{ t = 1.8, type = "scroll", notches = 20 }},
+  {{ t = 1.8, type = "save_scene", path = "{saves['wide']}" }},
+  {{ t = 1.9, type = "key_down", key = "Escape" }},
+]
+""", "--size", "96x96", "--no-panel", *FAST)
+    cams = {name: load_scene(path).camera for name, path in saves.items()}
+    assert np.allclose(cams["walk"].position, (0.0, 4.0, 70.0 - speed * 1.0))
+    assert np.allclose(cams["run"].position, (0.0, 4.0, 70.0 - speed * 1.0 - speed * fast * 0.5))
+    assert (cams["drag"].yaw, cams["drag"].pitch) == (-70.0, 10.0)
+    assert cams["narrow"].fov == 15.0 and cams["wide"].fov == 105.0
+
+
+def test_set_changes_next_frame_and_saved_scene_reproduces(display, tmp_path):
+    """`set` takes Viewer.set_param, the path of the panel's widgets; waves animate meanwhile."""
+    before, after, saved = tmp_path / "before.png", tmp_path / "after.png", tmp_path / "scene.toml"
+    run_script(display, tmp_path, f"""
+dt = 0.05
+events = [
+  {{ t = 0.0, type = "screenshot", path = "{before}" }},
+  {{ t = 0.1, type = "set", key = "sky.time_of_day", value = 18.5 }},
+  {{ t = 0.1, type = "screenshot", path = "{after}" }},
+  {{ t = 0.1, type = "save_scene", path = "{saved}" }},
+  {{ t = 0.1, type = "quit" }},
+]
+""", "--size", "160x128", *FAST)
+    assert np.abs(image(after) - image(before)).mean() > 10  # dusk is far darker than morning
+    scene = load_scene(saved)
+    assert scene.sky.time_of_day == 18.5 and math.isclose(scene.time, 0.1)
+    assert_same(image(after), rendered(display, tmp_path, 160, 128, "--scene", saved))
+
+
+def test_resize_and_minimise_keep_rendering(display, tmp_path):
+    shots = {name: tmp_path / f"{name}.png" for name in ("first", "resized", "restored")}
+    result = run_script(display, tmp_path, f"""
+dt = 0.05
+events = [
+  {{ t = 0.0, type = "screenshot", path = "{shots['first']}" }},
+  {{ t = 0.1, type = "resize", width = 200, height = 120 }},
+  {{ t = 0.2, type = "screenshot", path = "{shots['resized']}" }},
+  {{ t = 0.3, type = "resize", width = 0, height = 0 }},
+  {{ t = 0.6, type = "resize", width = 128, height = 128 }},
+  {{ t = 0.7, type = "screenshot", path = "{shots['restored']}" }},
+  {{ t = 0.7, type = "quit" }},
+]
+""", "--size", "128x128", *FAST, "--set", "water.animate=false")
+    assert image(shots["resized"]).shape == (120, 200, 3)
+    assert_same(image(shots["restored"]), image(shots["first"]))
+    assert_same(image(shots["resized"]), rendered(display, tmp_path, 200, 120, *FAST, "--set", "water.animate=false"))
+    frames = int(result.stdout.split("frames: ")[1].split(";")[0])
+    assert frames <= 11, f"{frames} frames: the 0x0 window should have drawn none for 0.3 s (6 frames)"
