@@ -297,7 +297,10 @@ def run_sweep(renderer, scene, name: str, frames: int, warmup: int) -> list[dict
         render_frame(renderer, s)
         row = {"value": value, "frame_ms": timing["frame_ms"]["median"], **image_error(read_image(renderer), reference_image)}
         if name == "grid":
-            geo = geometric_error(renderer, s)
+            # Water only: terrain pixels hold the terrain's depth, not the surface's.
+            water_only = apply_overrides(s, ["terrain.enabled=false"])
+            render_frame(renderer, water_only)
+            geo = geometric_error(renderer, water_only)
             row.update(geo_world_median=geo["world"]["median"], geo_world_p90=geo["world"]["p90"],
                        geo_px_median=geo["pixels"]["median"], geo_px_p90=geo["pixels"]["p90"], geo_px_max=geo["pixels"]["max"])
         rows.append(row)
