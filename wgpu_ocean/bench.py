@@ -414,6 +414,7 @@ def run(args, scene) -> int:
         if args.plot:
             plot_sweeps(sweeps, Path(args.plot))
     if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
         Path(args.json).write_text(json.dumps(report, indent=2, default=float))
         print(f"wrote {args.json}")
     return 0
