@@ -1,0 +1,208 @@
+"""Scene objects and local effects: mirrored/squashed local targets where the projection puts
+them, clipping at the water plane (hardware and discard paths alike), soft edges and tint at the
+shore, which passes run, the timestamp unit, and OBJ errors."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import time
+
+import numpy as np
+import pytest
+
+from wgpu_ocean import cli
+from wgpu_ocean.gpu import create_context
+from wgpu_ocean.params import ObjectParams, apply_overrides, default_scene
+from wgpu_ocean.renderer import Renderer
+
+SIZE = 192
+BOX_DISTANCE = 9.0  # camera at z = 70, the box's front face at z = 61
+
+
+@pytest.fixture(scope="module")
+def ctx():
+    return create_context("cpu")
+
+
+@pytest.fixture(scope="module")
+def renderer(ctx):
+    return Renderer(SIZE, SIZE, ctx=ctx)
+
+
+@pytest.fixture(scope="module")
+def box_obj(tmp_path_factory):
+    trimesh = pytest.importorskip("trimesh")
+    path = tmp_path_factory.mktemp("obj") / "box.obj"
+    trimesh.creation.box(extents=(1.0, 1.0, 1.0)).export(str(path))  # unit cube at the origin
+    return str(path)
+
+
+def box_scene(path, y_centre, eye_height=0.0):
+    """Terrain off, one 2 x 6 x 2 box at z = 60; the eye on the water plane, so y = 0 is the middle row."""
+    scene = apply_overrides(default_scene(), ["terrain.enabled=false", f"camera.position=[0, {eye_height}, 70]"])
+    scene.objects = [ObjectParams(path=path, position=(0.0, y_centre, 60.0), scale=(2.0, 6.0, 2.0),
+                                  color=(0.9, 0.2, 0.1))]
+    return scene
+
+
+def covered(renderer, scene, view):
+    renderer.view_mode = view
+    try:
+        image = renderer.render(scene)
+    finally:
+        renderer.view_mode = "final"
+    return image[..., 3] > 0
+
+
+def expected_rect(y_low, y_high, fov=72.0):
+    """Pixel rows and columns whose centres the front face (x = +-1 at BOX_DISTANCE) covers."""
+    t = math.tan(math.radians(fov) / 2.0)
+    col = lambda x: (x / (BOX_DISTANCE * t) + 1.0) / 2.0 * SIZE
+    row = lambda y: (1.0 - y / (BOX_DISTANCE * t)) / 2.0 * SIZE
+    first = lambda edge: math.ceil(edge - 0.5)
+    last = lambda edge: math.floor(edge - 0.5)
+    return (first(row(y_high)), last(row(y_low))), (first(col(-1.0)), last(col(1.0)))
+
+
+def assert_rect(mask, rows, cols):
+    ys, xs = np.nonzero(mask)
+    assert len(ys), "the target is empty"
+    got = (ys.min(), ys.max()), (xs.min(), xs.max())
+    assert np.allclose(got, (rows, cols), atol=1), (got, (rows, cols))
+    r0, r1 = rows
+    c0, c1 = cols
+    assert mask[r0 + 1:r1, c0 + 1:c1].all(), "the face is covered in full"
+
+
+def test_box_above_water_is_mirrored_in_the_reflection_target_and_clipped_at_the_plane(renderer, box_obj):
+    scene = box_scene(box_obj, 2.5)  # y from -0.5 to 5.5
+    mask = covered(renderer, scene, "reflection")
+    # The part above the water mirrored to -5.5..0; the part below would mirror above the horizon.
+    assert_rect(mask, *expected_rect(-5.5, 0.0))
+    assert not mask[: SIZE // 2 - 1].any(), "nothing from below y = 0 is mirrored"
+
+
+def test_box_below_water_is_squashed_in_the_refraction_target_and_clipped_at_the_plane(renderer, box_obj):
+    scene = box_scene(box_obj, -2.5)  # y from -5.5 to 0.5
+    mask = covered(renderer, scene, "refraction")
+    assert_rect(mask, *expected_rect(-5.5 * 0.75, 0.0))
+    assert not mask[: SIZE // 2 - 1].any(), "nothing from above y = 0 is refracted"
+
+
+def test_discard_fallback_matches_hardware_clip_distances(ctx, renderer):
+    if not ctx.has("clip-distances"):
+        pytest.skip("adapter lacks clip-distances: only the discard path exists here")
+    fallback = Renderer(SIZE, SIZE, ctx=dataclasses.replace(ctx, features=ctx.features - {"clip-distances"}))
+    assert renderer.objects.hardware_clip and not fallback.objects.hardware_clip
+    scene = default_scene()
+    for view in ("reflection", "refraction", "final"):
+        renderer.view_mode = fallback.view_mode = view
+        a = renderer.render(scene).astype(int)
+        b = fallback.render(scene).astype(int)
+        assert np.abs(a - b).max() <= 1, view
+    renderer.view_mode = "final"
+
+
+@pytest.fixture(scope="module")
+def shore(renderer):
+    """The default scene's soft-edge alpha view, and per column the first water row below the
+    terrain (in the alpha view water pixels are grey, the terrain is not)."""
+    renderer.view_mode = "alpha"
+    alpha_view = renderer.render(default_scene())[..., :3].astype(int)
+    renderer.view_mode = "final"
+    grey = np.ptp(alpha_view, axis=2) <= 2
+    shore_rows = {c: SIZE - np.argmin(grey[::-1, c]) for c in range(SIZE) if not grey[SIZE // 2:, c].all()}
+    assert len(shore_rows) > SIZE // 3, "the terrain meets the water across much of the view"
+    return alpha_view[..., 0] / 255.0, shore_rows
+
+
+def test_soft_edges_fade_to_zero_at_the_terrain_and_are_opaque_in_open_water(shore):
+    alpha, shore_rows = shore
+    at_shore = np.array([alpha[r, c] for c, r in shore_rows.items()])
+    off_shore = np.array([alpha[min(r + 6, SIZE - 1), c] for c, r in shore_rows.items()])
+    assert at_shore.min() <= 0.02 and np.median(at_shore) < 0.4, np.percentile(at_shore, [0, 50, 100])
+    assert np.median(off_shore) > np.median(at_shore) + 0.3
+    assert (alpha[-10:] == 1.0).all(), "open water near the camera is opaque"
+
+
+def test_tint_is_shallow_at_the_shore_and_deep_in_open_water(renderer, shore):
+    """With clarity 0 the water shows only tint and reflections; the same view without the terrain
+    is all deep water, so the difference at a pixel is the tint the terrain's depth delta gave it."""
+    alpha, shore_rows = shore
+    with_terrain = renderer.render(apply_overrides(default_scene(), ["water.clarity=0"]))[..., :3].astype(float)
+    open_sea = renderer.render(apply_overrides(default_scene(), ["water.clarity=0", "terrain.enabled=false"]))
+    open_sea = open_sea[..., :3].astype(float)
+    green = lambda image, r, c: image[r, c, 1] - image[r, c, 2]  # shallow: green >= blue; deep: green << blue
+    shallower = []
+    for c, r in shore_rows.items():
+        opaque = [row for row in range(r, SIZE) if alpha[row, c] == 1.0]  # nearest pixel the terrain does not show through
+        if opaque:
+            shallower.append(green(with_terrain, opaque[0], c) - green(open_sea, opaque[0], c))
+    assert len(shallower) > len(shore_rows) // 2 and np.median(shallower) > 10, np.percentile(shallower, [10, 50, 90])
+    assert np.abs(with_terrain[-8:] - open_sea[-8:]).max() <= 2, "open water far from the shore is deep"
+
+
+@pytest.mark.parametrize("case, present, absent", [
+    ("default", {"reflection", "refraction", "depth_prepass"}, set()),
+    ("empty", set(), {"reflection", "refraction", "depth_prepass"}),
+    ("above", {"reflection", "depth_prepass"}, {"refraction"}),
+    ("below", {"refraction", "depth_prepass"}, {"reflection"}),
+])
+def test_passes_run_only_when_the_scene_needs_them(renderer, box_obj, case, present, absent):
+    scene = {
+        "default": default_scene(),
+        "empty": apply_overrides(default_scene(), ["terrain.enabled=false"]),
+        "above": box_scene(box_obj, 3.5, 4.0),  # y 0.5 .. 6.5
+        "below": box_scene(box_obj, -3.5, 4.0),  # y -6.5 .. -0.5
+    }[case]
+    renderer.render(scene)
+    passes = set(renderer.stats.passes)
+    assert present <= passes and not (absent & passes) and "main" in passes, renderer.stats
+    assert set(renderer.stats.pass_ms) <= passes | {"frame"}
+
+
+def test_render_stats_file_lists_passes_and_times(tmp_path, capsys):
+    stats = tmp_path / "stats.json"
+    rc = cli.main(["render", "--adapter", "cpu", "--width", "96", "--height", "96", "--out", str(tmp_path / "o.png"),
+                   "--stats", str(stats), "--set", "terrain.enabled=false"])
+    assert rc == 0
+    report = json.loads(stats.read_text())
+    assert report["passes"] == ["main"]  # the sky cube ran in the first (untimed) frame only
+    assert report["timing"] in ("gpu-timestamps", "cpu")
+    assert all(ms > 0 for ms in report["pass_ms"].values()) and report["pass_ms"]
+
+
+def test_timestamp_ticks_are_nanoseconds(renderer):
+    if not renderer.timer.enabled:
+        pytest.skip("no timestamp-query: the stats hold CPU times")
+    scene = default_scene()
+    renderer.render(scene)
+    command = renderer.encode(scene, renderer.color_view)
+    start = time.perf_counter()
+    renderer.device.queue.submit([command])
+    gpu_ms = sum(renderer.collect_stats().pass_ms.values())
+    cpu_ms = (time.perf_counter() - start) * 1000.0
+    # The GPU passes run inside the CPU interval around submit and read-back, and fill most of it.
+    assert 0.3 * cpu_ms < gpu_ms <= cpu_ms * 1.05 + 0.5, (gpu_ms, cpu_ms)
+
+
+def _scene_with_object(tmp_path, obj_path):
+    scene = tmp_path / "scene.toml"
+    scene.write_text(f'[[objects]]\npath = "{obj_path}"\n')
+    return scene
+
+
+@pytest.mark.parametrize("content, message", [(None, "cannot read OBJ file"), ("v 1 2\nf 1 2 9\n", "malformed OBJ"),
+                                              ("not an obj at all\n", "malformed OBJ")])
+def test_bad_obj_fails_with_one_line_and_exit_2(tmp_path, capsys, content, message):
+    obj = tmp_path / "mesh.obj"
+    if content is not None:
+        obj.write_text(content)
+    out = tmp_path / "out.png"
+    rc = cli.main(["render", "--adapter", "cpu", "--width", "32", "--height", "32",
+                   "--scene", str(_scene_with_object(tmp_path, obj)), "--out", str(out)])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and not out.exists()
+    assert len(err) == 1 and "objects.0.path" in err[0] and message in err[0], err
