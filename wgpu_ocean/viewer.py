@@ -270,7 +270,7 @@ class Viewer:
         self.clock = 0.0
         self.last_tick = None
         self.frames_drawn = 0
-        self.frame_times = collections.deque()  # (clock, frame interval ms, cpu ms)
+        self.frame_times = collections.deque()  # (clock, frame interval ms, cpu ms, GPU ms per pass)
         self.captures = []  # (path, include panel) for the frame being drawn
         self.scene_saves = []
         self.message = ""
@@ -461,7 +461,10 @@ class Viewer:
         scene_drawn = self.scene
         if frame_only:
             self._save_captures(frame_only)
+        pass_ms = {}
         if self.panel and self.show_panel:
+            # Per-pass GPU times for the panel's plot; reading them waits for the GPU.
+            pass_ms = dict(self.renderer.collect_stats().pass_ms)
             self.panel.render()
         if with_panel:
             self.device.queue.submit([self._copy_to_buffer(texture)])
@@ -472,7 +475,7 @@ class Viewer:
         self.scene_saves = []
 
         self.frames_drawn += 1
-        self.frame_times.append((self.clock, interval, (time.perf_counter() - start) * 1000.0))
+        self.frame_times.append((self.clock, interval, (time.perf_counter() - start) * 1000.0, pass_ms))
         while self.frame_times and self.frame_times[0][0] < self.clock - PLOT_SECONDS:
             self.frame_times.popleft()
         if self.frames_left is not None:
@@ -518,7 +521,7 @@ class Viewer:
         self.scene_saves.append(Path(datetime.now().strftime("wgpu-ocean-%Y%m%d-%H%M%S.toml")).resolve())
 
     def summary(self) -> str:
-        intervals = [ms for _, ms, _ in self.frame_times if ms > 0]
+        intervals = [ms for _, ms, _, _ in self.frame_times if ms > 0]
         if not intervals:
             return f"frames: {self.frames_drawn}"
         median = float(np.median(intervals))
@@ -571,17 +574,23 @@ class Panel:
     def _frame_times(self) -> None:
         imgui = self.imgui
         samples = self.viewer.frame_times
-        if not samples:
+        if not samples or not imgui.collapsing_header("frame time", imgui.TreeNodeFlags_.default_open):
             return
-        intervals = np.array([ms for _, ms, _ in samples], dtype=np.float32)
-        cpu = np.array([ms for _, _, ms in samples], dtype=np.float32)
-        imgui.plot_lines("##frame", intervals, overlay_text=f"frame {intervals[-1]:.1f} ms",
-                         scale_min=0.0, graph_size=imgui.ImVec2(0, 40))
-        imgui.set_item_tooltip(f"frame interval over the last {PLOT_SECONDS:g} s")
-        imgui.plot_lines("##cpu", cpu, overlay_text=f"cpu {cpu[-1]:.1f} ms", scale_min=0.0,
-                         graph_size=imgui.ImVec2(0, 40))
-        imgui.set_item_tooltip("CPU time of the frame: update, encode, submit, screenshots and this panel")
-        imgui.text(f"passes: {', '.join(self.viewer.renderer.stats.passes)}")
+        self._plot("frame", [ms for _, ms, _, _ in samples], f"frame interval over the last {PLOT_SECONDS:g} s")
+        self._plot("cpu", [ms for _, _, ms, _ in samples],
+                   "CPU time of the frame: update, encode, submit, GPU-time read-back, screenshots and this panel")
+        stats = self.viewer.renderer.stats
+        if stats.timing != "gpu-timestamps":
+            imgui.text("GPU times per pass: not available (no timestamp queries on this adapter)")
+        for name in stats.passes:
+            self._plot(name, [ms.get(name, 0.0) for _, _, _, ms in samples], f"GPU time of the {name} pass")
+
+    def _plot(self, name: str, values, tooltip: str) -> None:
+        imgui = self.imgui
+        values = np.array(values, dtype=np.float32)
+        imgui.plot_lines(f"##{name}", values, overlay_text=f"{name} {values[-1]:.1f} ms", scale_min=0.0,
+                         graph_size=imgui.ImVec2(imgui.get_content_region_avail().x, 28))
+        imgui.set_item_tooltip(tooltip)
 
     def _actions(self) -> None:
         imgui, viewer = self.imgui, self.viewer
@@ -600,11 +609,20 @@ class Panel:
 
     def _render_mode(self) -> None:
         imgui, renderer = self.imgui, self.viewer.renderer
-        modes = getattr(renderer, "VIEW_MODES", ("final",))
-        current = getattr(renderer, "view_mode", "final")
-        changed, index = imgui.combo("render mode", modes.index(current), list(modes))
-        if changed and hasattr(renderer, "view_mode"):
+        modes = list(renderer.VIEW_MODES)
+        changed, index = imgui.combo("render mode", modes.index(renderer.view_mode), modes)
+        if changed:
             renderer.view_mode = modes[index]
+        imgui.begin_disabled(not renderer.can_wireframe)
+        imgui.text("wireframe")
+        for part in renderer.WIREFRAME_PARTS:
+            imgui.same_line()
+            changed, on = imgui.checkbox(f"{part}##wireframe", part in renderer.wireframe)
+            if changed:
+                renderer.wireframe = renderer.wireframe | {part} if on else renderer.wireframe - {part}
+        imgui.end_disabled()
+        if not renderer.can_wireframe:
+            imgui.set_item_tooltip("needs the polygon-mode-line feature, which this adapter lacks")
 
     def _parameters(self) -> None:
         imgui, viewer = self.imgui, self.viewer
