@@ -206,3 +206,15 @@ def test_bad_obj_fails_with_one_line_and_exit_2(tmp_path, capsys, content, messa
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 2 and not out.exists()
     assert len(err) == 1 and "objects.0.path" in err[0] and message in err[0], err
+
+
+def test_a_steady_frame_creates_no_gpu_objects(renderer, monkeypatch):
+    scene = default_scene()
+    renderer.render(scene)
+    made = []
+    for name in ("create_buffer", "create_buffer_with_data", "create_bind_group", "create_render_pipeline",
+                 "create_texture", "create_shader_module"):
+        original = getattr(renderer.device, name)
+        monkeypatch.setattr(renderer.device, name, lambda *a, _f=original, _n=name, **k: made.append(_n) or _f(*a, **k))
+    renderer.render(scene)
+    assert made == []
