@@ -216,3 +216,11 @@ events = [
     assert_same(image(shots["resized"]), rendered(display, tmp_path, 200, 120, *FAST, "--set", "water.animate=false"))
     frames = int(result.stdout.split("frames: ")[1].split(";")[0])
     assert frames <= 11, f"{frames} frames: the 0x0 window should have drawn none for 0.3 s (6 frames)"
+
+
+def test_view_without_a_display_is_a_one_line_error():
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    result = subprocess.run([sys.executable, "-m", "wgpu_ocean.cli", "view", "--frames", "1"],
+                            env=dict(env, PYTHONPATH=str(ROOT)), capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2
+    assert result.stderr.count("\n") == 1 and "no display" in result.stderr

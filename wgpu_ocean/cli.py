@@ -120,6 +120,9 @@ def cmd_view(args) -> int:
     missing = viewer.missing_modules()
     if missing:
         raise UsageError(f"view needs {' and '.join(missing)}: pip install 'wgpu-ocean[viewer]'")
+    no_window = viewer.window_system_error()
+    if no_window:
+        raise UsageError(f"view: {no_window}")
     script = viewer.load_script(args.script) if args.script else None
     shown = viewer.run(scene, args.size, adapter=args.adapter, panel=not args.no_panel, frames=args.frames,
                        screenshot=args.screenshot, script=script)

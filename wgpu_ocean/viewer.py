@@ -112,6 +112,19 @@ def missing_modules() -> list[str]:
     return missing
 
 
+def window_system_error() -> str | None:
+    """Why glfw cannot open a window here (no display), or None."""
+    import glfw
+
+    reporting, glfw.ERROR_REPORTING = glfw.ERROR_REPORTING, "ignore"
+    try:
+        if glfw.init():
+            return None
+    finally:
+        glfw.ERROR_REPORTING = reporting
+    return "glfw cannot open a window: no display (DISPLAY / WAYLAND_DISPLAY unset or unreachable; Xvfb works)"
+
+
 # --- camera controls ----------------------------------------------------------------------------
 
 
