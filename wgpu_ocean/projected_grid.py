@@ -21,7 +21,7 @@ import numpy as np
 
 from .camera import WORLD_UP, Camera, look_at, reversed_z_projection
 
-FRUSTUM_PADDING = 1.2
+FRUSTUM_PADDING = 1.0
 MIN_FORWARD_Y = 0.001
 # The grid reaches out until the water strip left below the horizon is under this many pixels.
 HORIZON_GAP_PIXELS = 0.25
