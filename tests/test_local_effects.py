@@ -169,7 +169,7 @@ def test_render_stats_file_lists_passes_and_times(tmp_path, capsys):
                    "--stats", str(stats), "--set", "terrain.enabled=false"])
     assert rc == 0
     report = json.loads(stats.read_text())
-    assert report["passes"] == ["main"]  # the sky cube ran in the first (untimed) frame only
+    assert report["passes"] == ["main", "composite"]  # the sky cube ran in the first (untimed) frame only
     assert report["timing"] in ("gpu-timestamps", "cpu")
     assert all(ms > 0 for ms in report["pass_ms"].values()) and report["pass_ms"]
 

@@ -57,6 +57,7 @@ def frame_uniforms(scene, camera: Camera, width: int, height: int) -> np.ndarray
     u["fog_near"], u["fog_far"] = scene.fog.near, scene.fog.far
     u["sun_strength"], u["sun_shininess"] = scene.sky.sun_strength, scene.sky.sun_shininess
     u["dither"] = DITHER_STEPS
+    u["pixel_angle"] = 2.0 * math.tan(math.radians(camera.fov) / 2.0) / height
     return u
 
 
@@ -85,6 +86,7 @@ WATER_VIEWS = {"normals": 1, "fresnel": 2, "alpha": 3}
 def water_uniforms(scene, camera: Camera, corners: np.ndarray | None, grid_n: int, view: str = "final") -> np.ndarray:
     u = np.zeros((), dtype=struct_dtype("Water"))
     u["view"] = WATER_VIEWS.get(view, 0)
+    u["vertex_normals"] = int(scene.water.vertex_normals)
     if corners is not None:
         u["corners"] = corners
     prepared = wavemath.prepare(scene.waves)

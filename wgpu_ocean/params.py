@@ -95,6 +95,8 @@ class WaterParams:
     grid: int = param(513, "projected-grid vertices per side", 2, 2049)
     animate: bool = param(True, "advance wave time and bounce in the viewer")
     local_scale: float = param(1.0, "resolution scale of the local reflection/refraction targets", 0.25, 1.0)
+    vertex_normals: bool = param(False, "the original's normals: finite differences of neighbouring grid vertices "
+                                 "(false: exact per-pixel normals, independent of the grid)")
 
 
 @dataclass

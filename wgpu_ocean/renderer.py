@@ -4,8 +4,9 @@
     reflection     -> local reflection      only when some object rises above the water
     refraction     -> local refraction      only when some object reaches below the water
     depth_prepass  -> scene depth           only when the scene has objects
-    main           -> colour + depth        sky background, scene objects, water
-    (debug         -> colour                instead of main, for the full-screen debug views)
+    main           -> colour, water G-buffer, depth   scene objects, the water grid
+    composite      -> colour                the water's nine layers and the sky, once per pixel
+    (debug         -> colour                instead of main and composite, for the target views)
 
 A skipped pass leaves the water reading a 1x1 stand-in ("nothing there"). Screen-sized targets
 are (re)built in one place, :meth:`Renderer.resize`; the local reflection/refraction targets are
@@ -39,9 +40,10 @@ from . import waves as wavemath
 from .camera import Camera
 from .frame import frame_uniforms, water_uniforms
 from .gpu import GpuContext, create_context
-from .passes import debug, depth_prepass, reflection, refraction
+from .passes import composite, debug, depth_prepass, reflection, refraction
+from .passes.composite import Composite
 from .passes.debug import DebugView
-from .passes.main_pass import DEPTH_FORMAT, SkyBackground
+from .passes.main_pass import DEPTH_FORMAT, NO_WATER, SURFACE_FORMAT
 from .passes.objects import LOCAL_COLOR_FORMAT, SceneObjects
 from .passes.sky_cubemap import SkyCubemapPass
 from .passes.water import WaterSurface, upload_heightmap
@@ -81,15 +83,14 @@ class Renderer:
         self.bump_sampler = device.create_sampler(mag_filter="linear", min_filter="linear",
                                                   address_mode_u="repeat", address_mode_v="repeat")
         self.sky_cubemap = SkyCubemapPass(device)
-        self.background = SkyBackground(device, color_format, self.frame_buffer, self.sky_sampler)
-        self.water = WaterSurface(self.ctx, color_format, upload_heightmap(self.ctx), self.bump_sampler)
+        self.water = WaterSurface(self.ctx, color_format, self.frame_buffer, upload_heightmap(self.ctx), self.bump_sampler)
+        self.composite = Composite(device, color_format, self.frame_buffer, self.water, self.sky_sampler)
         self.objects = SceneObjects(self.ctx, color_format, self.frame_buffer)
         self._nothing_color, self._nothing_depth = self._nothing_targets()
         self.debug = DebugView(device, color_format, self.frame_buffer, self._nothing_color, self._nothing_depth)
         self.timer = PassTimer(self.ctx)
         self.view_mode = "final"
         self.wireframe: set[str] = set()
-        self._water_groups = {}
         self.stats = FrameStats(timing=self.timer.kind)
         self.width = self.height = 0
         self.local_scale = 1.0
@@ -140,26 +141,23 @@ class Renderer:
         self.depth_target = self.device.create_texture(label="depth", size=(width, height, 1), format=DEPTH_FORMAT,
                                                        usage=attach | wgpu.TextureUsage.COPY_SRC)
         self.depth_view = self.depth_target.create_view()
+        self.surface_view = target("water G-buffer", screen, SURFACE_FORMAT, sampled)
         self.scene_depth_view = target("scene depth", screen, DEPTH_FORMAT, sampled)
         self.reflection_view = target("local reflection", local, LOCAL_COLOR_FORMAT, sampled)
         self.refraction_view = target("local refraction", local, LOCAL_COLOR_FORMAT, sampled)
         self.local_depth_view = target("local depth", local, DEPTH_FORMAT, attach)
-        self._water_groups = {}
+        self.composite.forget_targets()
         self.debug.forget_targets()
 
-    def _water_group(self, ran: dict[str, bool]):
-        """The water's bind group for the targets this frame made (stand-ins for skipped passes)."""
-        inputs = (
+    def _composite_group(self, ran: dict[str, bool]):
+        """The composite's inputs this frame: the targets made, stand-ins for the passes skipped."""
+        return self.composite.bind_group(
             self.sky_cubemap.cube,
             self.reflection_view if ran[reflection.NAME] else self._nothing_color,
             self.refraction_view if ran[refraction.NAME] else self._nothing_color,
             self.scene_depth_view if ran[depth_prepass.NAME] else self._nothing_depth,
+            self.surface_view,
         )
-        key = tuple(id(view) for view in inputs)
-        if key not in self._water_groups:
-            group = self.water.bind(self.frame_buffer, self.sky_sampler, *inputs)
-            self._water_groups[key] = (group, inputs)  # the views stay alive while their id is a key
-        return self._water_groups[key][0]
 
     def _check_modes(self) -> None:
         if self.view_mode not in VIEWS:
@@ -206,23 +204,27 @@ class Renderer:
             self._record_debug(encoder, color_view, ran)
             passes.append(debug.NAME)
         else:
-            self._record_main(encoder, color_view, ran)
-            passes.append("main")
+            self._record_main(encoder, color_view)
+            self.composite.record(encoder, color_view, self.depth_view, self._composite_group(ran), self.timer)
+            passes += ["main", composite.NAME]
         self.timer.resolve(encoder)
         self.stats = FrameStats(passes=passes, timing=self.timer.kind)
         return encoder.finish()
 
-    def _record_main(self, encoder, color_view, ran) -> None:
-        """Sky background, scene objects, then the alpha-blended water, in one pass."""
+    def _record_main(self, encoder, color_view) -> None:
+        """Scene objects, then the water grid into the G-buffer, in one pass (they share the depth test)."""
         rpass = encoder.begin_render_pass(
-            color_attachments=[{"view": color_view, "load_op": "clear", "store_op": "store", "clear_value": (0, 0, 0, 1)}],
+            color_attachments=[
+                {"view": color_view, "load_op": "clear", "store_op": "store", "clear_value": (0, 0, 0, 1)},
+                {"view": self.surface_view, "load_op": "clear", "store_op": "store",
+                 "clear_value": (NO_WATER, 0, 0, 0)},
+            ],
             depth_stencil_attachment={"view": self.depth_view, "depth_load_op": "clear",
                                       "depth_store_op": "store", "depth_clear_value": 0.0},
             timestamp_writes=self.timer.writes("main"),
         )
-        self.background.draw(rpass, self.sky_cubemap.cube)
         self.objects.draw(rpass, "main", frozenset(self.wireframe))
-        self.water.draw(rpass, self._water_group(ran), "water" in self.wireframe)
+        self.water.draw(rpass, "water" in self.wireframe)
         rpass.end()
 
     def _record_debug(self, encoder, color_view, ran) -> None:

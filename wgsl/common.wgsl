@@ -17,7 +17,7 @@ struct Frame {
     sun_strength: f32,
     sun_shininess: f32,
     dither: f32,                // amplitude in 8-bit steps (0 turns it off)
-    pad0: f32,
+    pixel_angle: f32,           // world size of a pixel at unit distance: 2 tan(fov / 2) / height
 }
 
 struct SkyLayers {
@@ -46,8 +46,8 @@ struct Water {
     soft_edge_depth: f32,
     wave_count: u32,
     grid_n: u32,                    // vertices per side
-    view: u32,                      // what the water fragment writes: VIEW_* below
-    pad0: f32,
+    view: u32,                      // what the composite writes for water: VIEW_* below
+    vertex_normals: u32,            // 1: the original's per-vertex finite-difference normals
 }
 
 // Water.view: the shaded water, or one of its inputs shown opaque (the debug views).
@@ -136,4 +136,18 @@ fn cube_direction(face: u32, uv: vec2<f32>) -> vec3<f32> {
         default: { d = vec3<f32>(-u, -v, -1.0); }
     }
     return normalize(d);
+}
+
+// The water G-buffer (rgba32float): rest position xz, the water's depth, and (vertex_normals)
+// the normal's xz packed in 12 bits each. A cleared texel (x = NO_WATER): no water there.
+const NO_WATER: f32 = 3.0e38;
+
+fn pack_normal_xz(n: vec2<f32>) -> f32 {
+    let q = round(clamp(n * 0.5 + 0.5, vec2<f32>(0.0), vec2<f32>(1.0)) * 4095.0);
+    return q.x * 4096.0 + q.y;  // an integer below 2^24: exact in float32
+}
+
+fn unpack_normal_xz(packed: f32) -> vec2<f32> {
+    let x = floor(packed / 4096.0);
+    return vec2<f32>(x, packed - x * 4096.0) / 4095.0 * 2.0 - 1.0;
 }

@@ -1,17 +1,19 @@
-"""Main pass: the sky background, then the scene objects, then the alpha-blended water.
+"""Main pass: the scene objects, lit and fogged, then the water grid into the water G-buffer.
 
-Reads: the sky cube, the frame uniforms and, for the water, the local reflection/refraction
-targets and the depth pre-pass. Writes: the colour target and its depth (reversed-Z, cleared
-to 0 = infinitely far). One render pass, because all three draw into the same attachments.
+Reads: the frame uniforms, the objects' placements, the water uniforms and heightmap.
+Writes: the colour target (objects), the water G-buffer (rest positions) and the depth of both
+(reversed-Z, cleared to 0 = infinitely far). One render pass because they share the depth test;
+the sky and the water's shading come after, in the composite pass (composite.py).
 """
 
 from __future__ import annotations
 
 import wgpu
 
-from ..shaders import load_wgsl
-
 DEPTH_FORMAT = wgpu.TextureFormat.depth32float
+# Rest position xz (and a vertex normal's xz): float32, since positions reach thousands of units.
+SURFACE_FORMAT = wgpu.TextureFormat.rgba32float
+NO_WATER = 3.0e38  # the G-buffer's clear value; NO_WATER in common.wgsl
 ALPHA_BLEND = {
     "color": {"src_factor": "src-alpha", "dst_factor": "one-minus-src-alpha", "operation": "add"},
     "alpha": {"src_factor": "one", "dst_factor": "one-minus-src-alpha", "operation": "add"},
@@ -22,31 +24,9 @@ def depth_state(write: bool, compare: str = "greater") -> dict:
     return {"format": DEPTH_FORMAT, "depth_write_enabled": write, "depth_compare": compare}
 
 
-class SkyBackground:
-    """The sky cube behind everything: no depth write, so every later draw passes in front."""
-
-    def __init__(self, device, color_format, frame_buffer, sampler):
-        module = device.create_shader_module(code=load_wgsl("sky_background.wgsl"))
-        self.device = device
-        self.frame_buffer, self.sampler = frame_buffer, sampler
-        self.pipeline = device.create_render_pipeline(
-            label="sky background",
-            layout="auto",
-            vertex={"module": module, "entry_point": "vs_main"},
-            fragment={"module": module, "entry_point": "fs_main", "targets": [{"format": color_format}]},
-            primitive={"topology": "triangle-list"},
-            depth_stencil=depth_state(False, "always"),
-        )
-        self.bound_cube = self.bind_group = None
-
-    def draw(self, rpass, sky_cube) -> None:
-        if sky_cube is not self.bound_cube:  # a new cube (size or seed changed): bind it once
-            self.bind_group = self.device.create_bind_group(layout=self.pipeline.get_bind_group_layout(0), entries=[
-                {"binding": 0, "resource": {"buffer": self.frame_buffer}},
-                {"binding": 1, "resource": self.sampler},
-                {"binding": 2, "resource": sky_cube},
-            ])
-            self.bound_cube = sky_cube
-        rpass.set_pipeline(self.pipeline)
-        rpass.set_bind_group(0, self.bind_group)
-        rpass.draw(3)
+def main_targets(color_format, writes: str) -> list[dict]:
+    """The main pass's colour targets for a pipeline that ``writes`` "color" or "surface" (the other is masked)."""
+    return [
+        {"format": color_format, "write_mask": wgpu.ColorWrite.ALL if writes == "color" else 0},
+        {"format": SURFACE_FORMAT, "write_mask": wgpu.ColorWrite.ALL if writes == "surface" else 0},
+    ]

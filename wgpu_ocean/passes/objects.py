@@ -22,7 +22,7 @@ import wgpu
 from ..frame import srgb_to_linear
 from ..meshes import GeometryCache, scene_placements
 from ..shaders import load_wgsl, struct_dtype
-from .main_pass import depth_state
+from .main_pass import depth_state, main_targets
 
 # The local reflection/refraction targets hold linear colour, sRGB-encoded for 8-bit precision.
 LOCAL_COLOR_FORMAT = wgpu.TextureFormat.rgba8unorm_srgb
@@ -100,7 +100,7 @@ class SceneObjects:
                 primitive = {**primitive, "cull_mode": "none", "polygon_mode": "Line"}  # "Line", as wgpu-py maps it
             fragment = None
             if variant != "depth":
-                fragment = {"module": self.module, "entry_point": "fs_main", "targets": [{"format": self._format(variant)}],
+                fragment = {"module": self.module, "entry_point": "fs_main", "targets": self._targets(variant),
                             "constants": {"discard_clip": float(side != 0.0 and not self.hardware_clip)}}
             self.pipelines[key] = self.device.create_render_pipeline(
                 label=f"objects {variant}", layout=self.layout,
@@ -109,8 +109,10 @@ class SceneObjects:
             )
         return self.pipelines[key]
 
-    def _format(self, variant: str):
-        return self.color_format if variant == "main" else LOCAL_COLOR_FORMAT
+    def _targets(self, variant: str) -> list[dict]:
+        if variant == "main":
+            return main_targets(self.color_format, "color")
+        return [{"format": LOCAL_COLOR_FORMAT}]
 
     # -- per frame -----------------------------------------------------------------------------
 

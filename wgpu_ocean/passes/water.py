@@ -1,8 +1,7 @@
-"""Water: the projected grid, displaced by Gerstner waves, bumps and bounce, shaded in nine layers.
+"""Water geometry: the projected grid, displaced by Gerstner waves, bumps and bounce.
 
-Reads: the frame and water uniforms, the noise heightmap, the sky cube, the local reflection and
-refraction targets and the depth pre-pass (1x1 "nothing" stand-ins when those passes are skipped).
-Writes: the main colour target, alpha-blended, and its depth.
+Reads: the frame and water uniforms, the noise heightmap. Writes: the water G-buffer (rest
+position per pixel; see wgsl/water.wgsl for why the shading is not done here) and the depth.
 Runs: inside the main pass, whenever the camera's frustum meets the water's slab.
 """
 
@@ -13,7 +12,7 @@ import wgpu
 
 from .. import assets
 from ..shaders import load_wgsl, struct_dtype
-from .main_pass import ALPHA_BLEND, depth_state
+from .main_pass import depth_state, main_targets
 
 HEIGHTMAP_SIZE = 256
 
@@ -42,30 +41,31 @@ def upload_heightmap(ctx):
 class WaterSurface:
     name = "water"
 
-    def __init__(self, ctx, color_format, heightmap_view, bump_sampler):
+    def __init__(self, ctx, color_format, frame_buffer, heightmap_view, bump_sampler):
         device = ctx.device
         self.device = device
         self.color_format = color_format
         self.module = device.create_shader_module(code=load_wgsl("water.wgsl"))
-        both = wgpu.ShaderStage.VERTEX | wgpu.ShaderStage.FRAGMENT
-        # Explicit, so the fill and wireframe pipelines share bind groups.
-        self.layout = device.create_bind_group_layout(entries=[
-            {"binding": 0, "visibility": both, "buffer": {"type": "uniform"}},
-            {"binding": 1, "visibility": both, "buffer": {"type": "uniform"}},
-            {"binding": 2, "visibility": both, "sampler": {"type": "filtering"}},
-            {"binding": 3, "visibility": both, "texture": {"sample_type": "float"}},
-            {"binding": 4, "visibility": both, "sampler": {"type": "filtering"}},
-            {"binding": 5, "visibility": both, "texture": {"sample_type": "float", "view_dimension": "cube"}},
-            {"binding": 6, "visibility": both, "texture": {"sample_type": "float"}},
-            {"binding": 7, "visibility": both, "texture": {"sample_type": "float"}},
-            {"binding": 8, "visibility": both, "texture": {"sample_type": "depth"}},
-        ])
-        self.pipeline_layout = device.create_pipeline_layout(bind_group_layouts=[self.layout])
-        self.pipelines = {}
         self.uniforms = device.create_buffer(size=struct_dtype("Water").itemsize,
                                              usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
         self.heightmap = heightmap_view
         self.bump_sampler = bump_sampler
+        both = wgpu.ShaderStage.VERTEX | wgpu.ShaderStage.FRAGMENT
+        # Explicit, so the fill and wireframe pipelines share the bind group.
+        layout = device.create_bind_group_layout(entries=[
+            {"binding": 0, "visibility": both, "buffer": {"type": "uniform"}},
+            {"binding": 1, "visibility": both, "buffer": {"type": "uniform"}},
+            {"binding": 2, "visibility": wgpu.ShaderStage.VERTEX, "sampler": {"type": "filtering"}},
+            {"binding": 3, "visibility": wgpu.ShaderStage.VERTEX, "texture": {"sample_type": "float"}},
+        ])
+        self.pipeline_layout = device.create_pipeline_layout(bind_group_layouts=[layout])
+        self.bind_group = device.create_bind_group(layout=layout, entries=[
+            {"binding": 0, "resource": {"buffer": frame_buffer}},
+            {"binding": 1, "resource": {"buffer": self.uniforms}},
+            {"binding": 2, "resource": bump_sampler},
+            {"binding": 3, "resource": heightmap_view},
+        ])
+        self.pipelines = {}
         self.grid_n = None
         self.index_buffer = None
         self.visible = False
@@ -82,7 +82,7 @@ class WaterSurface:
                 layout=self.pipeline_layout,
                 vertex={"module": self.module, "entry_point": "vs_main"},
                 fragment={"module": self.module, "entry_point": "fs_main",
-                          "targets": [{"format": self.color_format, "blend": ALPHA_BLEND}]},
+                          "targets": main_targets(self.color_format, "surface")},
                 primitive=primitive,
                 depth_stencil=depth_state(True),
             )
@@ -95,29 +95,15 @@ class WaterSurface:
             self.index_count = len(indices)
             self.grid_n = n
 
-    def bind(self, frame_buffer, sky_sampler, sky_cube, reflection, refraction, scene_depth):
-        """A bind group over these inputs; the renderer keeps one per combination it uses."""
-        return self.device.create_bind_group(layout=self.layout, entries=[
-            {"binding": 0, "resource": {"buffer": frame_buffer}},
-            {"binding": 1, "resource": {"buffer": self.uniforms}},
-            {"binding": 2, "resource": self.bump_sampler},
-            {"binding": 3, "resource": self.heightmap},
-            {"binding": 4, "resource": sky_sampler},
-            {"binding": 5, "resource": sky_cube},
-            {"binding": 6, "resource": reflection},
-            {"binding": 7, "resource": refraction},
-            {"binding": 8, "resource": scene_depth},
-        ])
-
     def update(self, uniforms: np.ndarray, visible: bool) -> None:
         self.visible = visible
         self._ensure_grid(int(uniforms["grid_n"]))
         self.device.queue.write_buffer(self.uniforms, 0, uniforms.tobytes())
 
-    def draw(self, rpass, bind_group, wireframe: bool = False) -> None:
+    def draw(self, rpass, wireframe: bool = False) -> None:
         if not self.visible:
             return
         rpass.set_pipeline(self.pipeline(wireframe))
-        rpass.set_bind_group(0, bind_group)
+        rpass.set_bind_group(0, self.bind_group)
         rpass.set_index_buffer(self.index_buffer, wgpu.IndexFormat.uint32)
         rpass.draw_indexed(self.index_count)
