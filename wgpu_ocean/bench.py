@@ -44,7 +44,9 @@ FOUR_WAVES = [
     "waves.2.direction=-0.3,1", "waves.3.amplitude=0.02", "waves.3.frequency=1.0", "waves.3.speed=3.0",
     "waves.3.steepness=0.5", "waves.3.direction=0.6,-0.8",
 ]
-FAITHFUL = ["sky.cubemap_size=2048", "water.grid=513"]
+# The original's cost choices; its sky was also re-rendered every frame (see run()).
+FAITHFUL = ["sky.cubemap_size=2048", "water.grid=513", "water.vertex_normals=true"]
+FAITHFUL_LABEL = "sky every frame at 2048, 513 grid, finite-difference vertex normals"
 GEOMETRY_SAMPLES = 24  # sampled pixels per side for the geometric error
 CREATE_METHODS = ("create_buffer", "create_buffer_with_data", "create_texture", "create_sampler", "create_bind_group",
                   "create_bind_group_layout", "create_pipeline_layout", "create_render_pipeline",
@@ -59,8 +61,9 @@ def percentiles(values) -> dict:
 class Progress:
     """A one-line progress bar on stderr."""
 
-    def __init__(self, total: int, label: str, stream=sys.stderr):
-        self.total, self.label, self.stream, self.done = max(total, 1), label, stream, 0
+    def __init__(self, total: int, label: str, stream=None):
+        # sys.stderr looked up now, not at import: it may have been replaced since.
+        self.total, self.label, self.stream, self.done = max(total, 1), label, stream or sys.stderr, 0
 
     def step(self) -> None:
         self.done += 1
@@ -144,16 +147,17 @@ def read_image(renderer) -> np.ndarray:
     return np.frombuffer(data, dtype=np.uint8).reshape(h, w, 4)[..., :3].copy()
 
 
-def time_frames(renderer, scene, frames: int, warmup: int, label: str, per_frame=None, floor: FlatFloor | None = None):
+def time_frames(renderer, scene, frames: int, warmup: int, label: str, per_frame=None, floor: FlatFloor | None = None,
+                counter: CreationCounter | None = None):
     """Median/p10/p90 of frame and pass times over ``frames`` animated frames (after ``warmup``).
 
-    With ``floor`` the flat pass is timed in alternation with the frames, so both see the same load.
+    With ``floor`` the flat pass is timed in alternation with the frames, so both see the same load;
+    with ``counter`` the device objects each frame creates are counted.
     """
     scene = copy.deepcopy(scene)
     start_time = scene.time
     progress = Progress(warmup + frames, label)
     frame_ms, pass_ms, floor_ms, created = [], {}, [], []
-    counter = getattr(renderer, "_bench_counter", None)
     for i in range(warmup + frames):
         scene.time = start_time + i * FRAME_DT
         if per_frame is not None:
@@ -183,7 +187,7 @@ def saving_off(renderer, name: str, scene):
     """Yield (scene with the saving on, the same with it off, per-frame hook for off); restores the renderer."""
     if name == "sky cache":
         cube = renderer.sky_cubemap
-        yield scene, scene, lambda r: setattr(cube, "_inputs", None)
+        yield scene, scene, lambda r: cube.invalidate()
     elif name == "zero-amplitude waves skipped":
         # Tiny but non-zero amplitudes keep the idle waves in the shader's loop.
         idle = [f"waves.{i}.amplitude=1e-12" for i, w in enumerate(scene.waves) if w.amplitude == 0.0]
@@ -210,11 +214,7 @@ def saving_off(renderer, name: str, scene):
 
 def _rebind_every_frame(renderer) -> None:
     """What a naive frame does: build its bind groups again."""
-    if hasattr(renderer, "_bound_cube"):
-        renderer._bound_cube = None
-    for attr in ("_water_groups", "_groups"):
-        if isinstance(getattr(renderer, attr, None), dict):
-            getattr(renderer, attr).clear()
+    renderer.composite.forget_targets()
 
 
 def available_savings() -> list[str]:
@@ -355,7 +355,7 @@ def run(args, scene) -> int:
 
     width, height = args.size
     renderer = Renderer(width, height, adapter=args.adapter)
-    renderer._bench_counter = CreationCounter(renderer.device)
+    counter = CreationCounter(renderer.device)
     timing = getattr(renderer.stats, "timing", "cpu")
     print(f"adapter: {renderer.ctx.description}; {width}x{height}; {args.frames} frames after {args.warmup} warm-up")
     if timing != "gpu-timestamps":
@@ -367,8 +367,9 @@ def run(args, scene) -> int:
         floor.frame_ms()
     cube = renderer.sky_cubemap
     # The original re-rendered the sky every frame.
-    every_frame_sky = (lambda r: setattr(cube, "_inputs", None)) if args.preset == "faithful" else None
-    main = time_frames(renderer, scene, args.frames, args.warmup, "frame", per_frame=every_frame_sky, floor=floor)
+    every_frame_sky = (lambda r: cube.invalidate()) if args.preset == "faithful" else None
+    main = time_frames(renderer, scene, args.frames, args.warmup, "frame", per_frame=every_frame_sky, floor=floor,
+                       counter=counter)
     ratio = main["frame_ms"]["median"] / main["floor_ms"]["median"]
     report = {"adapter": renderer.ctx.description, "size": [width, height], "frames": args.frames, "timing": timing,
               "frame_ms": main["frame_ms"], "passes": main["passes"], "floor_ms": main["floor_ms"],
@@ -383,8 +384,9 @@ def run(args, scene) -> int:
         report["savings"] = {}
         for name in available_savings():
             with saving_off(renderer, name, scene) as (on_scene, off_scene, hook):
-                off = time_frames(renderer, off_scene, args.frames, args.warmup, f"off: {name}", per_frame=hook)
-            on = time_frames(renderer, on_scene, args.frames, args.warmup, f"on: {name}")
+                off = time_frames(renderer, off_scene, args.frames, args.warmup, f"off: {name}", per_frame=hook,
+                                  counter=counter)
+            on = time_frames(renderer, on_scene, args.frames, args.warmup, f"on: {name}", counter=counter)
             report["savings"][name] = {"on_ms": on["frame_ms"]["median"], "off_ms": off["frame_ms"]["median"],
                                        "created_on": on["created_per_frame"], "created_off": off["created_per_frame"]}
         print("| saving | on: frame ms | off: frame ms | objects/frame on | off |")
@@ -394,9 +396,9 @@ def run(args, scene) -> int:
     if args.compare_faithful and args.preset != "faithful":
         faithful = apply_overrides(scene, FAITHFUL)
         f = time_frames(renderer, faithful, args.frames, args.warmup, "preset faithful",
-                        per_frame=lambda r: setattr(cube, "_inputs", None))
+                        per_frame=lambda r: cube.invalidate())
         report["faithful_frame_ms"] = f["frame_ms"]
-        print_times("preset faithful (sky every frame at 2048, 513 grid)", f["frame_ms"])
+        print_times(f"preset faithful ({FAITHFUL_LABEL})", f["frame_ms"])
 
     if args.sweep:
         results_dir = Path(args.results)
@@ -445,6 +447,6 @@ def add_arguments(parser) -> None:
     parser.add_argument("--plot", help="PNG of all the sweeps run")
     parser.add_argument("--results", default="bench/results", help="folder for sweep tables and plots")
     parser.add_argument("--preset", choices=["default", "faithful"], default="default",
-                        help="faithful: the original's costs (sky every frame at 2048, 513 grid)")
+                        help=f"faithful: the original's costs ({FAITHFUL_LABEL})")
     parser.add_argument("--savings", action="store_true", help="time each saving on and off")
     parser.add_argument("--compare-faithful", action="store_true", help="also time the faithful preset")

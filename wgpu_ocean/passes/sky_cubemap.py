@@ -79,6 +79,10 @@ class SkyCubemapPass:
     def needs_update(self, scene) -> bool:
         return self._inputs != repr(self.inputs(scene))
 
+    def invalidate(self) -> None:
+        """Render the cube on the next frame even if nothing changed (the original's every-frame sky)."""
+        self._inputs = None
+
     def _ensure_targets(self, scene) -> None:
         size = scene.sky.cubemap_size
         if self.seed != scene.sky.seed:
