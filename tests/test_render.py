@@ -183,3 +183,12 @@ def test_adapter_choice(capsys, tmp_path):
         assert code == 0
     else:
         assert code == 2 and "no GPU adapter" in capsys.readouterr().err
+
+
+def test_changing_the_local_scale_renders_the_next_frame_right(renderer):
+    """The local scale rebuilds the targets inside encode(); the frame must land in the new ones."""
+    full = apply_overrides(default_scene(), ["water.local_scale=1.0"])
+    half = apply_overrides(default_scene(), ["water.local_scale=0.5"])
+    reference = renderer.render(full)
+    renderer.render(half)
+    assert renderer.render(full).tobytes() == reference.tobytes()

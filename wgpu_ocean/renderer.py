@@ -17,7 +17,8 @@ uniform buffers: it creates no buffers, bind groups or pipelines.
 Interface (for the CLI and the viewer):
 
 * ``Renderer(width, height, adapter=None, ctx=None, color_format=...)``
-* ``encode(scene, color_view) -> command buffer``: record one frame; submit it yourself.
+* ``encode(scene, color_view=None) -> command buffer``: record one frame (None: into the offscreen
+  target); submit it yourself.
 * ``collect_stats() -> FrameStats``: after that submit, waits for the GPU and fills
   ``stats.pass_ms`` (per-pass GPU milliseconds, or the frame's CPU time as ``"frame"``).
 * ``render(scene) -> (h, w, 4) uint8``: encode, submit, read back, collect the stats.
@@ -174,10 +175,13 @@ class Renderer:
     def camera(self, scene) -> Camera:
         return Camera.from_params(scene.camera, self.width / self.height)
 
-    def encode(self, scene, color_view) -> wgpu.GPUCommandBuffer:
-        """Record one frame of ``scene`` into ``color_view``; returns the command buffer to submit."""
+    def encode(self, scene, color_view=None) -> wgpu.GPUCommandBuffer:
+        """Record one frame of ``scene`` into ``color_view`` (None: the offscreen colour target);
+        returns the command buffer to submit."""
         self._check_modes()
         self.resize(self.width, self.height, scene.water.local_scale)
+        # Taken after the resize, which replaces the offscreen target when the local scale changed.
+        color_view = color_view or self.color_view
         camera = self.camera(scene)
         self.objects.update(scene, camera.origin)
         corners = grid_corners(camera, wavemath.displacement_bound(scene), self.height, wavemath.horizontal_bound(scene))
@@ -247,7 +251,7 @@ class Renderer:
     def render(self, scene) -> np.ndarray:
         """The frame as an (height, width, 4) uint8 sRGB array; nothing touches the disk."""
         start = time.perf_counter()
-        self.device.queue.submit([self.encode(scene, self.color_view)])
+        self.device.queue.submit([self.encode(scene)])
         data = self.device.queue.read_texture(
             {"texture": self.color_target},
             {"bytes_per_row": self.width * 4, "rows_per_image": self.height},
