@@ -132,12 +132,11 @@ class FlatFloor:
 def render_frame(renderer, scene) -> tuple[float, dict]:
     """One frame into the renderer's colour target: (CPU submit-to-done ms, per-pass GPU ms or {})."""
     start = time.perf_counter()
-    renderer.device.queue.submit([renderer.encode(scene, renderer.color_target.create_view())])
+    renderer.device.queue.submit([renderer.encode(scene)])
     wait_for_gpu(renderer.device, renderer.color_target)
     ms = (time.perf_counter() - start) * 1000.0
-    stats = renderer.collect_stats(ms) if hasattr(renderer, "collect_stats") else renderer.stats
-    passes = dict(getattr(stats, "pass_ms", {}) or {})
-    return ms, ({} if getattr(stats, "timing", "cpu") != "gpu-timestamps" else passes)
+    stats = renderer.collect_stats(ms)
+    return ms, (dict(stats.pass_ms) if stats.timing == "gpu-timestamps" else {})
 
 
 def read_image(renderer) -> np.ndarray:
@@ -217,15 +216,7 @@ def _rebind_every_frame(renderer) -> None:
     renderer.composite.forget_targets()
 
 
-def available_savings() -> list[str]:
-    names = ["sky cache", "zero-amplitude waves skipped", "no per-frame object creation"]
-    try:
-        from .passes import depth_prepass, reflection, refraction  # noqa: F401  (present once issue 3 lands)
-
-        names.append("pass skipping")
-    except ImportError:
-        pass
-    return names
+SAVINGS = ("sky cache", "zero-amplitude waves skipped", "no per-frame object creation", "pass skipping")
 
 
 # -- image and geometric error -----------------------------------------------------------------
@@ -356,7 +347,7 @@ def run(args, scene) -> int:
     width, height = args.size
     renderer = Renderer(width, height, adapter=args.adapter)
     counter = CreationCounter(renderer.device)
-    timing = getattr(renderer.stats, "timing", "cpu")
+    timing = renderer.stats.timing
     print(f"adapter: {renderer.ctx.description}; {width}x{height}; {args.frames} frames after {args.warmup} warm-up")
     if timing != "gpu-timestamps":
         print("per-pass GPU times: not available (no timestamp queries); frame times are CPU submit-to-done")
@@ -382,7 +373,7 @@ def run(args, scene) -> int:
 
     if args.savings:
         report["savings"] = {}
-        for name in available_savings():
+        for name in SAVINGS:
             with saving_off(renderer, name, scene) as (on_scene, off_scene, hook):
                 off = time_frames(renderer, off_scene, args.frames, args.warmup, f"off: {name}", per_frame=hook,
                                   counter=counter)
