@@ -69,7 +69,7 @@ class SkyParams:
     sun_strength: float = param(1.0, "brightness of the sun disc and of its highlight on the water", 0.0, 1.0)
     animate: bool = param(False, "advance the time of day in the viewer")
     seconds_per_hour: float = param(1.0, "real seconds per simulated hour while animating", 0.0, 60.0)
-    cubemap_size: int = param(512, "sky cubemap face size in texels (the original used 2048)", 64, 2048)
+    cubemap_size: int = param(256, "sky cubemap face size in texels (the original used 2048; 256 is where the error curve flattens, see README)", 64, 2048)
     seed: int = param(1, "seed of the procedural star and nebula cubemaps", 0)
 
 
@@ -94,7 +94,7 @@ class WaterParams:
     bounce_period: float = param(3.0, "seconds per bounce cycle; 0 stops the bounce advancing", 0.0, 60.0)
     grid: int = param(513, "projected-grid vertices per side", 2, 2049)
     animate: bool = param(True, "advance wave time and bounce in the viewer")
-    local_scale: float = param(1.0, "resolution scale of the local reflection/refraction targets", 0.25, 1.0)
+    local_scale: float = param(0.5, "resolution scale of the local reflection/refraction targets (0.5: under 1/255 RMSE, see README)", 0.25, 1.0)
     vertex_normals: bool = param(False, "the original's normals: finite differences of neighbouring grid vertices "
                                  "(false: exact per-pixel normals, independent of the grid)")
 
