@@ -344,6 +344,11 @@ def plot_sweeps(results: dict[str, list[dict]], path: Path) -> None:
 def run(args, scene) -> int:
     from .renderer import Renderer
 
+    if args.sweep or args.plot:
+        try:
+            import matplotlib  # noqa: F401  (the sweep plots; checked before minutes of sweeping)
+        except ImportError:
+            raise ValueError("--sweep and --plot need matplotlib: pip install 'wgpu-ocean[bench]'") from None
     width, height = args.size
     renderer = Renderer(width, height, adapter=args.adapter)
     counter = CreationCounter(renderer.device)
