@@ -89,8 +89,8 @@ fn shade_water(pixel: vec2<f32>, surface: vec4<f32>, depth: f32) -> vec4<f32> {
                            clamp(water.clarity * refraction.a * (1.0 - clamp(depth_delta, 0.0, 1.0)), 0.0, 1.0));
     // 4. global reflection of the sky cube.
     let r = reflect(-v, n);
-    // 5. sun highlight.
-    let highlight = frame.sun_strength * pow(clamp(dot(r, sun), 0.0, 1.0), frame.sun_shininess);
+    // 5. sun highlight (pow(0, 0) is undefined in WGSL: keep the base above 0 for shininess 0).
+    let highlight = frame.sun_strength * pow(clamp(dot(r, sun), 1e-6, 1.0), frame.sun_shininess);
     // 6. local reflections, the same distortion mirrored in x.
     let local = sample_local(local_reflection, flat_uv + vec2<f32>(-n_yaw.x, n_yaw.z) * strength);
     let reflection = mix(sky(r) + vec3<f32>(highlight), local.rgb, local.a);
