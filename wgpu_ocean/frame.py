@@ -79,7 +79,7 @@ def bounce_offset(water, t: float) -> float:
     return water.bounce_amplitude * math.sin(2.0 * math.pi * math.fmod(phase, 1.0))
 
 
-# What the water fragment writes for each view mode (the VIEW_* constants of common.wgsl).
+# What the composite writes for the water in each view mode (the VIEW_* constants of common.wgsl).
 WATER_VIEWS = {"normals": 1, "fresnel": 2, "alpha": 3}
 
 

@@ -1,7 +1,7 @@
 """GPU read-back of the water surface: the shader's own surface_position() for chosen points.
 
 The tests compare it with the float64 reference (waves.displace), so they check the very WGSL
-that the water pass draws with (surface.wgsl), fed by the same uniform packing (frame.py).
+that the water geometry and the composite use (surface.wgsl), fed by the same uniform packing (frame.py).
 """
 
 from __future__ import annotations

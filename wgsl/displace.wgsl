@@ -1,4 +1,4 @@
-// Read-back of the surface the water pass draws: surface_position() for given rest positions,
+// Read-back of the surface the water geometry draws: surface_position() for given rest positions,
 // so tests compare the GPU's own displacement with the float64 reference in waves.py.
 #include "common.wgsl"
 

@@ -1,5 +1,5 @@
 // The water surface as a function of the rest position: Gerstner waves, heightmap bumps and the
-// vertical bounce. Shared by the water pass and the displacement read-back (displace.wgsl), so
+// vertical bounce. Shared by the water geometry, the composite and the read-back (displace.wgsl), so
 // the tests check the very code that draws. Needs `water`, `heightmap` and `bump_sampler`.
 
 fn wave_theta(i: u32, xz: vec2<f32>) -> f32 {

@@ -2,7 +2,7 @@
 
 Reads: the star and nebula cubemaps and the sky gradient (procedural assets), sky and fog
 parameters. Writes: ``cube`` (rgba16float, six faces of ``sky.cubemap_size``), sampled by the
-sky background and by the water's reflection.
+composite pass, as the sky behind everything and in the water's reflection.
 Runs: only when one of its inputs changed. The original re-rendered it every frame at 2048^2,
 which on a software rasteriser costs more than the whole rest of the frame.
 """
