@@ -65,7 +65,7 @@ def render_float(renderer, scene) -> np.ndarray:
 def uv_of(corners: np.ndarray, xz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Grid coordinates (N, 2) of camera-relative plane points and the homogeneous w there.
 
-    The corners are the projector's image of a rectangle, so the bilinear map of grid_points is a
+    The corners are the projector's image of a rectangle, so the vertex shader's bilinear map is a
     homography (corner 3 = corners 1 + 2 - 0); invert it.
     """
     c = corners[:, [0, 2, 3]]

@@ -43,11 +43,6 @@ def reversed_z_projection(fov_y_deg: float, aspect: float, near: float) -> np.nd
     )
 
 
-def linear_depth(ndc_z, near: float):
-    """View distance along -Z from a reversed-Z infinite depth value."""
-    return near / np.maximum(ndc_z, 1e-30)
-
-
 @dataclass(frozen=True)
 class Camera:
     position: tuple[float, float, float]

@@ -125,10 +125,3 @@ def grid_corners(camera: Camera, bound: float, viewport_height: int, horizontal:
     if corners[0, 3] < 0.0:
         corners = -corners
     return corners
-
-
-def grid_points(corners: np.ndarray, uv: np.ndarray) -> np.ndarray:
-    """Camera-relative rest positions (N, 2) of grid coordinates ``uv`` (N, 2), as the vertex shader computes them."""
-    u, v = uv[:, :1], uv[:, 1:2]
-    h = (1 - u) * (1 - v) * corners[0] + u * (1 - v) * corners[1] + (1 - u) * v * corners[2] + u * v * corners[3]
-    return h[:, [0, 2]] / h[:, 3:4]
