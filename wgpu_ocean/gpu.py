@@ -47,10 +47,6 @@ class GpuContext:
         info = self.adapter.info
         return f"{info['device']} ({info['adapter_type']}, {info['backend_type']})"
 
-    @property
-    def is_software(self) -> bool:
-        return self.adapter.info["adapter_type"] == "CPU"
-
     def has(self, feature: str) -> bool:
         return feature in self.features
 
