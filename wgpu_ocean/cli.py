@@ -47,15 +47,21 @@ def scene_from_args(args):
     return apply_overrides(scene, args.overrides)
 
 
-def write_png(path: Path, image) -> None:
+def output_path(path: Path, option: str, suffix: str) -> Path:
+    """``path`` resolved, if a file ending in ``suffix`` can be written there; checked before rendering."""
+    path = path.resolve()
+    if path.suffix.lower() != suffix:
+        raise UsageError(f"{option} {path} is not allowed: the file name must end in {suffix}")
+    if not path.parent.is_dir():
+        raise UsageError(f"{option} {path}: folder {path.parent} does not exist")
+    return path
+
+
+def write_png(path: Path, image, option: str = "--out") -> None:
     """Write atomically: a failed or interrupted write leaves no half-written file."""
     import imageio.v3 as iio
 
-    path = path.resolve()
-    if path.suffix.lower() != ".png":
-        raise UsageError(f"--out {path} is not allowed: the file name must end in .png")
-    if not path.parent.is_dir():
-        raise UsageError(f"--out {path}: folder {path.parent} does not exist")
+    path = output_path(path, option, ".png")
     fd, tmp = tempfile.mkstemp(suffix=".png", dir=path.parent)
     os.close(fd)
     try:
@@ -68,8 +74,9 @@ def write_png(path: Path, image) -> None:
 
 def cmd_render(args) -> int:
     scene = scene_from_args(args)
-    if args.out.suffix.lower() != ".png":
-        raise UsageError(f"--out {args.out} is not allowed: the file name must end in .png")
+    output_path(args.out, "--out", ".png")
+    if args.stats:
+        output_path(args.stats, "--stats", ".json")
     from .renderer import VIEWS, WIREFRAME_PARTS, Renderer
 
     if args.view not in VIEWS:
@@ -111,10 +118,7 @@ def cmd_view(args) -> int:
     if args.screenshot is not None:
         if args.frames is None:
             raise UsageError("--screenshot needs --frames N: it saves the last of N frames")
-        if args.screenshot.suffix.lower() != ".png":
-            raise UsageError(f"--screenshot {args.screenshot} is not allowed: the file name must end in .png")
-        if not args.screenshot.resolve().parent.is_dir():
-            raise UsageError(f"--screenshot {args.screenshot}: folder {args.screenshot.resolve().parent} does not exist")
+        output_path(args.screenshot, "--screenshot", ".png")
     from . import viewer
 
     missing = viewer.missing_modules()

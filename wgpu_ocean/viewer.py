@@ -517,7 +517,7 @@ class Viewer:
         if self.surface_format.startswith("bgra"):
             image = image[..., ::-1]
         for path in paths:
-            write_png(path, np.ascontiguousarray(image))
+            write_png(path, np.ascontiguousarray(image), option="screenshot")
             self.message = f"wrote {path}"
 
     def _write_scene(self, path: Path, scene) -> None:
