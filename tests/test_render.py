@@ -142,6 +142,8 @@ BAD_INPUTS = [
     (["--set", "novalue"], "novalue"),
     (["--width", "0"], "width"),
     (["--width", "abc"], "width"),
+    (["--out", "/nonexistent-folder/frame.png"], "does not exist"),
+    (["--stats", "stats.txt"], "--stats"),
 ]
 
 
