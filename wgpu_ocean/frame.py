@@ -83,10 +83,12 @@ def bounce_offset(water, t: float) -> float:
 WATER_VIEWS = {"normals": 1, "fresnel": 2, "alpha": 3}
 
 
-def water_uniforms(scene, camera: Camera, corners: np.ndarray | None, grid_n: int, view: str = "final") -> np.ndarray:
+def water_uniforms(scene, camera: Camera, corners: np.ndarray | None, grid_n: int, view: str = "final",
+                   underwater: bool = False) -> np.ndarray:
     u = np.zeros((), dtype=struct_dtype("Water"))
     u["view"] = WATER_VIEWS.get(view, 0)
     u["vertex_normals"] = int(scene.water.vertex_normals)
+    u["underwater"], u["visibility"] = int(underwater), scene.water.visibility
     if corners is not None:
         u["corners"] = corners
     prepared = wavemath.prepare(scene.waves)

@@ -97,6 +97,8 @@ class WaterParams:
     local_scale: float = param(0.5, "resolution scale of the local reflection/refraction targets (0.5: under 1/255 RMSE, see README)", 0.25, 1.0)
     vertex_normals: bool = param(False, "the original's normals: finite differences of neighbouring grid vertices "
                                  "(false: exact per-pixel normals, independent of the grid)")
+    visibility: float = param(0.2, "seen from under the water: the distance, as a fraction of camera.far, "
+                              "over which light falls to 1/e", 0.001, 1.0)
 
 
 @dataclass

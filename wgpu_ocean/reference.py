@@ -43,9 +43,12 @@ def _bilinear_repeat(image: np.ndarray, uv: np.ndarray) -> np.ndarray:
 class SurfaceReference:
     """The float64 surface of ``scene`` relative to the render origin of ``camera``."""
 
-    def __init__(self, scene, camera: Camera):
+    def __init__(self, scene, camera: Camera, heights: np.ndarray | None = None):
+        """``heights``: the bump heightmap, if the caller holds it (else it is loaded)."""
         self.scene, self.origin = scene, camera.origin
-        self.heights = assets.asset("noise", size=HEIGHTMAP_SIZE).astype(np.float64)
+        if heights is None:
+            heights = assets.asset("noise", size=HEIGHTMAP_SIZE)
+        self.heights = heights.astype(np.float64)
         self.bounce = bounce_offset(scene.water, scene.time)
         self.horizontal_gain = sum(w.q * w.amplitude * w.frequency for w in wavemath.prepare(scene.waves))
 

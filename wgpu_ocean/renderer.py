@@ -47,8 +47,9 @@ from .passes.debug import DebugView
 from .passes.main_pass import DEPTH_FORMAT, NO_WATER, SURFACE_FORMAT
 from .passes.objects import LOCAL_COLOR_FORMAT, SceneObjects
 from .passes.sky_cubemap import SkyCubemapPass
-from .passes.water import WaterSurface, upload_heightmap
+from .passes.water import WaterSurface, bump_heightmap, upload_heightmap
 from .projected_grid import grid_corners
+from .reference import SurfaceReference
 from .shaders import struct_dtype
 from .timing import PassTimer
 
@@ -84,7 +85,9 @@ class Renderer:
         self.bump_sampler = device.create_sampler(mag_filter="linear", min_filter="linear",
                                                   address_mode_u="repeat", address_mode_v="repeat")
         self.sky_cubemap = SkyCubemapPass(device)
-        self.water = WaterSurface(self.ctx, color_format, self.frame_buffer, upload_heightmap(self.ctx), self.bump_sampler)
+        self.bump_heights = bump_heightmap()
+        self.water = WaterSurface(self.ctx, color_format, self.frame_buffer,
+                                  upload_heightmap(self.ctx, self.bump_heights), self.bump_sampler)
         self.composite = Composite(device, color_format, self.frame_buffer, self.water, self.sky_sampler)
         self.objects = SceneObjects(self.ctx, color_format, self.frame_buffer)
         self._nothing_color, self._nothing_depth = self._nothing_targets()
@@ -175,6 +178,11 @@ class Renderer:
     def camera(self, scene) -> Camera:
         return Camera.from_params(scene.camera, self.width / self.height)
 
+    def eye_under_water(self, scene, camera: Camera) -> bool:
+        """Whether the eye is below the displaced surface right above (or below) it, in float64."""
+        surface = SurfaceReference(scene, camera, self.bump_heights).height_above(np.zeros((1, 2)), iterations=8)
+        return camera.position[1] < surface[0]
+
     def encode(self, scene, color_view=None) -> wgpu.GPUCommandBuffer:
         """Record one frame of ``scene`` into ``color_view`` (None: the offscreen colour target);
         returns the command buffer to submit."""
@@ -186,7 +194,9 @@ class Renderer:
         self.objects.update(scene, camera.origin)
         corners = grid_corners(camera, wavemath.displacement_bound(scene), self.height, wavemath.horizontal_bound(scene))
         self.device.queue.write_buffer(self.frame_buffer, 0, frame_uniforms(scene, camera, self.width, self.height).tobytes())
-        self.water.update(water_uniforms(scene, camera, corners, scene.water.grid, self.view_mode), corners is not None)
+        underwater = self.eye_under_water(scene, camera)
+        self.water.update(water_uniforms(scene, camera, corners, scene.water.grid, self.view_mode, underwater),
+                          corners is not None)
         ran = {m.NAME: m.needed(self.objects) for m in (reflection, refraction, depth_prepass)}
 
         encoder = self.device.create_command_encoder(label="frame")

@@ -48,6 +48,8 @@ struct Water {
     grid_n: u32,                    // vertices per side
     view: u32,                      // what the composite writes for water: VIEW_* below
     vertex_normals: u32,            // 1: the original's per-vertex finite-difference normals
+    underwater: u32,                // 1: the eye is below the surface
+    visibility: f32,                // under water: distance (fractions of Frame.far) light falls to 1/e
 }
 
 // Water.view: the shaded water, or one of its inputs shown opaque (the debug views).

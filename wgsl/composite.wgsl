@@ -3,7 +3,8 @@
 // show through the soft edges), so each pixel is shaded once, whatever the density of the grid.
 // The main depth is attached read-only and the depth test picks each draw's pixels: fs_sky where
 // it is still cleared (0), fs_water where something was drawn. A branch would not do: a software
-// rasteriser runs both sides of it for every pixel.
+// rasteriser runs both sides of it for every pixel. With the eye under the water, everything is
+// seen through it: colours fade with distance towards the deep tint, and "nothing" is deep water.
 #include "common.wgsl"
 
 @group(0) @binding(0) var<uniform> frame: Frame;
@@ -107,22 +108,45 @@ fn shade_water(pixel: vec2<f32>, surface: vec4<f32>, depth: f32) -> vec4<f32> {
         case VIEW_NORMALS: { return vec4<f32>(srgb_to_linear(n * 0.5 + 0.5), 1.0); }
         case VIEW_FRESNEL: { return vec4<f32>(srgb_to_linear(vec3<f32>(fresnel)), 1.0); }
         case VIEW_ALPHA: { return vec4<f32>(srgb_to_linear(vec3<f32>(alpha)), 1.0); }
-        default: { return vec4<f32>(dithered(color, pixel, frame.dither), alpha); }
+        default: { return vec4<f32>(color, alpha); }
     }
+}
+
+// Seen from under the water: the deep tint lit by the sun, and how much of it lies in front of
+// something at view depth `distance` (Beer-Lambert over water.visibility).
+fn underwater_color() -> vec3<f32> {
+    return water.deep_color.rgb * clamp(frame.sun_dir.y, 0.0, 1.0);
+}
+
+fn underwater_amount(distance: f32) -> f32 {
+    return 1.0 - exp(-distance / max(water.visibility * frame.far, 1e-6));
 }
 
 @fragment
 fn fs_water(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     let surface = textureLoad(water_surface, vec2<i32>(position.xy), 0);
     if (surface.x == NO_WATER) {
-        return vec4<f32>(0.0);  // an object, already shaded by the main pass
+        // An object, already shaded by the main pass; under water, veiled by what lies in front.
+        if (water.underwater == 1u) {
+            return vec4<f32>(underwater_color(), underwater_amount(scene_distance(position.xy)));
+        }
+        return vec4<f32>(0.0);
     }
-    return shade_water(position.xy, surface, surface.z);
+    var shaded = shade_water(position.xy, surface, surface.z);
+    if (water.view != VIEW_SHADED) {
+        return shaded;
+    }
+    if (water.underwater == 1u) {
+        let distance = frame.near / max(surface.z, 1e-30);
+        shaded = vec4<f32>(mix(shaded.rgb, underwater_color(), underwater_amount(distance)), shaded.a);
+    }
+    return vec4<f32>(dithered(shaded.rgb, position.xy, frame.dither), shaded.a);
 }
 
 @fragment
 fn fs_sky(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     let far_point = frame.inv_view_proj * vec4<f32>(ndc_of(position.xy), 1e-6, 1.0);
     let direction = normalize(far_point.xyz / far_point.w - frame.eye.xyz);
-    return vec4<f32>(dithered(sky(direction), position.xy, frame.dither), 1.0);
+    let color = select(sky(direction), underwater_color(), water.underwater == 1u);
+    return vec4<f32>(dithered(color, position.xy, frame.dither), 1.0);
 }

@@ -24,9 +24,12 @@ def grid_indices(n: int) -> np.ndarray:
     return np.stack([a, a + 1, a + n, a + 1, a + n + 1, a + n], axis=1).ravel()
 
 
-def upload_heightmap(ctx):
+def bump_heightmap():
+    return assets.asset("noise", size=HEIGHTMAP_SIZE)
+
+
+def upload_heightmap(ctx, heights):
     """The bump heightmap, float32 where the adapter can filter it, else float16."""
-    heights = assets.asset("noise", size=HEIGHTMAP_SIZE)
     if ctx.has("float32-filterable"):
         fmt, data = wgpu.TextureFormat.r32float, heights.astype(np.float32)
     else:
