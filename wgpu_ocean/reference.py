@@ -48,7 +48,7 @@ class SurfaceReference:
         self.scene, self.origin = scene, camera.origin
         if heights is None:
             heights = assets.asset("noise", size=HEIGHTMAP_SIZE)
-        self.heights = heights.astype(np.float64)
+        self.heights = np.asarray(heights, dtype=np.float64)
         self.bounce = bounce_offset(scene.water, scene.time)
         self.horizontal_gain = sum(w.q * w.amplitude * w.frequency for w in wavemath.prepare(scene.waves))
 

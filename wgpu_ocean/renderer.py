@@ -85,7 +85,7 @@ class Renderer:
         self.bump_sampler = device.create_sampler(mag_filter="linear", min_filter="linear",
                                                   address_mode_u="repeat", address_mode_v="repeat")
         self.sky_cubemap = SkyCubemapPass(device)
-        self.bump_heights = bump_heightmap()
+        self.bump_heights = bump_heightmap().astype(np.float64)  # float64 once, for eye_under_water
         self.water = WaterSurface(self.ctx, color_format, self.frame_buffer,
                                   upload_heightmap(self.ctx, self.bump_heights), self.bump_sampler)
         self.composite = Composite(device, color_format, self.frame_buffer, self.water, self.sky_sampler)
