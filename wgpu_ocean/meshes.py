@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import assets
+from .vertex_order import grid_cells, grid_stride
 from .params import ParamError
 
 TERRAIN_KEY = "terrain"
@@ -46,20 +47,24 @@ class Placement:
 
 
 def heightfield_geometry(heights: np.ndarray) -> Geometry:
-    """A unit-square grid (x, z in [-0.5, 0.5]) with y = heights; row = z, column = x."""
+    """A unit-square grid (x, z in [-0.5, 0.5]) with y = heights; row = z, column = x.
+
+    Vertex rows are padded to vertex_order.grid_stride (the padding is never drawn)."""
     n = heights.shape[0]
+    stride = grid_stride(n)
     h = heights.astype(np.float64)
     c = np.linspace(-0.5, 0.5, n)
     x, z = np.meshgrid(c, c)
-    positions = np.stack([x, h, z], axis=-1).reshape(-1, 3)
+    positions = np.stack([x, h, z], axis=-1)
     # Local normals of the unit-square field; scaled placements renormalise them in the shader.
     dhdx = np.gradient(h, c, axis=1)
     dhdz = np.gradient(h, c, axis=0)
-    normals = np.stack([-dhdx, np.ones_like(h), -dhdz], axis=-1).reshape(-1, 3)
-    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
-    i = np.arange(n - 1, dtype=np.uint32)
-    a = (i[:, None] * n + i[None, :]).ravel()  # the cell's (x0, z0) corner
-    b, c0, d = a + 1, a + n, a + n + 1  # (x1, z0), (x0, z1), (x1, z1)
+    normals = np.stack([-dhdx, np.ones_like(h), -dhdz], axis=-1)
+    normals /= np.linalg.norm(normals, axis=-1, keepdims=True)
+    padding = ((0, 0), (0, stride - n), (0, 0))
+    positions = np.pad(positions, padding).reshape(-1, 3)
+    normals = np.pad(normals, padding, constant_values=0.0).reshape(-1, 3)
+    a, b, c0, d = grid_cells(n, stride).T  # corners (x0, z0), (x1, z0), (x0, z1), (x1, z1)
     indices = np.stack([a, c0, b, b, c0, d], axis=1).ravel()
     return Geometry(positions, normals, indices)
 

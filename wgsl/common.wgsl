@@ -50,6 +50,7 @@ struct Water {
     vertex_normals: u32,            // 1: the original's per-vertex finite-difference normals
     underwater: u32,                // 1: the eye is below the surface
     visibility: f32,                // under water: distance (fractions of Frame.far) light falls to 1/e
+    grid_stride: u32,               // vertex ids per grid row, >= grid_n (see passes/water.py)
 }
 
 // Water.view: the shaded water, or one of its inputs shown opaque (the debug views).

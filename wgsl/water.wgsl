@@ -34,8 +34,8 @@ fn vertex_normal(column: f32, row: f32) -> vec3<f32> {
 
 @vertex
 fn vs_main(@builtin(vertex_index) vertex_index: u32) -> VertexOut {
-    let column = f32(vertex_index % water.grid_n);
-    let row = f32(vertex_index / water.grid_n);
+    let column = f32(vertex_index % water.grid_stride);
+    let row = f32(vertex_index / water.grid_stride);
     let xz = grid_rest_position(grid_uv(column, row));
     var out: VertexOut;
     out.clip = frame.view_proj * vec4<f32>(surface_position(xz), 1.0);

@@ -12,16 +12,16 @@ import wgpu
 
 from .. import assets
 from ..shaders import load_wgsl, struct_dtype
+from ..vertex_order import grid_cells, grid_stride
 from .main_pass import depth_state, main_targets
 
 HEIGHTMAP_SIZE = 256
 
 
-def grid_indices(n: int) -> np.ndarray:
-    """Two triangles per cell of an n x n vertex grid whose vertex id is row * n + column."""
-    i = np.arange(n - 1, dtype=np.uint32)
-    a = (i[:, None] * n + i[None, :]).ravel()  # top-left vertex of each cell
-    return np.stack([a, a + 1, a + n, a + 1, a + n + 1, a + n], axis=1).ravel()
+def grid_indices(n: int, stride: int) -> np.ndarray:
+    """Two triangles per cell of the n x n grid, in the cache-friendly order of vertex_order.py."""
+    a, b, c, d = grid_cells(n, stride).T
+    return np.stack([a, b, c, b, d, c], axis=1).ravel()
 
 
 def bump_heightmap():
@@ -93,7 +93,8 @@ class WaterSurface:
 
     def _ensure_grid(self, n: int) -> None:
         if n != self.grid_n:
-            indices = grid_indices(n)
+            self.grid_stride = grid_stride(n)
+            indices = grid_indices(n, self.grid_stride)
             self.index_buffer = self.device.create_buffer_with_data(data=indices, usage=wgpu.BufferUsage.INDEX)
             self.index_count = len(indices)
             self.grid_n = n
@@ -101,6 +102,7 @@ class WaterSurface:
     def update(self, uniforms: np.ndarray, visible: bool) -> None:
         self.visible = visible
         self._ensure_grid(int(uniforms["grid_n"]))
+        uniforms["grid_stride"] = self.grid_stride
         self.device.queue.write_buffer(self.uniforms, 0, uniforms.tobytes())
 
     def draw(self, rpass, wireframe: bool = False) -> None:
