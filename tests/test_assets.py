@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from wgpu_ocean import assets
+from wgpu_ocean.colour import linear_to_srgb, srgb_to_linear
 from wgpu_ocean.assets import (
     asset,
     cache_path,
@@ -169,8 +170,8 @@ def test_star_dots_are_small():
 
 def _renderer_intensity(rgba: np.ndarray) -> np.ndarray:
     """C as the sky pass computes it: sRGB-encode(Rec.709 luma(linear colour))."""
-    lin = assets._srgb_decode(rgba[..., :3] / 255.0)
-    return assets._srgb_encode(assets._luma(lin))
+    lin = srgb_to_linear(rgba[..., :3] / 255.0)
+    return linear_to_srgb(assets._luma(lin))
 
 
 def test_nebula_intensity_is_spread_over_0_1():

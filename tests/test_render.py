@@ -198,7 +198,8 @@ def test_changing_the_local_scale_renders_the_next_frame_right(renderer):
 
 def test_under_water_the_view_is_through_water(renderer):
     """Below the surface, 'nothing' is deep water lit by the sun, not the sky cube's lower half."""
-    from wgpu_ocean.frame import DEEP_TINT, srgb_to_linear, sun_direction
+    from wgpu_ocean.colour import linear_to_srgb, srgb_to_linear
+    from wgpu_ocean.frame import DEEP_TINT, sun_direction
 
     scene = apply_overrides(default_scene(), ["terrain.enabled=false", "camera.position=0,-3,70", "camera.pitch=-30"])
     camera = renderer.camera(scene)
@@ -206,6 +207,6 @@ def test_under_water_the_view_is_through_water(renderer):
     assert not renderer.eye_under_water(default_scene(), renderer.camera(default_scene()))
     image = renderer.render(scene)[..., :3].astype(float)
     linear = srgb_to_linear(DEEP_TINT) * sun_direction(scene.sky.time_of_day)[1]
-    expected = 255 * np.where(linear <= 0.0031308, linear * 12.92, 1.055 * linear ** (1 / 2.4) - 0.055)
+    expected = 255 * linear_to_srgb(linear)
     bottom = image[-SIZE // 4:].reshape(-1, 3)
     assert np.all(np.abs(bottom.mean(axis=0) - expected) < 1.5), (bottom.mean(axis=0), expected)

@@ -49,6 +49,8 @@ from typing import Callable
 
 import numpy as np
 
+from .colour import linear_to_srgb, srgb_to_linear
+
 try:  # Python 3.11+
     import tomllib
 except ModuleNotFoundError:  # pragma: no cover - Python 3.10
@@ -72,24 +74,6 @@ _LUMA = np.array([0.2126, 0.7152, 0.0722])
 def _luma(linear: np.ndarray) -> np.ndarray:
     """Rec.709 luma of (..., 3) linear colour, written out (no BLAS matmul: fixed order)."""
     return _LUMA[0] * linear[..., 0] + _LUMA[1] * linear[..., 1] + _LUMA[2] * linear[..., 2]
-
-
-def _srgb_encode(linear: np.ndarray) -> np.ndarray:
-    """Linear 0..1 -> sRGB display 0..1 (the standard piecewise curve)."""
-    x = np.clip(linear, 0.0, 1.0)
-    out = 12.92 * x
-    curve = x > 0.0031308  # only these need the (slow) power; the star sky is mostly below
-    out[curve] = 1.055 * np.power(x[curve], 1.0 / 2.4) - 0.055
-    return out
-
-
-def _srgb_decode(display: np.ndarray) -> np.ndarray:
-    """sRGB display 0..1 -> linear 0..1."""
-    x = np.clip(display, 0.0, 1.0)
-    out = x / 12.92
-    curve = x > 0.04045
-    out[curve] = np.power((x[curve] + 0.055) / 1.055, 2.4)
-    return out
 
 
 def _to_unorm8(display: np.ndarray) -> np.ndarray:
@@ -308,7 +292,7 @@ def star_cubemap(size: int = 512, seed: int = 1) -> np.ndarray:
                 ok = (w > 0) & (ix >= 0) & (ix < size) & (iy >= 0) & (iy < size)
                 # add.at accumulates overlapping stars in index order: deterministic.
                 np.add.at(linear[f], (iy[ok], ix[ok]), (w[ok] * w[ok])[:, None] * c[ok])
-    return _rgba8(_srgb_encode(linear + _STAR_BACKGROUND))
+    return _rgba8(linear_to_srgb(linear + _STAR_BACKGROUND))
 
 
 # --------------------------------------------------------------------------------------
@@ -344,19 +328,19 @@ def nebula_cubemap(size: int = 256, seed: int = 1) -> np.ndarray:
     # Tint parameter t in [0, 1] from a smooth 3-octave field, piecewise blue->violet->pink.
     t = _fbm(noise, dirs * 1.1, 3, tint_offsets)
     t = ((t - t.min()) / (t.max() - t.min()))[..., None]
-    tints = _srgb_decode(_NEBULA_TINTS)
+    tints = srgb_to_linear(_NEBULA_TINTS)
     tints = tints / _luma(tints)[:, None]  # each tint now has luma 1 (to rounding)
     low = tints[0] + (tints[1] - tints[0]) * np.clip(2.0 * t, 0.0, 1.0)
     tint = low + (tints[2] - tints[1]) * np.clip(2.0 * t - 1.0, 0.0, 1.0)
 
     # colour = Y * (white + s * (tint - white)) keeps luma(colour) = Y for any s (luma is
     # linear and white, tint both have luma 1); cap s so no channel exceeds 1.
-    luma = _srgb_decode(intensity)[..., None]
+    luma = srgb_to_linear(intensity)[..., None]
     excess = np.max(tint, axis=-1, keepdims=True) - 1.0
     s_max = (1.0 / np.maximum(luma, 1e-12) - 1.0) / np.maximum(excess, 1e-12)
     s = np.minimum(_NEBULA_SATURATION, s_max)
     linear = luma * (1.0 + s * (tint - 1.0))
-    return _rgba8(_srgb_encode(linear))
+    return _rgba8(linear_to_srgb(linear))
 
 
 # --------------------------------------------------------------------------------------

@@ -27,7 +27,7 @@ import numpy as np
 import wgpu
 
 from . import waves as wavemath
-from .frame import srgb_to_linear
+from .colour import srgb_to_linear
 from .params import apply_overrides
 from .reference import SurfaceReference, pixel_rays, ray_surface_distance
 

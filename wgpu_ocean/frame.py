@@ -12,17 +12,13 @@ import numpy as np
 
 from . import waves as wavemath
 from .camera import Camera
+from .colour import srgb_to_linear
 from .shaders import struct_dtype
 
 # The original's tint colours are display values; the water shades in linear light.
 DEEP_TINT = (0.0, 0.341, 0.482)
 SHALLOW_TINT = (0.3, 0.941, 0.903)
 DITHER_STEPS = 1.0
-
-
-def srgb_to_linear(c) -> np.ndarray:
-    c = np.asarray(c, dtype=np.float64)
-    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
 
 
 def sun_direction(hours: float) -> np.ndarray:

@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
-from ..frame import srgb_to_linear
+from ..colour import srgb_to_linear
 from ..meshes import GeometryCache, scene_placements
 from ..shaders import load_wgsl, struct_dtype
 from .main_pass import depth_state, main_targets
