@@ -77,13 +77,10 @@ def cmd_render(args) -> int:
     output_path(args.out, "--out", ".png")
     if args.stats:
         output_path(args.stats, "--stats", ".json")
-    from .renderer import VIEWS, WIREFRAME_PARTS, Renderer
+    from .renderer import Renderer, check_modes
 
-    if args.view not in VIEWS:
-        raise UsageError(f"--view {args.view!r} is not allowed: choose one of {', '.join(VIEWS)}")
     wireframe = {part.strip() for part in args.wireframe.split(",") if part.strip()} if args.wireframe else set()
-    if wireframe - set(WIREFRAME_PARTS):
-        raise UsageError(f"--wireframe {args.wireframe!r} is not allowed: a comma list of {', '.join(WIREFRAME_PARTS)}")
+    check_modes(args.view, wireframe)
     renderer = Renderer(args.width, args.height, adapter=args.adapter)
     renderer.view_mode, renderer.wireframe = args.view, wireframe
     print(f"adapter: {renderer.ctx.description}")

@@ -58,6 +58,16 @@ VIEWS = ("final", "reflection", "refraction", "depth", "normals", "fresnel", "al
 WIREFRAME_PARTS = ("water", "terrain", "objects")
 
 
+def check_modes(view: str, wireframe) -> None:
+    """ValueError naming a view mode or wireframe part that does not exist (checked before any GPU work)."""
+    if view not in VIEWS:
+        raise ValueError(f"--view {view!r} is not allowed: choose one of {', '.join(VIEWS)}")
+    unknown = set(wireframe) - set(WIREFRAME_PARTS)
+    if unknown:
+        raise ValueError(f"--wireframe {', '.join(sorted(unknown))} is not allowed: "
+                         f"a comma list of {', '.join(WIREFRAME_PARTS)}")
+
+
 @dataclass
 class FrameStats:
     """What the last frame did: the passes that ran, in order, and how long each took."""
@@ -164,12 +174,7 @@ class Renderer:
         )
 
     def _check_modes(self) -> None:
-        if self.view_mode not in VIEWS:
-            raise ValueError(f"view {self.view_mode!r} is not allowed: choose one of {', '.join(VIEWS)}")
-        unknown = set(self.wireframe) - set(WIREFRAME_PARTS)
-        if unknown:
-            raise ValueError(f"wireframe {', '.join(sorted(unknown))} is not allowed: "
-                             f"choose from {', '.join(WIREFRAME_PARTS)}")
+        check_modes(self.view_mode, self.wireframe)
         if self.wireframe and not self.can_wireframe:
             raise ValueError("wireframe needs the polygon-mode-line feature, which this adapter lacks")
 
