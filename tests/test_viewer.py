@@ -224,3 +224,32 @@ def test_view_without_a_display_is_a_one_line_error():
                             env=dict(env, PYTHONPATH=str(ROOT)), capture_output=True, text=True, timeout=60)
     assert result.returncode == 2
     assert result.stderr.count("\n") == 1 and "no display" in result.stderr
+
+
+def test_scripted_render_mode_and_wireframe_match_render(display, tmp_path):
+    """The `view` and `wireframe` events take the panel's controls; the frames equal render's."""
+    normals, lines = tmp_path / "normals.png", tmp_path / "lines.png"
+    still = [*FAST, "--set", "water.animate=false"]
+    run_script(display, tmp_path, f"""
+events = [
+  {{ t = 0.0, type = "view", mode = "normals" }},
+  {{ t = 0.0, type = "screenshot", path = "{normals}" }},
+  {{ t = 0.05, type = "view", mode = "final" }},
+  {{ t = 0.05, type = "wireframe", parts = ["water"] }},
+  {{ t = 0.05, type = "screenshot", path = "{lines}" }},
+  {{ t = 0.05, type = "quit" }},
+]
+""", "--size", "128x128", *still)
+    assert_same(image(normals), rendered(display, tmp_path, 128, 128, *still, "--view", "normals"))
+    assert_same(image(lines), rendered(display, tmp_path, 128, 128, *still, "--wireframe", "water"))
+    assert np.abs(image(lines) - image(normals)).mean() > 20
+
+
+def test_bad_render_mode_event_is_a_one_line_error(display, tmp_path):
+    script = tmp_path / "script.toml"
+    script.write_text('[[events]]\nt = 0\ntype = "view"\nmode = "xray"\n')
+    env = dict(os.environ, DISPLAY=display, PYTHONPATH=str(ROOT))
+    result = subprocess.run([sys.executable, "-m", "wgpu_ocean.cli", "view", "--script", str(script), "--size", "64x64"],
+                            env=env, text=True, capture_output=True, timeout=60)
+    errors = [line for line in result.stderr.splitlines() if "XDG_RUNTIME_DIR" not in line]
+    assert result.returncode == 2 and len(errors) == 1 and "xray" in errors[0], result.stderr

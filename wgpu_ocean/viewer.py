@@ -54,6 +54,14 @@ Script format (``--script FILE``, TOML)::
     type = "save_scene"                 # the scene of this frame as TOML (``render --scene``)
     path = "scene.toml"
     [[events]]
+    t = 2.5
+    type = "view"                       # render mode, as render --view: final, reflection, ...
+    mode = "normals"
+    [[events]]
+    t = 2.5
+    type = "wireframe"                  # parts drawn as lines, as render --wireframe ([] for none)
+    parts = ["water"]
+    [[events]]
     t = 3.0
     type = "quit"
 
@@ -174,6 +182,8 @@ EVENT_FIELDS = {
     "resize": {"width": int, "height": int},
     "screenshot": {"path": str},
     "save_scene": {"path": str},
+    "view": {"mode": str},
+    "wireframe": {"parts": list},
     "quit": {},
 }
 OPTIONAL_FIELDS = {"screenshot": {"panel": bool}}
@@ -416,6 +426,17 @@ class Viewer:
             self.captures.append((Path(d["path"]), d.get("panel", False)))
         elif event.type == "save_scene":
             self.scene_saves.append(Path(d["path"]))
+        elif event.type in ("view", "wireframe"):
+            # The panel's render-mode and wireframe controls, checked as the command line checks them.
+            from .renderer import check_modes
+
+            mode = d.get("mode", self.renderer.view_mode)
+            parts = set(d.get("parts", self.renderer.wireframe))
+            try:
+                check_modes(mode, parts)
+            except ValueError as error:
+                raise ScriptError(f"script event at t = {event.t}: {error}") from None
+            self.renderer.view_mode, self.renderer.wireframe = mode, parts
         elif event.type == "quit":
             self.quit()
 
