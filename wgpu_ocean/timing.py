@@ -33,8 +33,8 @@ class PassTimer:
     def begin(self) -> None:
         self.names = []
 
-    def writes(self, name: str, index: int = 0) -> dict | None:
-        """``timestamp_writes`` for one render pass (``index`` tells repeated passes apart)."""
+    def writes(self, name: str) -> dict | None:
+        """``timestamp_writes`` for one render pass; passes of the same name add up."""
         if not self.enabled or len(self.names) == MAX_PASSES:
             return None
         i = len(self.names)

@@ -116,7 +116,7 @@ class SkyCubemapPass:
             self.device.queue.write_buffer(buf, 0, sky_uniforms(scene, face, size).tobytes())
             rpass = encoder.begin_render_pass(
                 color_attachments=[{"view": view, "load_op": "clear", "store_op": "store", "clear_value": (0, 0, 0, 1)}],
-                timestamp_writes=timer.writes(self.name, face) if timer else None,
+                timestamp_writes=timer.writes(self.name) if timer else None,
             )
             rpass.set_pipeline(self.pipeline)
             rpass.set_bind_group(0, group)
