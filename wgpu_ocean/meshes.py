@@ -29,6 +29,7 @@ class Geometry:
     positions: np.ndarray  # (n, 3) float64
     normals: np.ndarray  # (n, 3) float64
     indices: np.ndarray  # (m * 3,) uint32, counter-clockwise from outside
+    y_extent: tuple[float, float]  # local y range of the drawn vertices (padding excluded)
 
     def vertex_data(self) -> np.ndarray:
         """Interleaved float32 (position, normal) rows, as the objects pass reads them."""
@@ -66,28 +67,22 @@ def heightfield_geometry(heights: np.ndarray) -> Geometry:
     normals = np.pad(normals, padding, constant_values=0.0).reshape(-1, 3)
     a, b, c0, d = grid_cells(n, stride).T  # corners (x0, z0), (x1, z0), (x0, z1), (x1, z1)
     indices = np.stack([a, c0, b, b, c0, d], axis=1).ravel()
-    return Geometry(positions, normals, indices)
+    return Geometry(positions, normals, indices, (float(h.min()), float(h.max())))
 
 
 def terrain_geometry(seed: int, resolution: int) -> Geometry:
     return heightfield_geometry(assets.asset("terrain", resolution=resolution, seed=seed))
 
 
-def terrain_placement(terrain) -> Placement:
-    """The heightfield scaled to terrain.size by terrain.height, centred at terrain.center.
+def terrain_key(terrain) -> tuple:
+    return (TERRAIN_KEY, terrain.seed, terrain.resolution)
 
-    Heights run from about -0.35 (the seabed at the border) to 1.0, so the peak stands
-    terrain.height above the water and the border lies below it.
-    """
-    heights = assets.asset("terrain", resolution=terrain.resolution, seed=terrain.seed)
-    lo, hi = float(heights.min()) * terrain.height, float(heights.max()) * terrain.height
-    return Placement(
-        key=(TERRAIN_KEY, terrain.seed, terrain.resolution),
-        anchor=(terrain.center[0], 0.0, terrain.center[1]),
-        scale=(terrain.size, terrain.height, terrain.size),
-        color=None,
-        y_range=(lo, hi),
-    )
+
+def placement(key, anchor, scale, color, cache: "GeometryCache") -> Placement:
+    """A mesh drawn at anchor + scale * local; its world y range (for the local passes) from the geometry."""
+    lo, hi = cache.get(key).y_extent
+    ys = (anchor[1] + scale[1] * lo, anchor[1] + scale[1] * hi)
+    return Placement(key, tuple(anchor), tuple(scale), None if color is None else tuple(color), (min(ys), max(ys)))
 
 
 def load_obj(path: str, where: str = "object") -> Geometry:
@@ -108,7 +103,8 @@ def load_obj(path: str, where: str = "object") -> Geometry:
     if not np.isfinite(vertices).all() or faces.min() < 0 or faces.max() >= len(vertices):
         raise ParamError(f"{where} = {path!r}: malformed OBJ file (bad vertex or face data)")
     normals = np.asarray(mesh.vertex_normals, dtype=np.float64)
-    return Geometry(vertices, normals, faces.astype(np.uint32).ravel())
+    return Geometry(vertices, normals, faces.astype(np.uint32).ravel(),
+                    (float(vertices[:, 1].min()), float(vertices[:, 1].max())))
 
 
 class GeometryCache:
@@ -129,19 +125,23 @@ class GeometryCache:
 
 
 def reversed_winding(geometry: Geometry) -> Geometry:
-    return Geometry(geometry.positions, geometry.normals, geometry.indices.reshape(-1, 3)[:, ::-1].ravel().copy())
+    return Geometry(geometry.positions, geometry.normals, geometry.indices.reshape(-1, 3)[:, ::-1].ravel().copy(),
+                    geometry.y_extent)
 
 
 def scene_placements(scene, cache: GeometryCache) -> list[Placement]:
-    """Every mesh the scene draws, terrain first; loads OBJ files on first sight (ParamError if bad)."""
+    """Every mesh the scene draws, terrain first; loads OBJ files on first sight (ParamError if bad).
+
+    The terrain's heightfield (heights about -0.35 at the seabed border to 1.0) is scaled to
+    terrain.size by terrain.height and centred at terrain.center, so its peak stands terrain.height
+    above the water and its border lies below it. Colour None: terrain colours by height and slope.
+    """
     placements = []
-    if scene.terrain.enabled and scene.terrain.height > 0:
-        placements.append(terrain_placement(scene.terrain))
+    terrain = scene.terrain
+    if terrain.enabled and terrain.height > 0:
+        placements.append(placement(terrain_key(terrain), (terrain.center[0], 0.0, terrain.center[1]),
+                                    (terrain.size, terrain.height, terrain.size), None, cache))
     for i, obj in enumerate(scene.objects):
         mirrored = bool(np.prod(obj.scale) < 0)
-        key = ("obj", obj.path, mirrored, i)
-        local = cache.get(key).positions[:, 1]
-        ys = obj.position[1] + obj.scale[1] * np.array([local.min(), local.max()])
-        placements.append(Placement(key, tuple(obj.position), tuple(obj.scale), tuple(obj.color),
-                                    (float(ys.min()), float(ys.max()))))
+        placements.append(placement(("obj", obj.path, mirrored, i), obj.position, obj.scale, obj.color, cache))
     return placements
