@@ -389,14 +389,7 @@ class Viewer:
         if width > 0 and height > 0 or self.canvas.get_closed():
             return
         self.clock += self.fixed_step
-        try:
-            self._run_due_events()
-        except Exception as e:
-            self.failure = e
-            self.closing = True
-        if self.closing:
-            self.canvas.close()
-        else:
+        if not self._guarded(self._run_due_events):
             self.loop.call_later(0.001, self._paused_tick)
 
     # -- script --------------------------------------------------------------------------------
@@ -469,13 +462,18 @@ class Viewer:
         return dt
 
     def draw(self) -> None:
+        self._guarded(self._draw)
+
+    def _guarded(self, step) -> bool:
+        """Run one step of the loop; a failure (reported by run()) or a quit closes the window. True if closed."""
         try:
-            self._draw()
+            step()
         except Exception as e:
             self.failure = e
             self.closing = True
         if self.closing:
             self.canvas.close()
+        return self.closing
 
     def _draw(self) -> None:
         start = time.perf_counter()
