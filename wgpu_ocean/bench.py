@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 import wgpu
+from tqdm import tqdm
 
 from . import waves as wavemath
 from .colour import srgb_to_linear
@@ -56,22 +57,6 @@ CREATE_METHODS = ("create_buffer", "create_buffer_with_data", "create_texture", 
 def percentiles(values) -> dict:
     v = np.asarray(values, dtype=np.float64)
     return {"median": float(np.median(v)), "p10": float(np.percentile(v, 10)), "p90": float(np.percentile(v, 90))}
-
-
-class Progress:
-    """A one-line progress bar on stderr."""
-
-    def __init__(self, total: int, label: str, stream=None):
-        # sys.stderr looked up now, not at import: it may have been replaced since.
-        self.total, self.label, self.stream, self.done = max(total, 1), label, stream or sys.stderr, 0
-
-    def step(self) -> None:
-        self.done += 1
-        filled = int(30 * self.done / self.total)
-        self.stream.write(f"\r{self.label:<28} [{'#' * filled}{'.' * (30 - filled)}] {self.done}/{self.total}")
-        if self.done >= self.total:
-            self.stream.write("\n")
-        self.stream.flush()
 
 
 class CreationCounter:
@@ -155,22 +140,22 @@ def time_frames(renderer, scene, frames: int, warmup: int, label: str, per_frame
     """
     scene = copy.deepcopy(scene)
     start_time = scene.time
-    progress = Progress(warmup + frames, label)
     frame_ms, pass_ms, floor_ms, created = [], {}, [], []
-    for i in range(warmup + frames):
-        scene.time = start_time + i * FRAME_DT
-        if per_frame is not None:
-            per_frame(renderer)
-        before = counter.count if counter else 0
-        ms, passes = render_frame(renderer, scene)
-        if i >= warmup:
-            frame_ms.append(ms)
-            created.append((counter.count if counter else 0) - before)
-            for name, value in passes.items():
-                pass_ms.setdefault(name, []).append(value)
-            if floor is not None:
-                floor_ms.append(floor.frame_ms())
-        progress.step()
+    with tqdm(total=warmup + frames, desc=label, unit="frame", file=sys.stderr) as progress:
+        for i in range(warmup + frames):
+            scene.time = start_time + i * FRAME_DT
+            if per_frame is not None:
+                per_frame(renderer)
+            before = counter.count if counter else 0
+            ms, passes = render_frame(renderer, scene)
+            if i >= warmup:
+                frame_ms.append(ms)
+                created.append((counter.count if counter else 0) - before)
+                for name, value in passes.items():
+                    pass_ms.setdefault(name, []).append(value)
+                if floor is not None:
+                    floor_ms.append(floor.frame_ms())
+            progress.update()
     result = {"frame_ms": percentiles(frame_ms), "passes": {k: percentiles(v) for k, v in pass_ms.items()},
               "created_per_frame": float(np.median(created)) if created else 0.0}
     if floor is not None:
