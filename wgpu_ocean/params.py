@@ -15,6 +15,9 @@ Conventions:
 - Functions here never mutate the scene they are given; the dataclasses themselves are
   mutable so the viewer can animate fields in place, and must call ``validate`` if it
   writes values it did not get from here.
+- ``[[keyframes]]`` hold values of parameters at scene times; they are not parameters
+  themselves. Each field says how it moves between keyframes (``motion``, see MOTIONS);
+  keyframes.py interpolates. Only float parameters and float vectors can be keyframed.
 """
 
 import copy
@@ -39,20 +42,30 @@ MAX_WAVES = 4  # the water shader has room for 4 Gerstner waves, as in the origi
 # Below this length a wave direction cannot be normalised reliably (float32 on the GPU).
 _MIN_DIRECTION_LENGTH = 1e-6
 
+# How a keyframed parameter moves between its keyframes (keyframes.py implements each).
+MOTIONS = {
+    "smooth": "monotone cubic per component: never overshoots its keys, so it stays in range",
+    "angle": "degrees, the short way round (keys unwrapped to within 180 of the previous one)",
+    "path": "a point on a centripetal Catmull-Rom spline through the keys",
+    "heading": "an xz direction: its angle the short way round, its length smoothly",
+}
+KEYFRAMES = "keyframes"  # the Scene field that holds them
+
 
 class ParamError(ValueError):
     """A bad parameter. Its str is one line naming the key, the bad value and what is allowed."""
 
 
-def param(default: Any, doc: str, lo: float | None = None, hi: float | None = None) -> Any:
-    """A parameter field; ``default=MISSING`` makes it required."""
-    return field(default=default, metadata={"doc": doc, "range": (lo, hi)})
+def param(default: Any, doc: str, lo: float | None = None, hi: float | None = None, motion: str = "smooth") -> Any:
+    """A parameter field; ``default=MISSING`` makes it required. ``motion``: one of MOTIONS."""
+    return field(default=default, metadata={"doc": doc, "range": (lo, hi), "motion": motion})
 
 
 @dataclass
 class CameraParams:
-    position: tuple[float, float, float] = param((0.0, 4.0, 70.0), "eye position in world units (+Y up, water at y = 0)")
-    yaw: float = param(-90.0, "heading in degrees about +Y; -90 looks down -Z", -360.0, 360.0)
+    position: tuple[float, float, float] = param((0.0, 4.0, 70.0), "eye position in world units (+Y up, water at y = 0)",
+                                                 motion="path")
+    yaw: float = param(-90.0, "heading in degrees about +Y; -90 looks down -Z", -360.0, 360.0, motion="angle")
     pitch: float = param(0.0, "elevation in degrees above the horizon", -89.0, 89.0)
     fov: float = param(72.0, "vertical field of view in degrees", 15.0, 105.0)
     near: float = param(0.1, "near clip plane distance", 1e-4, 10.0)
@@ -109,7 +122,8 @@ class WaveParams:
     frequency: float = param(0.0, "frequency w", 0.0, 1.0)
     speed: float = param(0.0, "phase constant phi: theta = w (D . xz) + phi t", 0.0, 10.0)
     steepness: float = param(0.0, "steepness Q: 0 gives sine waves, 1 sharp crests", 0.0, 1.0)
-    direction: tuple[float, float] = param((1.0, 0.0), "xz travel direction D, any non-zero length (normalised by the renderer)")
+    direction: tuple[float, float] = param((1.0, 0.0), "xz travel direction D, any non-zero length (normalised by the renderer)",
+                                           motion="heading")
 
 
 @dataclass
@@ -118,7 +132,7 @@ class TerrainParams:
     seed: int = param(7, "seed of the terrain heightfield", 0)
     height: float = param(12.0, "peak height above the sea floor base", 0.0, 100.0)
     size: float = param(60.0, "side of the square heightfield in world units", 1.0, 1000.0)
-    center: tuple[float, float] = param((0.0, 20.0), "xz centre of the heightfield")
+    center: tuple[float, float] = param((0.0, 20.0), "xz centre of the heightfield", motion="path")
     resolution: int = param(257, "heightfield vertices per side", 17, 1025)
 
 
@@ -127,7 +141,7 @@ class ObjectParams:
     """A mesh from an OBJ file. The loader stores ``path`` absolute (see ``scene_from_dict``)."""
 
     path: str = param(MISSING, "OBJ file; relative paths are resolved against the scene file's folder")
-    position: tuple[float, float, float] = param((0.0, 0.0, 0.0), "world position")
+    position: tuple[float, float, float] = param((0.0, 0.0, 0.0), "world position", motion="path")
     scale: tuple[float, float, float] = param((1.0, 1.0, 1.0), "per-axis scale")
     color: tuple[float, float, float] = param((0.6, 0.6, 0.6), "base colour (RGB)", 0.0, 1.0)
 
@@ -142,6 +156,18 @@ def _default_waves() -> list[WaveParams]:
 
 
 @dataclass
+class Keyframe:
+    """Values that parameters pass through at scene time ``t`` (seconds, the ``time`` parameter).
+
+    ``values`` maps dotted keys (``camera.position``, ``waves.0.amplitude``) to values of the
+    parameter's type, vectors as tuples. Not a parameter section: its keys are the scene's.
+    """
+
+    t: float
+    values: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass
 class Scene:
     camera: CameraParams = field(default_factory=CameraParams)
     sky: SkyParams = field(default_factory=SkyParams)
@@ -151,6 +177,7 @@ class Scene:
     waves: list[WaveParams] = field(default_factory=_default_waves)
     time: float = param(0.0, "wave animation time in seconds", 0.0, 1e9)
     objects: list[ObjectParams] = field(default_factory=list)
+    keyframes: list[Keyframe] = field(default_factory=list)
 
 
 def default_scene() -> Scene:
@@ -187,6 +214,8 @@ def _leaves(scene: Scene):
     """(key, owner, field) for every parameter field of the scene, in declaration order."""
     for f in fields(Scene):
         value = getattr(scene, f.name)
+        if f.name == KEYFRAMES:
+            continue
         if _is_param(f):
             yield f.name, scene, f
         elif isinstance(value, list):
@@ -308,6 +337,89 @@ def validate(scene: Scene) -> None:
             raise ParamError(
                 f"waves.{i}.direction = {wave.direction!r} has zero length: allowed any finite non-zero xz vector"
             )
+    _check_keyframes(scene)
+
+
+# --- keyframes -----------------------------------------------------------------------
+
+
+def keyframe_field(scene: Scene, key: str) -> tuple[type, Any]:
+    """(owner class, field) of a parameter that keyframes may animate, or a ParamError saying why not."""
+    owner, cls, f = _locate(scene, key, grow=False)
+    if not _is_param(f):
+        raise ParamError(f"unknown key {key!r} ({key} is a section, not a parameter)")
+    if cls is Scene and f.name == "time":
+        raise ParamError("time cannot be keyframed: it is the clock keyframes follow (set the start with time)")
+    typ = _kind(cls, f)[0]
+    if typ in (bool, int, str):
+        what = {bool: "a boolean", int: "an integer", str: "a file path"}[typ]
+        raise ParamError(f"{key} is {what} and cannot be keyframed: allowed float parameters and vectors "
+                         f"(set {key} in the scene instead)")
+    return cls, f
+
+
+def keyframe_motion(scene: Scene, key: str) -> str:
+    """How parameter ``key`` moves between keyframes: one of MOTIONS."""
+    return keyframe_field(scene, key)[1].metadata["motion"]
+
+
+def _keyframe_values(scene: Scene, index: int, keyframe: Keyframe) -> dict[str, Any]:
+    """The keyframe's values checked against the parameters they name, converted to their types."""
+    try:
+        values = {}
+        for key, value in keyframe.values.items():
+            cls, f = keyframe_field(scene, key)
+            values[key] = _coerce(key, value, cls, f)
+        return values
+    except ParamError as e:
+        raise ParamError(f"keyframes.{index} (t = {_num(keyframe.t)}): {e}") from None
+
+
+def _keyframe_time(index: int, t: Any) -> float:
+    """A keyframe's time, checked like the ``time`` parameter it refers to."""
+    return _coerce(f"keyframes.{index}.t", t, Scene, _field(Scene, "time", "time", ""))
+
+
+def _check_keyframes(scene: Scene) -> None:
+    previous = None
+    for i, keyframe in enumerate(scene.keyframes):
+        t = _keyframe_time(i, keyframe.t)
+        if previous is not None and t <= previous:
+            raise ParamError(f"keyframes.{i}.t = {_num(t)} is not after keyframes.{i - 1}.t = {_num(previous)}: "
+                             "allowed keyframe times in increasing order")
+        previous = t
+        values = _keyframe_values(scene, i, keyframe)
+        for key, value in keyframe.values.items():
+            if isinstance(values[key], tuple) and not isinstance(value, tuple):
+                raise ParamError(f"keyframes.{i}: {key} = {value!r} is not a tuple: allowed a tuple of numbers")
+
+
+def _flatten(table: dict, prefix: str = ""):
+    """(dotted key, value) for every leaf of nested TOML tables: ``camera.position = [..]``,
+    ``[keyframes.camera]`` and ``"camera.position"`` all give ``camera.position``."""
+    for name, value in table.items():
+        if isinstance(value, dict):
+            yield from _flatten(value, f"{prefix}{name}.")
+        else:
+            yield f"{prefix}{name}", value
+
+
+def _keyframes_from_toml(data: Any) -> list[Keyframe]:
+    if not isinstance(data, list):
+        raise ParamError(f"keyframes = {data!r} is not an array: allowed an array of tables [[keyframes]]")
+    keyframes = []
+    for i, table in enumerate(data):
+        if not isinstance(table, dict):
+            raise ParamError(f"keyframes.{i} = {table!r} is not a table: allowed t = SECONDS and parameter keys")
+        if "t" not in table:
+            raise ParamError(f"keyframes.{i}.t is missing: every keyframe needs its time t (seconds)")
+        values = {}
+        for key, value in _flatten({k: v for k, v in table.items() if k != "t"}):
+            if key in values:
+                raise ParamError(f"keyframes.{i}: {key} is given twice: allowed once per keyframe")
+            values[key] = value
+        keyframes.append(Keyframe(t=_keyframe_time(i, table["t"]), values=values))
+    return keyframes
 
 
 # --- TOML ----------------------------------------------------------------------------
@@ -342,7 +454,9 @@ def scene_from_dict(data: dict, base_dir: Path | None = None) -> Scene:
         f = _field(Scene, name, name, "")
         hint = _hints(Scene)[name]
         item_cls = _list_item_class(hint)
-        if _is_param(f):
+        if name == KEYFRAMES:
+            values[name] = _keyframes_from_toml(value)
+        elif _is_param(f):
             values[name] = _coerce(name, value, Scene, f)
         elif item_cls is not None:
             if not isinstance(value, list):
@@ -354,6 +468,9 @@ def scene_from_dict(data: dict, base_dir: Path | None = None) -> Scene:
     base = Path.cwd() if base_dir is None else Path(base_dir)
     for obj in scene.objects:
         obj.path = os.path.abspath(base / obj.path)
+    # The keys are checked against the whole scene (its waves and objects), so only now.
+    for i, keyframe in enumerate(scene.keyframes):
+        keyframe.values = _keyframe_values(scene, i, keyframe)
     validate(scene)
     return scene
 
@@ -376,6 +493,9 @@ def load_scene(path: str | os.PathLike) -> Scene:
 
 
 def _plain(value: Any) -> Any:
+    if isinstance(value, Keyframe):
+        # Dotted keys, written quoted ("camera.position" = [...]): the loader flattens either spelling.
+        return {"t": value.t, **{key: _plain(v) for key, v in value.values.items()}}
     if is_dataclass(value):
         return {f.name: _plain(getattr(value, f.name)) for f in fields(value)}
     if isinstance(value, (list, tuple)):
@@ -443,12 +563,18 @@ def _set_in_place(scene: Scene, key: str, value: Any) -> None:
     setattr(owner, f.name, _coerce(key, value, cls, f))
 
 
-def set_param(scene: Scene, key: str, value: Any) -> Scene:
-    """A validated copy of ``scene`` with ``key`` set to ``value``."""
+def set_params(scene: Scene, values: dict[str, Any]) -> Scene:
+    """A validated copy of ``scene`` with each key set to its value."""
     new = copy.deepcopy(scene)
-    _set_in_place(new, key, value)
+    for key, value in values.items():
+        _set_in_place(new, key, value)
     validate(new)
     return new
+
+
+def set_param(scene: Scene, key: str, value: Any) -> Scene:
+    """A validated copy of ``scene`` with ``key`` set to ``value``."""
+    return set_params(scene, {key: value})
 
 
 def _parse_value(text: str) -> Any:
@@ -464,6 +590,20 @@ def _parse_value(text: str) -> Any:
         except ValueError:
             pass
     return text
+
+
+def parse_value_list(text: str) -> list:
+    """The values of a comma list, each written as for --set: ``6,9,12``, ``true,false``,
+    ``[0,4,70],[0,10,50]`` (vectors in brackets)."""
+    values = _parse_value(f"[{text}]")
+    if not isinstance(values, list) or not values:
+        raise ParamError(f"{text!r} is not a list of values: allowed a comma list, e.g. 6,9,12 or [0,4,70],[0,10,50]")
+    return values
+
+
+def override_keys(overrides: list[str]) -> list[str]:
+    """The keys that ``KEY=VALUE`` overrides set (malformed items are apply_overrides' to report)."""
+    return [item.partition("=")[0].strip() for item in overrides]
 
 
 def apply_overrides(scene: Scene, overrides: list[str]) -> Scene:
