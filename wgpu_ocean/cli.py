@@ -1,4 +1,4 @@
-"""Command line: ``wgpu-ocean render`` (and the subcommands other modules add).
+"""Command line: ``wgpu-ocean render`` (and the subcommands other modules add: view, bench, animate, sweep).
 
 Every bad input (scene file, --set value, size, adapter) ends in one line on stderr naming what
 was wrong and what is allowed, exit status 2, and no image written.
@@ -15,7 +15,8 @@ import time
 from pathlib import Path
 
 from .gpu import ADAPTER_CHOICES, AdapterError
-from .params import ParamError, apply_overrides, default_scene, load_scene
+from .keyframes import Animation
+from .params import ParamError, apply_overrides, default_scene, load_scene, override_keys
 
 EXIT_USAGE = 2
 
@@ -47,6 +48,13 @@ def scene_from_args(args):
     return apply_overrides(scene, args.overrides)
 
 
+def animation_from_args(args) -> Animation:
+    """The scene and its keyframes; a --set of a key the keyframes animate is refused (they would win)."""
+    animation = Animation(scene_from_args(args))
+    animation.refuse(override_keys(args.overrides), "--set")
+    return animation
+
+
 def output_path(path: Path, option: str, suffix: str) -> Path:
     """``path`` resolved, if a file ending in ``suffix`` can be written there; checked before rendering."""
     path = path.resolve()
@@ -73,7 +81,8 @@ def write_png(path: Path, image, option: str = "--out") -> None:
 
 
 def cmd_render(args) -> int:
-    scene = scene_from_args(args)
+    animation = animation_from_args(args)
+    scene = animation.scene_at(animation.scene.time)  # keyframes resolved at the scene's time
     output_path(args.out, "--out", ".png")
     if args.stats:
         output_path(args.stats, "--stats", ".json")
@@ -140,6 +149,18 @@ def cmd_bench(args) -> int:
     return bench.run(args, scene_from_args(args))
 
 
+def cmd_animate(args) -> int:
+    from . import animate
+
+    return animate.run(args, animation_from_args(args))
+
+
+def cmd_sweep(args) -> int:
+    from . import sweep
+
+    return sweep.run(args, animation_from_args(args))
+
+
 class OneLineParser(argparse.ArgumentParser):
     """argparse, but a usage error is one line (and still exit status 2)."""
 
@@ -180,6 +201,16 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_bench_arguments(bench_parser)
     bench_parser.set_defaults(run=cmd_bench)
+    from . import animate, sweep
+
+    animate_parser = sub.add_parser("animate", help="render a clip (mp4 or PNG sequence), optionally on a Dask cluster")
+    add_scene_arguments(animate_parser)
+    animate.add_arguments(animate_parser)
+    animate_parser.set_defaults(run=cmd_animate)
+    sweep_parser = sub.add_parser("sweep", help="render every combination of parameter values, with a JSON index")
+    add_scene_arguments(sweep_parser)
+    sweep.add_arguments(sweep_parser)
+    sweep_parser.set_defaults(run=cmd_sweep)
     return parser
 
 
