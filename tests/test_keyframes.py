@@ -166,3 +166,14 @@ def test_a_cross_field_rule_broken_between_keys_is_one_error():
         "[[keyframes]]\nt = 0\nfog.near = 0\nfog.far = 1\n[[keyframes]]\nt = 1\nfog.near = 0.9\nfog.far = 0.2"))
     with pytest.raises(P.ParamError, match="keyframes at t = 1: fog.near = 0.9 is greater than fog.far"):
         Animation(scene).scene_at(1.0)
+
+
+def test_the_example_clip_is_valid_at_every_frame():
+    from pathlib import Path
+
+    from wgpu_ocean.animate import frame_times
+
+    animation = Animation(P.load_scene(Path(__file__).resolve().parents[1] / "scenes" / "bay_day.toml"))
+    assert {"sky.time_of_day", "camera.position", "camera.yaw"} <= {track.key for track in animation.tracks}
+    scenes = [animation.scene_at(t) for t in frame_times(0.0, 30, 300)]
+    assert scenes[0].sky.time_of_day == 7.0 and scenes[-1].sky.time_of_day == pytest.approx(18.0, abs=0.1)
