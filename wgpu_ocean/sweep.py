@@ -28,8 +28,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
     parser.add_argument("--vary", action="append", required=True, metavar="KEY=V1,V2,...",
                         help="values of one parameter, e.g. sky.time_of_day=6,9,12 or camera.position=[0,4,70],[0,10,50]")
-    parser.add_argument("--width", type=positive_size, default=512)
-    parser.add_argument("--height", type=positive_size, default=512)
+    parser.add_argument("--width", type=positive_size, default=1024)
+    parser.add_argument("--height", type=positive_size, default=1024)
     parser.add_argument("--out", required=True, metavar="DIR/%03d.png", help="PNG pattern of the images")
     parser.add_argument("--index", type=Path, metavar="FILE.json",
                         help=f"where the JSON index goes (default: {INDEX_NAME} beside the images)")
