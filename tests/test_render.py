@@ -198,7 +198,6 @@ def test_changing_the_local_scale_renders_the_next_frame_right(renderer):
 
 def test_under_water_the_view_is_through_water(renderer):
     """Below the surface, 'nothing' is deep water lit by the sun, not the sky cube's lower half."""
-    from wgpu_ocean.colour import linear_to_srgb, srgb_to_linear
     from wgpu_ocean.frame import DEEP_TINT, sun_direction
 
     scene = apply_overrides(default_scene(), ["terrain.enabled=false", "camera.position=0,-3,70", "camera.pitch=-30"])
@@ -206,7 +205,34 @@ def test_under_water_the_view_is_through_water(renderer):
     assert renderer.eye_under_water(scene, camera)
     assert not renderer.eye_under_water(default_scene(), renderer.camera(default_scene()))
     image = renderer.render(scene)[..., :3].astype(float)
-    linear = srgb_to_linear(DEEP_TINT) * sun_direction(scene.sky.time_of_day)[1]
-    expected = 255 * linear_to_srgb(linear)
+    expected = 255 * np.array(DEEP_TINT) * sun_direction(scene.sky.time_of_day)[1]  # display values
     bottom = image[-SIZE // 4:].reshape(-1, 3)
     assert np.all(np.abs(bottom.mean(axis=0) - expected) < 1.5), (bottom.mean(axis=0), expected)
+
+
+def water_normals(renderer, scene) -> tuple[np.ndarray, np.ndarray]:
+    """The `normals` view's world normal per pixel (n * 0.5 + 0.5 in 8 bits) and where water is."""
+    renderer.view_mode = "normals"
+    try:
+        image = renderer.render(scene)[..., :3].astype(float) / 255.0 * 2.0 - 1.0
+    finally:
+        renderer.view_mode = "final"
+    return image, renderer.read_depth() > 0.0
+
+
+@pytest.mark.parametrize("overrides", [[], ["water.bump_height=2"], ["camera.pitch=-20", "time=4"]],
+                         ids=["default", "steep bumps", "looking down"])
+def test_no_normal_seen_from_above_points_down(renderer, overrides):
+    """Above the water a normal facing away from the eye is a slope seen edge-on: it stays up.
+    (The old flip to face the eye turned 0.5 % of the default frame's water normals downwards.)"""
+    scene = apply_overrides(default_scene(), ["terrain.enabled=false", *overrides])
+    normals, water = water_normals(renderer, scene)
+    assert water.sum() > SIZE * SIZE // 4
+    assert np.sum(water & (normals[..., 1] < 0.0)) == 0
+
+
+def test_seen_from_below_every_normal_points_down(renderer):
+    scene = apply_overrides(default_scene(), ["terrain.enabled=false", "camera.position=0,-3,70", "camera.pitch=30"])
+    normals, water = water_normals(renderer, scene)
+    assert water.sum() > SIZE * SIZE // 4
+    assert np.all(normals[..., 1][water] < 0.0)

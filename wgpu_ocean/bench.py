@@ -5,7 +5,7 @@ and rendered offscreen. Whole-frame time is the CPU time from submit until the G
 one-pixel read-back waits for it); per-pass times come from the renderer's timestamp queries
 (``renderer.stats.pass_ms``) where the adapter has them, else only the CPU frame time exists and
 the report says so. The floor is one clear plus one flat full-screen triangle at the same size
-and format (rgba8unorm-srgb), timed the same way in the same run.
+and format (rgba8unorm), timed the same way in the same run.
 
 Sweeps (``--sweep grid cubemap local_scale waves``) render each setting, time it and compare its
 image with the highest setting (RMSE in linear RGB and PSNR); the grid sweep also measures the
@@ -80,7 +80,7 @@ def wait_for_gpu(device, texture) -> None:
 
 
 class FlatFloor:
-    """Clear plus one flat full-screen triangle into an rgba8unorm-srgb target: the cheapest full frame."""
+    """Clear plus one flat full-screen triangle into an rgba8unorm target, as the frame's: the cheapest full frame."""
 
     SHADER = """
 @vertex fn vs(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
@@ -93,7 +93,7 @@ class FlatFloor:
     def __init__(self, device, width: int, height: int):
         self.device = device
         module = device.create_shader_module(code=self.SHADER)
-        fmt = wgpu.TextureFormat.rgba8unorm_srgb
+        fmt = wgpu.TextureFormat.rgba8unorm
         self.pipeline = device.create_render_pipeline(layout="auto", vertex={"module": module, "entry_point": "vs"},
                                                       fragment={"module": module, "entry_point": "fs", "targets": [{"format": fmt}]},
                                                       primitive={"topology": "triangle-list"})

@@ -12,10 +12,9 @@ import numpy as np
 
 from . import waves as wavemath
 from .camera import Camera
-from .colour import srgb_to_linear
 from .shaders import struct_dtype
 
-# The original's tint colours are display values; the water shades in linear light.
+# The original's tint colours (display values, as every colour the shaders see).
 DEEP_TINT = (0.0, 0.341, 0.482)
 SHALLOW_TINT = (0.3, 0.941, 0.903)
 DITHER_STEPS = 1.0
@@ -47,7 +46,7 @@ def frame_uniforms(scene, camera: Camera, width: int, height: int) -> np.ndarray
     u["eye"] = (*camera.local_position, 1.0)
     u["sun_dir"] = (*sun_direction(scene.sky.time_of_day), 0.0)
     fog = fog_display_color(scene)
-    u["fog_color"] = (*srgb_to_linear(fog[:3]), fog[3])
+    u["fog_color"] = fog
     u["viewport"] = (width, height, 1.0 / width, 1.0 / height)
     u["near"], u["far"] = camera.near, camera.far
     u["fog_near"], u["fog_far"] = scene.fog.near, scene.fog.far
@@ -100,8 +99,8 @@ def water_uniforms(scene, camera: Camera, corners: np.ndarray | None, grid_n: in
     # The heightmap repeats every texture width, so the origin's uv is reduced in float64.
     origin_uv = np.mod(water.bump_scale * np.array([origin[0], -origin[2]]), 1.0)
     u["bump"] = (origin_uv[0], origin_uv[1], water.bump_scale, water.bump_height)
-    u["deep_color"] = (*srgb_to_linear(DEEP_TINT), 1.0)
-    u["shallow_color"] = (*srgb_to_linear(SHALLOW_TINT), 1.0)
+    u["deep_color"] = (*DEEP_TINT, 1.0)
+    u["shallow_color"] = (*SHALLOW_TINT, 1.0)
     u["bounce"] = bounce_offset(water, scene.time)
     u["clarity"], u["tint_depth"], u["soft_edge_depth"] = water.clarity, water.tint_depth, water.soft_edge_depth
     u["grid_n"] = grid_n

@@ -16,7 +16,8 @@ uniform buffers: it creates no buffers, bind groups or pipelines.
 
 Interface (for the CLI and the viewer):
 
-* ``Renderer(width, height, adapter=None, ctx=None, color_format=...)``
+* ``Renderer(width, height, adapter=None, ctx=None, color_format=...)``: the colour target's format,
+  a non-sRGB one (the frame writes display values, and blends them, as the original's framebuffer).
 * ``encode(scene, color_view=None) -> command buffer``: record one frame (None: into the offscreen
   target); submit it yourself.
 * ``collect_stats() -> FrameStats``: after that submit, waits for the GPU and fills
@@ -53,7 +54,7 @@ from .reference import SurfaceReference
 from .shaders import struct_dtype
 from .timing import PassTimer
 
-OFFSCREEN_FORMAT = wgpu.TextureFormat.rgba8unorm_srgb
+OFFSCREEN_FORMAT = wgpu.TextureFormat.rgba8unorm
 VIEWS = ("final", "reflection", "refraction", "depth", "normals", "fresnel", "alpha")
 WIREFRAME_PARTS = ("water", "terrain", "objects")
 
@@ -86,6 +87,9 @@ class Renderer:
 
     def __init__(self, width: int = 1024, height: int = 1024, adapter: str | None = None,
                  ctx: GpuContext | None = None, color_format=OFFSCREEN_FORMAT):
+        if str(color_format).endswith("-srgb"):
+            # The target would encode the display values again, and blend in linear light.
+            raise ValueError(f"color_format {color_format!r} is not allowed: a non-sRGB format (the frame holds display values)")
         self.ctx = ctx or create_context(adapter)
         device = self.device = self.ctx.device
         self.color_format = color_format
@@ -264,7 +268,7 @@ class Renderer:
         return self.stats
 
     def render(self, scene) -> np.ndarray:
-        """The frame as an (height, width, 4) uint8 sRGB array; nothing touches the disk."""
+        """The frame as an (height, width, 4) uint8 array of display (sRGB) values; nothing touches the disk."""
         start = time.perf_counter()
         self.device.queue.submit([self.encode(scene)])
         data = self.device.queue.read_texture(

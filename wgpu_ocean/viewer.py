@@ -282,7 +282,7 @@ class Viewer:
         ctx = create_context(adapter)
         self.device = ctx.device
         self.context = self.canvas.get_wgpu_context()
-        self.surface_format = _srgb(self.context.get_preferred_format(ctx.adapter))
+        self.surface_format = _display_format(self.context.get_preferred_format(ctx.adapter))
         self.context.configure(device=self.device, format=self.surface_format,
                                usage=wgpu.TextureUsage.RENDER_ATTACHMENT | wgpu.TextureUsage.COPY_SRC)
         width, height = self.canvas.get_physical_size()
@@ -562,9 +562,9 @@ class Viewer:
                 f"{'' if self.panel and self.show_panel else ', no panel'}")
 
 
-def _srgb(surface_format: str) -> str:
-    """The renderer shades in linear light: present through the sRGB variant of the format."""
-    return surface_format if surface_format.endswith("-srgb") else f"{surface_format}-srgb"
+def _display_format(surface_format: str) -> str:
+    """The frame holds display values: present them through the plain (non-sRGB) variant of the format."""
+    return surface_format.removesuffix("-srgb")
 
 
 # --- the panel ----------------------------------------------------------------------------------

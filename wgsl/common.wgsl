@@ -1,6 +1,9 @@
 // Shared by every pass: the uniform structs (the host reads their layout from this file, see
-// shaders.py), colour conversions, dithering, fog and the full-screen triangle.
+// shaders.py), the sRGB encode, dithering, fog and the full-screen triangle.
 // Positions are camera-relative: the render origin is the camera's (x, 0, z), see camera.py.
+// Colours are display (sRGB-encoded) values everywhere, in uniforms, textures and targets, and
+// every layer mixes them as they are: the original drew into a plain 8-bit framebuffer and its
+// colours (tints, fog, the sky gradient) were chosen for that.
 
 struct Frame {
     view_proj: mat4x4<f32>,
@@ -8,7 +11,7 @@ struct Frame {
     yaw_view: mat4x4<f32>,      // rotation into a view space that follows the yaw only
     eye: vec4<f32>,             // camera position (camera-relative: (0, y, 0)), w = 1
     sun_dir: vec4<f32>,         // unit direction towards the sun
-    fog_color: vec4<f32>,       // linear rgb, already faded with the sun height; a = density
+    fog_color: vec4<f32>,       // rgb already faded with the sun height; a = density
     viewport: vec4<f32>,        // width, height, 1 / width, 1 / height
     near: f32,
     far: f32,                   // the distance fog near/far are fractions of
@@ -22,7 +25,7 @@ struct Frame {
 
 struct SkyLayers {
     sun_dir: vec4<f32>,
-    fog_color: vec4<f32>,       // display values (the original's), a = density
+    fog_color: vec4<f32>,       // a = density
     cloud_proportion: f32,
     overcast: f32,
     horizon_darkness: f32,
@@ -38,8 +41,8 @@ struct Water {
     wave_a: array<vec4<f32>, 4>,    // direction x, direction z, amplitude, frequency
     wave_b: array<vec4<f32>, 4>,    // uploaded steepness Q / (w A N), phase at the origin (rad), 0, 0
     bump: vec4<f32>,                // uv offset of the origin (2), sample scale, displacement scale
-    deep_color: vec4<f32>,          // linear
-    shallow_color: vec4<f32>,       // linear
+    deep_color: vec4<f32>,
+    shallow_color: vec4<f32>,
     bounce: f32,                    // vertical offset this frame
     clarity: f32,
     tint_depth: f32,                // fractions of Frame.far
@@ -63,7 +66,7 @@ const VIEW_ALPHA: u32 = 3u;     // the soft-edge alpha as grey
 struct Model {
     offset: vec4<f32>,          // anchor - camera origin (float64 on the CPU), w unused
     scale: vec4<f32>,           // per-axis scale of the local vertices, w unused
-    color: vec4<f32>,           // linear rgb; a = 1: flat colour, a = 0: terrain bands by height and slope
+    color: vec4<f32>,           // a = 1: flat colour rgb, a = 0: terrain bands by height and slope
     terrain_height: f32,        // world height the bands are fractions of
     pad0: f32,
     pad1: f32,
@@ -81,31 +84,23 @@ struct ObjectPass {
 
 const PI: f32 = 3.14159265358979;
 
-fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
-    let lo = c / 12.92;
-    let hi = pow((max(c, vec3<f32>(0.0)) + 0.055) / 1.055, vec3<f32>(2.4));
-    return select(hi, lo, c <= vec3<f32>(0.04045));
-}
-
+// The sRGB encode, for the cloud layer's intensity (the original's cloud shader applies it to a luma).
 fn linear_to_srgb(c: vec3<f32>) -> vec3<f32> {
     let lo = c * 12.92;
     let hi = 1.055 * pow(max(c, vec3<f32>(0.0)), vec3<f32>(1.0 / 2.4)) - 0.055;
     return select(hi, lo, c <= vec3<f32>(0.0031308));
 }
 
-// A deterministic per-pixel offset of about +-half an 8-bit step of the sRGB target, so smooth
-// gradients (sky, deep water) do not band when it quantises them. The step is converted to linear
-// light with the sRGB curve's slope, approximated by 2.2 sqrt(c) (the exact curve costs six pow()
-// a pixel, a large share of the frame on a software rasteriser; the dither needs no exact step).
-fn dithered(linear: vec3<f32>, pixel: vec2<f32>, amplitude: f32) -> vec3<f32> {
+// A deterministic per-pixel offset of up to +-half an 8-bit step, added before the target
+// quantises, so smooth gradients (sky, deep water) do not band; being a fixed hash of the pixel, it
+// keeps renders byte-identical.
+fn dithered(color: vec3<f32>, pixel: vec2<f32>, amplitude: f32) -> vec3<f32> {
     let p = vec2<u32>(pixel);
     var h = p.x * 1973u + p.y * 9277u + 89173u;
     h = (h << 13u) ^ h;
     h = h * (h * h * 15731u + 789221u) + 1376312589u;
     let noise = f32(h & 0xffffu) / 65535.0 - 0.5;
-    let c = clamp(linear, vec3<f32>(0.0), vec3<f32>(1.0));
-    let slope = max(2.2 * sqrt(c), vec3<f32>(1.0 / 12.92));
-    return max(c + slope * (noise * amplitude / 255.0), vec3<f32>(0.0));
+    return clamp(color + vec3<f32>(noise * amplitude / 255.0), vec3<f32>(0.0), vec3<f32>(1.0));
 }
 
 // Fog amount: 0 before fog_near, the fog density after fog_far, linear in distance / far between.

@@ -50,7 +50,7 @@ fn sky(direction: vec3<f32>) -> vec3<f32> {
     return textureSampleLevel(sky_cube, sky_sampler, direction, 0.0).rgb;
 }
 
-// The nine layers of the original, in linear light; returns colour and soft-edge alpha.
+// The nine layers of the original, mixing display values as it did; returns colour and soft-edge alpha.
 fn shade_water(pixel: vec2<f32>, surface: vec4<f32>, depth: f32) -> vec4<f32> {
     let clip = frame.inv_view_proj * vec4<f32>(ndc_of(pixel), depth, 1.0);
     let position = clip.xyz / clip.w;
@@ -66,8 +66,10 @@ fn shade_water(pixel: vec2<f32>, surface: vec4<f32>, depth: f32) -> vec4<f32> {
         let footprint = distance * frame.pixel_angle / max(abs(v.y), 1e-3);
         n = surface_normal(surface.xy, footprint);
     }
-    if (dot(n, v) < 0.0) {
-        n = -n;  // seen from under the water
+    // Seen from below, the surface faces the eye downwards. Above the water a normal facing away
+    // from the eye is a slope seen edge-on (the Fresnel term takes it as grazing): not flipped.
+    if (water.underwater == 1u) {
+        n = -n;
     }
     let sun = frame.sun_dir.xyz;
     let daylight = clamp(sun.y, 0.0, 1.0);
@@ -105,9 +107,9 @@ fn shade_water(pixel: vec2<f32>, surface: vec4<f32>, depth: f32) -> vec4<f32> {
     color = mix(color, frame.fog_color.rgb, fog_amount(frame, distance));
 
     switch water.view {
-        case VIEW_NORMALS: { return vec4<f32>(srgb_to_linear(n * 0.5 + 0.5), 1.0); }
-        case VIEW_FRESNEL: { return vec4<f32>(srgb_to_linear(vec3<f32>(fresnel)), 1.0); }
-        case VIEW_ALPHA: { return vec4<f32>(srgb_to_linear(vec3<f32>(alpha)), 1.0); }
+        case VIEW_NORMALS: { return vec4<f32>(n * 0.5 + 0.5, 1.0); }
+        case VIEW_FRESNEL: { return vec4<f32>(vec3<f32>(fresnel), 1.0); }
+        case VIEW_ALPHA: { return vec4<f32>(vec3<f32>(alpha), 1.0); }
         default: { return vec4<f32>(color, alpha); }
     }
 }

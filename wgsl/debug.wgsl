@@ -1,7 +1,7 @@
 // Debug views: one intermediate target shown full screen instead of the frame.
 // fs_color: a local reflection/refraction target, its rgb over black and its alpha kept, so the
 // image's alpha channel is the target's coverage. fs_depth: the depth pre-pass as grey
-// 1 - distance / far (display value): white at the eye, black at far and where nothing was drawn.
+// 1 - distance / far: white at the eye, black at far and where nothing was drawn.
 #include "common.wgsl"
 
 @group(0) @binding(0) var<uniform> frame: Frame;
@@ -28,5 +28,5 @@ fn fs_depth(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     let z = textureLoad(depth_source, source_texel(position.xy, textureDimensions(depth_source)), 0);
     let distance = frame.near / max(z, 1e-30);
     let grey = 1.0 - clamp(distance / frame.far, 0.0, 1.0);
-    return vec4<f32>(srgb_to_linear(vec3<f32>(grey)), 1.0);
+    return vec4<f32>(vec3<f32>(grey), 1.0);
 }

@@ -1,5 +1,6 @@
 {{CLIP_ENABLE}}
-// Scene objects (terrain and OBJ meshes): half-Lambert lit by the sun, fogged like the water.
+// Scene objects (terrain and OBJ meshes): half-Lambert lit by the sun, fogged like the water, in
+// display values as the original.
 // One shader for all four draws (main, local reflection, local refraction, depth pre-pass): the
 // ObjectPass uniform scales the world position (mirror or refraction squash) and says which side
 // of the water plane to keep, by a hardware clip distance or, without that feature, a discard.
@@ -54,11 +55,11 @@ fn vs_main(in: VertexIn) -> VertexOut {
 // Terrain bands by height (fractions of the terrain's height) and slope: sand, grass, rock, snow,
 // and a dark seabed deeper down, so the mesh's border does not show through the water.
 fn terrain_color(height: f32, up: f32) -> vec3<f32> {
-    let sand = srgb_to_linear(vec3<f32>(0.76, 0.70, 0.50));
-    let grass = srgb_to_linear(vec3<f32>(0.30, 0.45, 0.18));
-    let rock = srgb_to_linear(vec3<f32>(0.42, 0.38, 0.34));
-    let snow = srgb_to_linear(vec3<f32>(0.95, 0.95, 0.97));
-    let seabed = srgb_to_linear(vec3<f32>(0.22, 0.24, 0.22));
+    let sand = vec3<f32>(0.76, 0.70, 0.50);
+    let grass = vec3<f32>(0.30, 0.45, 0.18);
+    let rock = vec3<f32>(0.42, 0.38, 0.34);
+    let snow = vec3<f32>(0.95, 0.95, 0.97);
+    let seabed = vec3<f32>(0.22, 0.24, 0.22);
     var c = mix(sand, seabed, smoothstep(-0.04, -0.25, height));
     c = mix(c, grass, smoothstep(0.04, 0.10, height));
     c = mix(c, rock, smoothstep(0.80, 0.65, up) * smoothstep(0.0, 0.06, height));

@@ -1,6 +1,6 @@
 // Sky cubemap: the original's four blended layers, composed in one fragment per cube texel.
-// The layers are blended in display values, as the original's 8-bit framebuffer did, to keep its
-// look; the face is stored in linear light (rgba16float) for the passes that sample it.
+// The layers blend display values, as in the original's 8-bit framebuffer, and the face stores
+// them (rgba16float: finer steps than 8 bits, so the magnified cube does not band).
 #include "common.wgsl"
 
 @group(0) @binding(0) var<uniform> sky: SkyLayers;
@@ -41,9 +41,10 @@ fn atmosphere(n: vec3<f32>, l: vec3<f32>) -> vec4<f32> {
 }
 
 // Layer 3: clouds where the nebula's grey intensity exceeds 1 - proportion; overcast greys the rest.
+// The intensity is the original's: the Rec.709 luma of the texel's display values, sRGB-encoded.
 fn clouds(n: vec3<f32>, l: vec3<f32>) -> vec4<f32> {
-    let neb = srgb_to_linear(textureSampleLevel(nebula, sky_sampler, n, 0.0).rgb);
-    let c = linear_to_srgb(vec3<f32>(dot(neb, vec3<f32>(0.2126, 0.7152, 0.0722)))).x;
+    let texel = textureSampleLevel(nebula, sky_sampler, n, 0.0).rgb;
+    let c = linear_to_srgb(vec3<f32>(dot(texel, vec3<f32>(0.2126, 0.7152, 0.0722)))).x;
     let p = sky.cloud_proportion;
     let daylight = clamp(l.y, 0.0, 1.0) * sky.overcast;
     if (p > 0.0 && c > 1.0 - p) {
@@ -63,5 +64,5 @@ fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     let cloud = clouds(n, l);
     color = mix(color, cloud.rgb, clamp(cloud.a, 0.0, 1.0));
     color = mix(color, sky.fog_color.rgb, sky.fog_color.a);
-    return vec4<f32>(srgb_to_linear(clamp(color, vec3<f32>(0.0), vec3<f32>(1.0))), 1.0);
+    return vec4<f32>(clamp(color, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
 }

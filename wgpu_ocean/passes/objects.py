@@ -19,13 +19,12 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
-from ..colour import srgb_to_linear
 from ..meshes import GeometryCache, scene_placements
 from ..shaders import load_wgsl, struct_dtype
 from .main_pass import depth_state, main_targets
 
-# The local reflection/refraction targets hold linear colour, sRGB-encoded for 8-bit precision.
-LOCAL_COLOR_FORMAT = wgpu.TextureFormat.rgba8unorm_srgb
+# The local reflection/refraction targets hold display values, which the water mixes as they are.
+LOCAL_COLOR_FORMAT = wgpu.TextureFormat.rgba8unorm
 
 VARIANTS = {
     # name: (world scale, side of y = 0 kept: +1 above, -1 below, 0 all, front face)
@@ -160,5 +159,5 @@ def model_uniforms(placement, scene, origin: np.ndarray) -> np.ndarray:
         u["color"] = (0.0, 0.0, 0.0, 0.0)
         u["terrain_height"] = scene.terrain.height
     else:
-        u["color"] = (*srgb_to_linear(placement.color), 1.0)
+        u["color"] = (*placement.color, 1.0)
     return u

@@ -2,7 +2,7 @@
 
 Reads: the scene objects (objects.py, variant "reflection": world scale (1, -1, 1), winding
 flipped, shaded with the unmirrored normal) and the frame uniforms. Writes: the local reflection
-target (water.local_scale of the screen, linear colour, alpha 0 where nothing is mirrored), which
+target (water.local_scale of the screen, display values, alpha 0 where nothing is mirrored), which
 the water samples with its mirrored distortion (layer 6).
 Runs: when some object rises above the water; else the water binds the 1x1 "nothing" stand-in.
 A separate pass because it renders the scene from a mirrored point of view into its own target,
