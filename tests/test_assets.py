@@ -128,7 +128,7 @@ def test_exact_arithmetic_assets_have_pinned_bits():
     assert digest(terrain_heightfield(33, seed=7)) == TERRAIN_33_DIGEST
 
 
-NOISE_32_DIGEST = "bfaa909363c33da3"
+NOISE_32_DIGEST = "eab9b1a39221ff12"
 TERRAIN_33_DIGEST = "69491ce2911866d0"
 
 
@@ -249,15 +249,34 @@ def test_sky_gradient_interpolates_the_toml_stops(tmp_path, monkeypatch):
 # --- height fields ---------------------------------------------------------------------------
 
 
-def test_noise_heightmap_range_and_tiling():
+BUMP_STD = 0.20
+BUMP_RANGE = (-0.65, 0.62)
+BUMP_RANGE_TOLERANCE = 0.07
+BUMP_AUTOCORRELATION, BUMP_AUTOCORRELATION_TOLERANCE = 0.83, 0.03  # at a lag of 12 texels
+
+
+def test_noise_heightmap_has_the_originals_spread_and_smoothness():
+    h = noise_heightmap()
+    assert h.shape == (512, 512) and h.dtype == np.float32
+    n = h.astype(np.float64) * 2.0 - 1.0  # as the shader maps it
+    assert abs(n.mean()) < 1e-6 and abs(n.std() - BUMP_STD) < 1e-6
+    assert abs(n.min() - BUMP_RANGE[0]) < BUMP_RANGE_TOLERANCE and abs(n.max() - BUMP_RANGE[1]) < BUMP_RANGE_TOLERANCE
+    lag12 = np.mean([np.corrcoef(n.ravel(), np.roll(n, 12, axis=a).ravel())[0, 1] for a in (0, 1)])
+    assert abs(lag12 - BUMP_AUTOCORRELATION) < BUMP_AUTOCORRELATION_TOLERANCE
+    # Power by whole cycles per tile (radial): its peak at 2 to 4, and most of it from 1.5 to 4.5.
+    power = np.abs(np.fft.fft2(n)) ** 2
+    k = np.fft.fftfreq(512) * 512
+    radius = np.hypot(*np.meshgrid(k, k))
+    rings = np.array([power[np.abs(radius - r) < 0.5].sum() for r in range(1, 33)])
+    assert 2 <= np.argmax(rings) + 1 <= 4
+    assert power[(radius >= 1.5) & (radius < 4.5)].sum() > 0.6 * power[radius > 0.5].sum()
+
+
+def test_noise_heightmap_tiles():
     h = noise_heightmap(64, seed=3)
-    assert h.shape == (64, 64) and h.dtype == np.float32
-    assert h.min() == 0.0 and h.max() == 1.0 and 0.4 < np.median(h) < 0.6
     for axis in (0, 1):
         interior = np.mean(np.abs(np.diff(h, axis=axis)))
-        first = np.take(h, 0, axis=axis)
-        last = np.take(h, -1, axis=axis)
-        wrap = np.mean(np.abs(first - last))
+        wrap = np.mean(np.abs(np.take(h, 0, axis=axis) - np.take(h, -1, axis=axis)))
         assert wrap < 1.5 * interior
         # ... and not trivially: opposite edges are not copies of each other.
         assert wrap > 0.3 * interior

@@ -13,6 +13,7 @@ from wgpu_ocean.frame import frame_uniforms, water_uniforms
 from wgpu_ocean.params import WaveParams, apply_overrides, default_scene
 from wgpu_ocean.projected_grid import grid_corners
 from wgpu_ocean.readback import SurfaceReadback
+from wgpu_ocean.reference import SurfaceReference
 from wgpu_ocean.renderer import Renderer
 from wgpu_ocean.waves import displace, displacement_bound
 
@@ -56,6 +57,23 @@ def test_gpu_displacement_matches_float64_reference(renderer, wave_set, t):
     assert np.max(np.abs(gpu_points - reference)) < POSITION_TOLERANCE
     # The comparison means something only if the waves actually moved the points.
     assert np.max(np.abs(reference[:, 1])) > 0.01
+
+
+@pytest.mark.parametrize("position", ["0,4,70", "1000000,4,-250000"])
+def test_gpu_surface_with_bumps_matches_float64_reference(renderer, position):
+    """Waves, mirrored-repeat bumps and bounce together: the GPU's surface against the float64 twin,
+    over points spanning several mirrored tiles of the noise (one tile is 1 / bump_scale = 50 units)."""
+    scene = apply_overrides(default_scene(), [f"camera.position={position}", "time=7.3", "water.bump_height=2"])
+    camera = renderer.camera(scene)
+    origin = camera.origin[[0, 2]]
+    xz = origin + np.random.default_rng(5).uniform(-150.0, 150.0, size=(800, 2))
+    gpu_points = SurfaceReadback(renderer).positions(scene, xz)
+    reference = SurfaceReference(scene, camera, renderer.bump_heights).positions(xz - origin)
+    reference[:, [0, 2]] += origin
+    assert np.max(np.abs(gpu_points - reference)) < POSITION_TOLERANCE
+    # The bumps moved the points, and far more than the tolerance.
+    bump = SurfaceReference(scene, camera, renderer.bump_heights).bump(xz - origin)
+    assert np.std(bump) > 100 * POSITION_TOLERANCE
 
 
 def test_gpu_displacement_far_from_origin(renderer):

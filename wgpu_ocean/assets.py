@@ -10,7 +10,7 @@ builder                            returns                      feeds
 ``star_cubemap(size, seed)``       (6, size, size, 4) uint8    sky pass, stars layer
 ``nebula_cubemap(size, seed)``     (6, size, size, 4) uint8    sky pass, cloud layer
 ``sky_gradient(width)``            (width, 4) uint8            sky pass, atmosphere/sun layer
-``noise_heightmap(size, seed)``    (size, size) float32 0..1   water vertex shader, bumps
+``noise_heightmap(size, seed)``    (size, size) float32 0..1   water surface, bumps
 ``terrain_heightfield(res, seed)`` (res, res) float32 max 1    terrain mesh
 =================================  ==========================  ===============================
 
@@ -18,15 +18,17 @@ Conventions
 -----------
 * Cubemaps are in the WebGPU/Vulkan cube-map convention, faces in the order
   +X, -X, +Y, -Y, +Z, -Z, row 0 = the top row of a face image (first in memory); see
-  :func:`cube_face_directions`. The uint8 colour assets hold sRGB-encoded values with
-  alpha 255: upload them as ``rgba8unorm-srgb`` so sampling returns linear colour.
+  :func:`cube_face_directions`. The uint8 colour assets hold sRGB display values with
+  alpha 255, which the renderer samples as they are (``rgba8unorm``) and blends as the
+  original did.
 * Determinism: everything is computed in float64 from ``np.random.default_rng(seed)``
   draws, with no threads and no BLAS. The noise and the two float32 height fields use only
-  +, -, *, /, floor, abs, sqrt, min/max and integer table look-ups, which are exact IEEE
-  operations, so they are bit-identical on any machine. The uint8 colour assets pass through
-  ``np.power`` for the sRGB curve, which numpy may evaluate on different SIMD paths
-  (differing in the last ulp); that can flip a uint8 only when a value sits within an ulp of
-  a rounding tie, which in practice does not happen.
+  +, -, *, /, floor, abs, sqrt, min/max, sorting, sequential sums and integer table
+  look-ups, which are exact IEEE operations in a fixed order, so they are bit-identical on
+  any machine. The uint8 colour assets pass through ``np.power`` (the sRGB curve) and
+  ``np.exp``, which numpy may evaluate on different SIMD paths (differing in the last ulp);
+  that can flip a uint8 only when a value sits within an ulp of a rounding tie, which in
+  practice does not happen.
 
 Loading (the one way the rest of the project should use)
 --------------------------------------------------------
@@ -40,7 +42,6 @@ from __future__ import annotations
 
 import hashlib
 import inspect
-import itertools
 import json
 import os
 import tempfile
@@ -60,7 +61,7 @@ from wgpu_ocean.resources import data_file
 
 # Bump whenever a builder's output changes for the same arguments: it is part of every
 # cache key, so stale files are simply never looked up again.
-ASSET_VERSION = 1
+ASSET_VERSION = 2
 
 
 # --------------------------------------------------------------------------------------
@@ -202,8 +203,8 @@ def _random_unit_vectors(rng: np.random.Generator, n: int, dim: int) -> np.ndarr
 
 
 def _fbm(noise: _GradientNoise, p: np.ndarray, octaves: int, offsets: np.ndarray,
-         period: int | None = None, ridged: bool = False) -> np.ndarray:
-    """Fractal sum: octave k has frequency 2^k and amplitude 2^-k (exact powers of two).
+         period: int | None = None, ridged: bool = False, persistence: float = 0.5) -> np.ndarray:
+    """Fractal sum: octave k has frequency 2^k and amplitude persistence^k.
 
     Each octave is shifted by its own offset so the octaves' lattices do not line up.
     ``period`` is the lattice period of octave 0 (doubled with the frequency, so the sum
@@ -222,9 +223,14 @@ def _fbm(noise: _GradientNoise, p: np.ndarray, octaves: int, offsets: np.ndarray
             total = total + amplitude * ridge
         else:
             total = total + amplitude * n
-        amplitude *= 0.5
+        amplitude *= persistence
         frequency *= 2.0
     return total
+
+
+def _exact_mean(x: np.ndarray) -> float:
+    """Mean by a sorted cumulative sum: a fixed summation order, so the same bits everywhere."""
+    return float(np.cumsum(np.sort(x.ravel()))[-1] / x.size)
 
 
 def _rank_uniform(x: np.ndarray) -> np.ndarray:
@@ -383,22 +389,37 @@ def sky_gradient(width: int = 256) -> np.ndarray:
 # --------------------------------------------------------------------------------------
 
 
-def noise_heightmap(size: int = 256, seed: int = 3) -> np.ndarray:
-    """Tiling fractal noise for the water bumps: (size, size) float32 in [0, 1].
+# The original's bump noise, measured (REFERENCE.md): 512 x 512; mapped to [-1, 1], mean 0 and
+# standard deviation 0.20, range about -0.65 .. 0.62, autocorrelation 0.83 at a lag of 12 texels,
+# its power at 2 to 4 cycles per tile. Four octaves of persistence 0.63 over a base lattice of 5
+# cells per tile give that (seed 3: autocorrelation 0.83, range -0.58 .. 0.63, the power peaking at
+# 3 cycles); tests/test_assets.py checks each figure. More octaves fit those figures as well but
+# add ripples finer than the original's (the water's brightness gradient doubles with six).
+NOISE_SIZE = 512
+NOISE_BASE_PERIOD = 5
+NOISE_OCTAVES = 4
+NOISE_PERSISTENCE = 0.63
+NOISE_STD = 0.20
 
-    6 octaves of 2-D gradient noise whose lattice wraps exactly once per tile (4 cells at the
-    base octave, 128 at the finest), so with repeat addressing there is no seam. Remapped by
-    min/max to exactly [0, 1]; the distribution is symmetric, centred near 0.5 (the shader
-    maps it to [-1, 1]).
+
+def noise_heightmap(size: int = NOISE_SIZE, seed: int = 3) -> np.ndarray:
+    """Tiling fractal noise for the water bumps: (size, size) float32, the shader maps it to [-1, 1].
+
+    2-D gradient noise whose lattice wraps exactly once per tile on every octave (5 cells at the
+    base octave), so the tile has no seam, scaled to the original's spread: the stored value is
+    0.5 + n / 2, n with mean 0 and standard deviation NOISE_STD. The renderer samples it with
+    mirrored repeat, as the original did.
     """
     rng = np.random.default_rng(seed)
     noise = _GradientNoise(rng, 2)
-    base_period = 4
-    offsets = rng.random((6, 2)) * 256.0
-    c = np.arange(size) * (base_period / size)
+    offsets = rng.random((NOISE_OCTAVES, 2)) * 256.0
+    c = np.arange(size) * (NOISE_BASE_PERIOD / size)
     yy, xx = np.meshgrid(c, c, indexing="ij")
-    n = _fbm(noise, np.stack([xx, yy], axis=-1), 6, offsets, period=base_period)
-    return ((n - n.min()) / (n.max() - n.min())).astype(np.float32)
+    n = _fbm(noise, np.stack([xx, yy], axis=-1), NOISE_OCTAVES, offsets, period=NOISE_BASE_PERIOD,
+             persistence=NOISE_PERSISTENCE)
+    n = n - _exact_mean(n)
+    n = n * (NOISE_STD / np.sqrt(_exact_mean(n * n)))
+    return (0.5 + 0.5 * n).astype(np.float32)
 
 
 TERRAIN_BORDER_HEIGHT = -0.35
@@ -433,8 +454,7 @@ def terrain_heightfield(resolution: int = 257, seed: int = 7) -> np.ndarray:
     h = profile * (0.7 + 0.3 * ridges) + 0.04 * ridges * (1.0 - profile)
 
     border = np.concatenate([h[0, :], h[-1, :], h[1:-1, 0], h[1:-1, -1]])
-    # Border mean via a sorted cumulative sum: a fixed summation order, so exact everywhere.
-    border_mean = np.cumsum(np.sort(border))[-1] / border.size
+    border_mean = _exact_mean(border)
     top = h.max()
     h = (h - border_mean) * ((1.0 - TERRAIN_BORDER_HEIGHT) / (top - border_mean))
     h = h + TERRAIN_BORDER_HEIGHT

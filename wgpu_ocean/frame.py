@@ -12,6 +12,7 @@ import numpy as np
 
 from . import waves as wavemath
 from .camera import Camera
+from .passes.water import BUMP_UV_PERIOD
 from .shaders import struct_dtype
 
 # The original's tint colours (display values, as every colour the shaders see).
@@ -96,8 +97,8 @@ def water_uniforms(scene, camera: Camera, corners: np.ndarray | None, grid_n: in
         u["wave_b"][i] = (w.q, phase, 0.0, 0.0)
     u["wave_count"] = len(active)
     water = scene.water
-    # The heightmap repeats every texture width, so the origin's uv is reduced in float64.
-    origin_uv = np.mod(water.bump_scale * np.array([origin[0], -origin[2]]), 1.0)
+    # The mirrored heightmap repeats every BUMP_UV_PERIOD in uv, so the origin's uv is reduced in float64.
+    origin_uv = np.mod(water.bump_scale * np.array([origin[0], -origin[2]]), BUMP_UV_PERIOD)
     u["bump"] = (origin_uv[0], origin_uv[1], water.bump_scale, water.bump_height)
     u["deep_color"] = (*DEEP_TINT, 1.0)
     u["shallow_color"] = (*SHALLOW_TINT, 1.0)

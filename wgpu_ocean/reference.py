@@ -1,7 +1,7 @@
 """Float64 references for what the GPU drew: the whole water surface and view rays against it.
 
 waves.displace is the Gerstner sum alone; :class:`SurfaceReference` adds what the water shader
-adds (the bilinearly sampled heightmap bumps and the bounce), camera-relative as the renderer
+adds (the heightmap bumps, sampled bilinearly with mirrored repeat as the GPU does, and the bounce), camera-relative as the renderer
 works, and :func:`ray_surface_distance` ray-marches it along view rays. The stability tests and
 the bench's geometric-error sweep compare the rendered depth (Renderer.read_depth) with it.
 """
@@ -12,11 +12,10 @@ import math
 
 import numpy as np
 
-from . import assets
 from . import waves as wavemath
 from .camera import Camera
 from .frame import bounce_offset
-from .passes.water import HEIGHTMAP_SIZE
+from .passes.water import BUMP_UV_PERIOD, bump_heightmap
 
 
 def pixel_rays(camera: Camera, width: int, height: int, px: np.ndarray, py: np.ndarray) -> np.ndarray:
@@ -28,14 +27,21 @@ def pixel_rays(camera: Camera, width: int, height: int, px: np.ndarray, py: np.n
 # -- float64 reference surface ---------------------------------------------------------------
 
 
-def _bilinear_repeat(image: np.ndarray, uv: np.ndarray) -> np.ndarray:
-    """Bilinear sample with repeat addressing, texel centres at (i + 0.5) / size, as the GPU samples."""
-    size = image.shape[0]
-    x, y = uv[..., 0] * size - 0.5, uv[..., 1] * size - 0.5
+def _mirrored(index: np.ndarray, size: int) -> np.ndarray:
+    """Texel index under mirrored-repeat addressing (the Vulkan rule): 0 .. size-1, then back down."""
+    i = index % (2 * size)
+    return np.where(i < size, i, 2 * size - 1 - i)
+
+
+def _bilinear_mirrored(image: np.ndarray, uv: np.ndarray) -> np.ndarray:
+    """Bilinear sample with mirrored-repeat addressing, texel centres at (i + 0.5) / size, as the GPU's bump sampler."""
+    rows, columns = image.shape
+    x, y = uv[..., 0] * columns - 0.5, uv[..., 1] * rows - 0.5
     x0, y0 = np.floor(x), np.floor(y)
     fx, fy = x - x0, y - y0
-    i0, j0 = x0.astype(np.int64) % size, y0.astype(np.int64) % size
-    i1, j1 = (i0 + 1) % size, (j0 + 1) % size
+    i0, j0 = x0.astype(np.int64), y0.astype(np.int64)
+    i0, i1 = _mirrored(i0, columns), _mirrored(i0 + 1, columns)
+    j0, j1 = _mirrored(j0, rows), _mirrored(j0 + 1, rows)
     return ((1 - fx) * (1 - fy) * image[j0, i0] + fx * (1 - fy) * image[j0, i1]
             + (1 - fx) * fy * image[j1, i0] + fx * fy * image[j1, i1])
 
@@ -47,7 +53,7 @@ class SurfaceReference:
         """``heights``: the bump heightmap, if the caller holds it (else it is loaded)."""
         self.scene, self.origin = scene, camera.origin
         if heights is None:
-            heights = assets.asset("noise", size=HEIGHTMAP_SIZE)
+            heights = bump_heightmap()
         self.heights = np.asarray(heights, dtype=np.float64)
         self.bounce = bounce_offset(scene.water, scene.time)
         self.horizontal_gain = sum(w.q * w.amplitude * w.frequency for w in wavemath.prepare(scene.waves))
@@ -57,9 +63,10 @@ class SurfaceReference:
         if water.bump_height == 0.0:
             return np.zeros(len(xz))
         world = xz + self.origin[[0, 2]]
-        # The texture repeats every 1 / bump_scale units; reducing first keeps float64 exact far out.
-        uv = np.mod(water.bump_scale * np.stack([world[:, 0], -world[:, 1]], axis=1), 1.0)
-        return water.bump_height * (_bilinear_repeat(self.heights, uv) * 2.0 - 1.0)
+        # The mirrored texture repeats every BUMP_UV_PERIOD / bump_scale units; reducing first keeps
+        # float64 exact far out.
+        uv = np.mod(water.bump_scale * np.stack([world[:, 0], -world[:, 1]], axis=1), BUMP_UV_PERIOD)
+        return water.bump_height * (_bilinear_mirrored(self.heights, uv) * 2.0 - 1.0)
 
     def positions(self, rest_xz) -> np.ndarray:
         """Camera-relative displaced points (N, 3) of camera-relative rest positions (N, 2)."""

@@ -48,7 +48,7 @@ from .passes.debug import DebugView
 from .passes.main_pass import DEPTH_FORMAT, NO_WATER, SURFACE_FORMAT
 from .passes.objects import LOCAL_COLOR_FORMAT, SceneObjects
 from .passes.sky_cubemap import SkyCubemapPass
-from .passes.water import WaterSurface, bump_heightmap, upload_heightmap
+from .passes.water import WaterSurface, bump_heightmap, bump_sampler, upload_heightmap
 from .projected_grid import grid_corners
 from .reference import SurfaceReference
 from .shaders import struct_dtype
@@ -96,8 +96,7 @@ class Renderer:
         self.frame_buffer = device.create_buffer(size=struct_dtype("Frame").itemsize,
                                                  usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
         self.sky_sampler = device.create_sampler(mag_filter="linear", min_filter="linear")
-        self.bump_sampler = device.create_sampler(mag_filter="linear", min_filter="linear",
-                                                  address_mode_u="repeat", address_mode_v="repeat")
+        self.bump_sampler = bump_sampler(device)
         self.sky_cubemap = SkyCubemapPass(device)
         self.bump_heights = bump_heightmap().astype(np.float64)  # float64 once, for eye_under_water
         self.water = WaterSurface(self.ctx, color_format, self.frame_buffer,

@@ -15,7 +15,10 @@ from ..shaders import load_wgsl, struct_dtype
 from ..vertex_order import grid_cells, grid_stride
 from .main_pass import depth_state, main_targets
 
-HEIGHTMAP_SIZE = 256
+# The original sampled its 2-D textures with mirrored repeat: the bump noise tiles as tile, mirror
+# image, tile..., so its uv period is 2 (frame.py and reference.py reduce uv modulo this).
+BUMP_ADDRESS_MODE = "mirror-repeat"
+BUMP_UV_PERIOD = 2.0
 
 
 def grid_indices(n: int, stride: int) -> np.ndarray:
@@ -24,8 +27,13 @@ def grid_indices(n: int, stride: int) -> np.ndarray:
     return np.stack([a, b, c, b, d, c], axis=1).ravel()
 
 
-def bump_heightmap():
-    return assets.asset("noise", size=HEIGHTMAP_SIZE)
+def bump_heightmap() -> np.ndarray:
+    return assets.asset("noise")
+
+
+def bump_sampler(device):
+    return device.create_sampler(mag_filter="linear", min_filter="linear",
+                                 address_mode_u=BUMP_ADDRESS_MODE, address_mode_v=BUMP_ADDRESS_MODE)
 
 
 def upload_heightmap(ctx, heights):
@@ -34,10 +42,11 @@ def upload_heightmap(ctx, heights):
         fmt, data = wgpu.TextureFormat.r32float, heights.astype(np.float32)
     else:
         fmt, data = wgpu.TextureFormat.r16float, heights.astype(np.float16)
-    texture = ctx.device.create_texture(label="bump heightmap", size=(HEIGHTMAP_SIZE, HEIGHTMAP_SIZE, 1), format=fmt,
+    rows, columns = heights.shape
+    texture = ctx.device.create_texture(label="bump heightmap", size=(columns, rows, 1), format=fmt,
                                         usage=wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_DST)
     ctx.device.queue.write_texture({"texture": texture}, np.ascontiguousarray(data),
-                                   {"bytes_per_row": HEIGHTMAP_SIZE * data.itemsize}, (HEIGHTMAP_SIZE, HEIGHTMAP_SIZE, 1))
+                                   {"bytes_per_row": columns * data.itemsize}, (columns, rows, 1))
     return texture.create_view()
 
 
