@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from wgpu_ocean import assets
-from wgpu_ocean.colour import linear_to_srgb, srgb_to_linear
+from wgpu_ocean.params import default_scene
 from wgpu_ocean.assets import (
     asset,
     cache_path,
@@ -18,6 +18,7 @@ from wgpu_ocean.assets import (
     nebula_cubemap,
     noise_heightmap,
     sky_gradient,
+    sky_intensity,
     star_cubemap,
     terrain_heightfield,
 )
@@ -132,122 +133,197 @@ NOISE_32_DIGEST = "eab9b1a39221ff12"
 TERRAIN_33_DIGEST = "69491ce2911866d0"
 
 
+# --- the original's statistics ----------------------------------------------------------------
+# The figures are the original's, measured on its own assets (REFERENCE.md, "The original's look,
+# measured"); each test states its tolerance next to them.
+
+
+def local_maxima(c: np.ndarray, threshold: float) -> int:
+    """Texels above ``threshold`` not below any of their 8 neighbours (a flat top counts once:
+    ties go to the first texel in raster order)."""
+    h, w = c.shape
+    p = np.pad(c, 1, constant_values=-np.inf)
+    centre = p[1:-1, 1:-1]
+    peak = centre > threshold
+    for dy, dx in ((-1, -1), (-1, 0), (-1, 1), (0, -1)):
+        peak &= centre > p[1 + dy:1 + dy + h, 1 + dx:1 + dx + w]
+    for dy, dx in ((1, 1), (1, 0), (1, -1), (0, 1)):
+        peak &= centre >= p[1 + dy:1 + dy + h, 1 + dx:1 + dx + w]
+    return int(peak.sum())
+
+
 # --- stars -----------------------------------------------------------------------------------
 
+STAR_COUNTS = {0.3: 22000, 0.7: 3900}  # local maxima of C a 2048^2 face
+STAR_COUNT_TOLERANCE = 0.10  # relative
+STAR_LIT_FRACTION, STAR_LIT_TOLERANCE = 0.025, 0.003  # texels with C > 0.05
 
-def test_star_cubemap_shape_background_and_stars():
-    size = 128
-    s = star_cubemap(size, seed=1)
-    assert s.shape == (6, size, size, 4) and s.dtype == np.uint8
-    assert np.all(s[..., 3] == 255)
+
+@pytest.fixture(scope="module")
+def stars():
+    return assets.star_catalogue(seed=1)
+
+
+@pytest.mark.parametrize("face", [PX, NZ])
+def test_stars_at_2048_have_the_originals_statistics(stars, face):
+    c = sky_intensity(assets.star_face(stars, face, 2048))
+    for threshold, count in STAR_COUNTS.items():
+        assert abs(local_maxima(c, threshold) / count - 1.0) < STAR_COUNT_TOLERANCE, (threshold, local_maxima(c, threshold))
+    assert abs(np.mean(c > 0.05) - STAR_LIT_FRACTION) < STAR_LIT_TOLERANCE, np.mean(c > 0.05)
+
+
+def _face_light(catalogue, face, size):
+    """A face's total linear light, in units of one 2048 texel (a texel of size S covers (2048/S)^2)."""
+    _, linear = assets._star_light(catalogue, face, size)
+    return assets._luma(linear).sum() * (assets.STAR_RESOLUTION / size) ** 2
+
+
+@pytest.mark.parametrize("size", [64, 256])
+def test_smaller_star_cubes_keep_the_light_per_solid_angle(stars, size):
+    for face in (PX, PY, NZ):
+        assert _face_light(stars, face, size) == pytest.approx(_face_light(stars, face, 2048), rel=0.02)
+
+
+def test_star_cube_is_black_between_coloured_stars(stars):
+    s = star_cubemap(128, seed=1)
+    assert s.shape == (6, 128, 128, 4) and s.dtype == np.uint8 and np.all(s[..., 3] == 255)
     rgb = s[..., :3].astype(int)
-    bg = np.median(rgb.reshape(-1, 3), axis=0)
-    assert np.all(bg > 0) and np.all(bg < 12)  # faint, not pure black
-    lit = rgb.max(-1) > bg.max() + 10
-    assert 0.005 < lit.mean() < 0.3  # a sparse field, not a wash
-    assert rgb.max() == 255 and np.percentile(rgb.max(-1)[lit], 50) < 120  # few bright, many faint
-    # Colour temperature varies: among lit texels some are bluish, some warm.
+    assert np.median(rgb) <= 2  # the faint stars' light, averaged over a texel of 16^2 of 2048's
+    lit = rgb.max(-1) > 10
     r, b = rgb[..., 0][lit], rgb[..., 2][lit]
-    assert np.mean(b > r + 5) > 0.05 and np.mean(r > b + 5) > 0.05
-    # Uniform directions: every face gets about a sixth of the stars.
-    per_face = lit.reshape(6, -1).sum(axis=1)
-    assert per_face.max() < 1.4 * per_face.min()
-
-
-def test_star_dots_are_small():
-    s = star_cubemap(128, seed=2)[..., :3].max(-1).astype(int)
-    bg = np.median(s)
-    # A faint star (peak just above background) must not light more than a few texels:
-    # its 3x3 neighbourhood already holds most of its light.
-    f, j, i = np.unravel_index(np.argmax(np.where(s > bg + 30, -s, -1000)), s.shape)
-    assert s[f, j, i] > bg + 30
-    lit = s[f, max(j - 4, 0): j + 5, max(i - 4, 0): i + 5] > bg + 3
-    assert 1 <= lit.sum() <= 16
+    assert np.mean(b > r + 5) > 0.05 and np.mean(r > b + 5) > 0.05  # bluish and warm stars
+    per_face = lit.reshape(6, -1).sum(axis=1)  # uniform directions: a sixth of the stars each
+    assert per_face.max() < 1.15 * per_face.min()
 
 
 # --- nebula ----------------------------------------------------------------------------------
 
+CLOUD_THRESHOLD = 0.4  # 1 - the default cloud proportion
+FACE_MEAN_RANGE = (0.43, 0.73)  # of C, per face
+FACE_ALPHA_RANGE = (0.07, 0.54)  # mean cloud alpha, per face
+FACE_P90_RANGE = (0.18, 0.70)  # p90 of cloud alpha, per face
+SKY_ALPHA, MAX_ALPHA = 0.27, 0.82
+CORRELATION = {32: 0.90, 8: 0.61, 4: 0.34}  # at 1/32, 1/8, 1/4 of a face
+RANGE_SLACK = 0.05  # the per-face figures: this far outside the original's range at most
+ALPHA_TOLERANCE = 0.04
+CORRELATION_TOLERANCE = 0.05
 
-def _renderer_intensity(rgba: np.ndarray) -> np.ndarray:
-    """C as the sky pass computes it: sRGB-encode(Rec.709 luma(linear colour))."""
-    lin = srgb_to_linear(rgba[..., :3] / 255.0)
-    return linear_to_srgb(assets._luma(lin))
+
+def within_face_correlation(c: np.ndarray, lag: int) -> float:
+    """Pearson correlation of C with C shifted by ``lag`` texels, along rows and columns, per face, averaged."""
+    rs = [np.corrcoef(a.ravel(), b.ravel())[0, 1] for f in c
+          for a, b in ((f[:, :-lag], f[:, lag:]), (f[:-lag], f[lag:]))]
+    return float(np.mean(rs))
 
 
-def test_nebula_intensity_is_spread_over_0_1():
+def cloud_alpha(c: np.ndarray) -> np.ndarray:
+    return np.clip((c - CLOUD_THRESHOLD) / (1.0 - CLOUD_THRESHOLD), 0.0, 1.0)
+
+
+def inside(values, bounds, slack) -> bool:
+    return bounds[0] - slack <= np.min(values) and np.max(values) <= bounds[1] + slack
+
+
+def test_the_default_nebula_has_the_originals_statistics():
+    size = 256  # the renderer's
+    c = sky_intensity(nebula_cubemap(size, seed=default_scene().sky.seed))
+    alpha = cloud_alpha(c).reshape(6, -1)
+    assert inside(c.reshape(6, -1).mean(axis=1), FACE_MEAN_RANGE, RANGE_SLACK)
+    assert inside(alpha.mean(axis=1), FACE_ALPHA_RANGE, RANGE_SLACK)
+    assert inside(np.percentile(alpha, 90, axis=1), FACE_P90_RANGE, RANGE_SLACK)
+    assert np.min(np.mean(c.reshape(6, -1) > CLOUD_THRESHOLD, axis=1)) > 0.68 - 0.1  # a veil over most of each face
+    assert abs(alpha.mean() - SKY_ALPHA) < ALPHA_TOLERANCE
+    assert abs(alpha.max() - MAX_ALPHA) < ALPHA_TOLERANCE  # never opaque
+    for fraction, r in CORRELATION.items():
+        assert abs(within_face_correlation(c, size // fraction) - r) < CORRELATION_TOLERANCE, fraction
+
+
+def test_the_nebula_model_has_the_originals_statistics_on_average():
+    """Over seeds: one sky's large shapes move its figures about (1/4 of a face holds a few of them),
+    the model's mean must not."""
+    size, seeds = 128, range(1, 7)
+    skies = [sky_intensity(nebula_cubemap(size, seed=seed)) for seed in seeds]
+    alpha = [cloud_alpha(c) for c in skies]
+    assert abs(np.mean([a.mean() for a in alpha]) - SKY_ALPHA) < ALPHA_TOLERANCE / 2
+    assert abs(np.mean([a.max() for a in alpha]) - MAX_ALPHA) < ALPHA_TOLERANCE
+    for fraction, r in CORRELATION.items():
+        mean = np.mean([within_face_correlation(c, size // fraction) for c in skies])
+        assert abs(mean - r) < CORRELATION_TOLERANCE / 2, (fraction, mean)
+
+
+def test_nebula_colour_carries_the_designed_intensity():
     n = nebula_cubemap(48, seed=1)
     assert n.shape == (6, 48, 48, 4) and n.dtype == np.uint8 and np.all(n[..., 3] == 255)
-    c = _renderer_intensity(n)
-    assert 0.5 < np.mean(c > 0.4) < 0.7  # default cloud proportion 0.6 covers ~60%
-    lo, hi = np.percentile(c, [5, 95])
-    assert lo < 0.1 and hi > 0.9
+    # 8-bit colour quantisation moves C by well under 1/100.
+    assert np.max(np.abs(sky_intensity(n) - assets.nebula_intensity(48, seed=1))) < 0.01
     # Tinted, not grey: blue/violet/pink means blue at least as strong as green on average.
     rgb = n[..., :3].astype(float)
     assert np.mean(np.abs(rgb[..., 2] - rgb[..., 1])) > 3
     assert np.mean(rgb[..., 2]) > np.mean(rgb[..., 1])
 
 
-def test_nebula_has_structure_and_is_seamless():
-    c = _renderer_intensity(nebula_cubemap(64, seed=1))
+def test_nebula_is_seamless():
+    c = sky_intensity(nebula_cubemap(64, seed=1))
     interior = np.mean(np.abs(np.diff(c[PX], axis=1)))
     seam = np.mean(np.abs(c[PX, :, -1] - c[NZ, :, 0]))  # +X right edge meets -Z left edge
     assert seam < 2.0 * interior
-    # Large-scale structure: a face's halves differ far more than neighbouring texels do.
-    assert np.std(c.reshape(6, -1).mean(axis=1)) > interior
 
 
 # --- sky gradient ----------------------------------------------------------------------------
 
-
-def _texel(width: int, sun_height: float, half: str) -> int:
-    if half == "peak":  # left half, u = (L.y + 1) / 4, kept inside the half at L.y = 1
-        return min(int((sun_height + 1.0) / 4.0 * width), width // 2 - 1)
-    return min(int((3.0 - sun_height) / 4.0 * width), width - 1)
-
-
-def test_sky_gradient_layout_and_colours():
-    w = 256
-    g = sky_gradient(w)
-    assert g.shape == (w, 4) and g.dtype == np.uint8 and np.all(g[:, 3] == 255)
-    rgb = g[:, :3].astype(int)
-
-    def peak(h):
-        return rgb[_texel(w, h, "peak")]
-
-    def horizon(h):
-        return rgb[_texel(w, h, "horizon")]
-
-    assert peak(-1.0).sum() < 40 and peak(-1.0)[2] > peak(-1.0)[0]  # deep navy
-    assert peak(1.0).sum() > 4 * peak(-1.0).sum()  # night darker than noon
-    assert peak(1.0)[2] > peak(1.0)[0] + 80  # strong blue at noon
-    assert horizon(-1.0).sum() < horizon(1.0).sum() / 4  # dark horizon at night
-    assert horizon(1.0).min() > 180  # pale blue-white horizon at noon
-    sunrise = horizon(0.05)
-    assert sunrise[0] > sunrise[2] + 80  # orange/red horizon near sunrise ...
-    assert horizon(1.0)[0] <= horizon(1.0)[2]  # ... but not at noon
-    # The two halves run in opposite directions: u = 0.5 is noon for the horizon half.
-    assert rgb[w // 2].sum() > rgb[w - 1].sum()
+# The original's stops (REFERENCE.md), u and hex display colour.
+ORIGINAL_STOPS = [(0.0, "000000"), (0.2, "000000"), (0.25, "ff6600"), (0.275, "ff9955"), (0.3, "ffccaa"),
+                  (0.325, "ffeeaa"), (0.35, "d5f6ff"), (0.5, "2ad4ff"), (0.65, "00ccff"), (0.675, "00aad4"),
+                  (0.7, "0088aa"), (0.725, "006680"), (0.75, "004455"), (0.8, "000000"), (1.0, "000000")]
 
 
-def test_sky_gradient_interpolates_the_toml_stops(tmp_path, monkeypatch):
+def sample_gradient(texture: np.ndarray, u: float) -> np.ndarray:
+    """The GPU's linear filtering with clamp-to-edge, of a (width, 4) uint8 texture, in 0..1."""
+    g = texture[:, :3] / 255.0
+    x = min(max(u, 0.0), 1.0) * len(g) - 0.5
+    i = int(np.floor(x))
+    f = x - i
+    return g[min(max(i, 0), len(g) - 1)] * (1 - f) + g[min(max(i + 1, 0), len(g) - 1)] * f
+
+
+def test_sky_gradient_holds_the_originals_stops():
+    u, colours = assets.gradient_stops()
+    assert list(u) == [stop[0] for stop in ORIGINAL_STOPS]
+    hexes = ["".join(f"{round(v * 255):02x}" for v in c) for c in colours]
+    assert hexes == [stop[1] for stop in ORIGINAL_STOPS]
+
+
+def test_sky_gradient_is_the_originals_texture():
+    g = sky_gradient()
+    assert g.shape == (4096, 4) and g.dtype == np.uint8 and np.all(g[:, 3] == 255)
+    u, colours = assets.gradient_stops()
+    centres = (np.arange(4096) + 0.5) / 4096
+    expected = np.stack([np.interp(centres, u, colours[:, ch]) for ch in range(3)], axis=-1)
+    assert np.max(np.abs(g[:, :3] / 255.0 - expected)) <= 0.5 / 255 + 1e-12  # piecewise linear, rounded
+    # At 9 a.m. (L.y = sin 45 degrees): the original's peak and horizon colours, within 1/255.
+    a1 = 0.25 * (np.sin(np.radians(45.0)) + 1.0)
+    np.testing.assert_allclose(sample_gradient(g, a1), (0.494, 0.898, 1.0), atol=1.0 / 255)
+    np.testing.assert_allclose(sample_gradient(g, 1.0 - a1), (0.084, 0.816, 1.0), atol=1.0 / 255)
+    # Sunrise and sunset (L.y = 0): orange towards the sun; midnight black; clamped at the ends.
+    np.testing.assert_allclose(sample_gradient(g, 0.25), (1.0, 0.4, 0.0), atol=1.0 / 255)
+    assert np.all(g[0, :3] == 0) and np.all(g[-1, :3] == 0)
+    np.testing.assert_array_equal(sample_gradient(g, -0.5), sample_gradient(g, 0.0))
+
+
+def test_sky_gradient_reads_its_stops_from_the_toml(tmp_path, monkeypatch):
     toml = tmp_path / "sky_gradient.toml"
-    toml.write_text(
-        "[[peak]]\nsun_height = -1.0\ncolor = [0.0, 0.0, 0.0]\n"
-        "[[peak]]\nsun_height = 1.0\ncolor = [1.0, 0.0, 0.0]\n"
-        "[[horizon]]\nsun_height = -1.0\ncolor = [0.0, 1.0, 0.0]\n"
-        "[[horizon]]\nsun_height = 1.0\ncolor = [0.0, 0.0, 1.0]\n"
-    )
+    toml.write_text('[[stop]]\nu = 0.0\ncolor = "000000"\n[[stop]]\nu = 1.0\ncolor = "ff0080"\n')
     monkeypatch.setattr(assets, "data_file", lambda *_: toml)
     g = sky_gradient(8).astype(int)
-    # Left texel centres u = 1/16 .. 7/16 -> sun heights -0.75 .. 0.75, red ramps linearly.
-    np.testing.assert_array_equal(g[:4, 0], np.floor(255 * np.array([1, 3, 5, 7]) / 8 + 0.5))
-    assert np.all(g[:4, 1:3] == 0)
-    # Right half: u = 9/16 -> sun height 0.75 (mostly blue), u = 15/16 -> -0.75 (mostly green).
-    assert g[4, 2] > g[4, 1] and g[7, 1] > g[7, 2] and np.all(g[4:, 0] == 0)
+    # Texel centres u = 1/16 .. 15/16: red ramps linearly to 255, blue to 128, green stays 0.
+    np.testing.assert_array_equal(g[:, 0], np.floor(255 * (np.arange(8) + 0.5) / 8 + 0.5))
+    assert np.all(g[:, 1] == 0) and g[-1, 2] == round(128 * 15 / 16)
+    toml.write_text('[[stop]]\nu = 0.5\ncolor = "00ff00"\n[[stop]]\nu = 0.2\ncolor = "zz0000"\n')
+    with pytest.raises(ValueError, match="six hex digits"):
+        sky_gradient(8)
 
 
 # --- height fields ---------------------------------------------------------------------------
-
 
 BUMP_STD = 0.20
 BUMP_RANGE = (-0.65, 0.62)

@@ -11,6 +11,7 @@ from wgpu_ocean import cli
 from wgpu_ocean.camera import Camera
 from wgpu_ocean.frame import frame_uniforms, water_uniforms
 from wgpu_ocean.params import WaveParams, apply_overrides, default_scene
+from wgpu_ocean.passes.sky_cubemap import star_size
 from wgpu_ocean.projected_grid import grid_corners
 from wgpu_ocean.readback import SurfaceReadback
 from wgpu_ocean.reference import SurfaceReference
@@ -135,6 +136,15 @@ def test_sky_cube_renders_only_when_its_inputs_change(renderer):
     assert "sky_cubemap" in renderer.stats.passes
 
 
+def test_star_cube_follows_the_sky_cube_size(renderer):
+    """Each sky texel samples the stars once: their cube is the sky cube's size (a power of two, up to 2048)."""
+    assert [star_size(n) for n in (64, 200, 256, 257, 2048)] == [64, 256, 256, 512, 2048]
+    renderer.render(apply_overrides(default_scene(), ["sky.cubemap_size=128"]))
+    assert renderer.sky_cubemap.layers == (default_scene().sky.seed, 128)
+    renderer.render(default_scene())
+    assert renderer.sky_cubemap.layers == (default_scene().sky.seed, 256)
+
+
 def test_no_water_when_the_frustum_misses_it(renderer):
     scene = apply_overrides(default_scene(), ["camera.position=0,50,0", "camera.pitch=89"])
     image = renderer.render(scene)
@@ -254,3 +264,41 @@ def test_seen_from_below_every_normal_points_down(renderer):
     normals, water = water_normals(renderer, scene)
     assert water.sum() > SIZE * SIZE // 4
     assert np.all(normals[..., 1][water] < 0.0)
+
+
+# The original's default frame (time of day 9, default camera, no terrain), measured at 1024x1024
+# (REFERENCE.md): mean display RGB of the sky rows 5-25 % of the height and of the water rows
+# 75-95 %, the sky's saturation, and the share of its water brighter than luma 150.
+ORIGINAL_SKY, ORIGINAL_SKY_SATURATION = (72.9, 177.4, 203.7), 0.65
+ORIGINAL_WATER = (8.0, 71.6, 96.7)
+REGION_TOLERANCE = 8.0  # per channel, in 8-bit steps
+SATURATION_TOLERANCE = 0.05
+BRIGHT_LUMA, BRIGHT_WATER_LIMIT = 150.0, 0.003  # the original: 0.06 %
+# The original's water stopped at its far plane, row 539 of 1024; the port's reaches the true
+# horizon (row 512), where the water mirrors the bright horizon sky at grazing incidence. The bright
+# share is taken over the water the original had.
+ORIGINAL_WATER_TOP = 539 / 1024
+# Region means and saturation at 512x512 equal those at 1024 to within 0.2 steps and 0.001.
+LOOK_SIZE = 512
+
+
+def mean_saturation(pixels: np.ndarray) -> float:
+    """Mean of the per-pixel HSV saturation, (max - min) / max (0 for black)."""
+    top, bottom = pixels.max(axis=-1), pixels.min(axis=-1)
+    return float(np.mean(np.where(top > 0, (top - bottom) / np.maximum(top, 1e-9), 0.0)))
+
+
+def test_default_view_without_terrain_looks_like_the_original(gpu):
+    renderer = Renderer(LOOK_SIZE, LOOK_SIZE, ctx=gpu)
+    image = renderer.render(apply_overrides(default_scene(), ["terrain.enabled=false"]))[..., :3].astype(float)
+    water = renderer.read_depth() > 0.0
+    h = LOOK_SIZE
+    sky, sea = image[int(0.05 * h):int(0.25 * h)], image[int(0.75 * h):int(0.95 * h)]
+    assert not water[int(0.05 * h):int(0.25 * h)].any() and water[int(0.75 * h):int(0.95 * h)].all()
+    sky_mean, sea_mean = sky.reshape(-1, 3).mean(axis=0), sea.reshape(-1, 3).mean(axis=0)
+    assert np.all(np.abs(sky_mean - ORIGINAL_SKY) <= REGION_TOLERANCE), sky_mean
+    assert np.all(np.abs(sea_mean - ORIGINAL_WATER) <= REGION_TOLERANCE), sea_mean
+    assert abs(mean_saturation(sky) - ORIGINAL_SKY_SATURATION) <= SATURATION_TOLERANCE, mean_saturation(sky)
+    luma = image @ np.array([0.2126, 0.7152, 0.0722])
+    theirs = water & (np.arange(h)[:, None] >= ORIGINAL_WATER_TOP * h)
+    assert np.mean(luma[theirs] > BRIGHT_LUMA) < BRIGHT_WATER_LIMIT, np.mean(luma[theirs] > BRIGHT_LUMA)

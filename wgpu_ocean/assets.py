@@ -43,6 +43,7 @@ from __future__ import annotations
 import hashlib
 import inspect
 import json
+import math
 import os
 import tempfile
 from pathlib import Path
@@ -233,109 +234,192 @@ def _exact_mean(x: np.ndarray) -> float:
     return float(np.cumsum(np.sort(x.ravel()))[-1] / x.size)
 
 
-def _rank_uniform(x: np.ndarray) -> np.ndarray:
-    """Replace every value by its rank, scaled to (0, 1): the empirical CDF, which makes
-    the values uniformly spread while keeping their order (so the shapes stay)."""
-    order = np.argsort(x.ravel(), kind="stable")
-    out = np.empty(x.size)
-    out[order] = (np.arange(x.size) + 0.5) / x.size
-    return out.reshape(x.shape)
-
-
 def _smoothstep(x: np.ndarray) -> np.ndarray:
     x = np.clip(x, 0.0, 1.0)
     return x * x * (3.0 - 2.0 * x)
 
 
 # --------------------------------------------------------------------------------------
+# Intensity, as the sky pass sees it
+# --------------------------------------------------------------------------------------
+
+
+def sky_intensity(rgba: np.ndarray) -> np.ndarray:
+    """Grey intensity C of uint8 display texels, as the original's cloud shader computed it:
+    the Rec.709 luma of the display values, then the sRGB encode. The measured statistics of
+    the original's star and nebula cubemaps are of this C."""
+    return linear_to_srgb(_luma(rgba[..., :3] / 255.0))
+
+
+# --------------------------------------------------------------------------------------
 # Star cubemap
 # --------------------------------------------------------------------------------------
 
-STAR_COUNT = 4000
-# Linear background: near-black with a hint of blue (sRGB about (4, 4, 7) / 255), so the
-# night sky is not a dead 0 and the stars sit on something.
-_STAR_BACKGROUND = np.array([0.0011, 0.0012, 0.0021])
-# Colour temperature range, linear, from hot bluish to cool orange-white.
+# The original's stars were measured at 2048^2 a face (REFERENCE.md): about 22,000 local maxima of
+# C above 0.3 a face, 3,900 above 0.7, and 2.5 % of the texels above 0.05 (nearly all of the face
+# is black). The catalogue below is made for that resolution: STARS_PER_FACE stars a face's worth
+# of sky, uniformly spread, their light (linear luma, in 2048 texels) following a power law
+# N(> light) ~ light^-STAR_PEAK_SLOPE from STAR_PEAK_MIN, each a Gaussian of STAR_SIGMA texels at
+# 2048. At any other size the same stars are drawn conserving each star's light (its flux per
+# solid angle), as a downsampled 2048 cube would hold them. tests/test_assets.py renders the
+# catalogue at 2048 and checks the three figures.
+STAR_RESOLUTION = 2048
+STARS_PER_FACE = 29500
+STAR_PEAK_MIN = 0.006
+STAR_PEAK_SLOPE = 0.53
+STAR_SIGMA = 0.23
+# Colour temperature range (linear, luma 1 after normalising), from hot bluish to cool orange-white.
 _STAR_BLUE = np.array([0.62, 0.74, 1.00])
 _STAR_ORANGE = np.array([1.00, 0.80, 0.58])
 
 
-def star_cubemap(size: int = 512, seed: int = 1) -> np.ndarray:
-    """A night sky of a few thousand stars: (6, size, size, 4) uint8 RGBA, sRGB, alpha 255.
-
-    Stars are uniformly random directions on the sphere, so there is no clustering at face
-    seams or poles. Peak brightness follows a power law (b = b0 / U, U uniform: many faint
-    stars, a few dozen bright ones that saturate and look bigger); colour is a random mix of
-    bluish and orange-white. Each star is a soft dot, kernel (1 - r^2/R^2)^2 with R from about
-    1 to 2 texels growing with brightness. A star is splatted onto every face whose (extended)
-    plane it projects onto near the face, so a dot on an edge continues onto the neighbour.
-    """
+def star_catalogue(seed: int = 1) -> dict[str, np.ndarray]:
+    """The stars of the whole sky: unit ``direction`` (n, 3) and ``colour`` (n, 3), the star's light
+    as the linear colour it would give one texel of a 2048^2 face if all of it fell there."""
     rng = np.random.default_rng(seed)
-    dirs = _random_unit_vectors(rng, STAR_COUNT, 3)
-    brightness = np.minimum(0.012 / (1.0 - rng.random(STAR_COUNT)), 3.0)  # 1 - U is in (0, 1]
-    temperature = rng.random(STAR_COUNT)[:, None]
-    colour = brightness[:, None] * (_STAR_BLUE + (_STAR_ORANGE - _STAR_BLUE) * temperature)
-    radius = np.clip(0.85 + 0.5 * np.sqrt(brightness / 0.05), 0.85, 2.0)  # in texels
+    count = 6 * STARS_PER_FACE
+    directions = _random_unit_vectors(rng, count, 3)
+    # Inverse-CDF draw of the power law (1 - U lies in (0, 1]).
+    light = STAR_PEAK_MIN * (1.0 - rng.random(count)) ** (-1.0 / STAR_PEAK_SLOPE)
+    temperature = rng.random(count)[:, None]
+    tint = _STAR_BLUE + (_STAR_ORANGE - _STAR_BLUE) * temperature
+    colour = light[:, None] * tint / _luma(tint)[:, None]
+    return {"direction": directions, "colour": colour}
 
-    linear = np.zeros((6, size, size, 3))
-    for f, (axis, sign, (ua, us), (va, vs)) in enumerate(_FACES):
-        major = sign * dirs[:, axis]
-        front = major > 0.05  # stars behind the plane (or nearly in it) cannot land here
-        m, d = major[front], dirs[front]
-        u, v = us * d[:, ua] / m, vs * d[:, va] / m
-        # Continuous texel coordinates: texel centres at integers, as cube_face_directions.
-        x = (u + 1.0) * (size / 2.0) - 0.5
-        y = (v + 1.0) * (size / 2.0) - 0.5
-        near = (x > -3.0) & (x < size + 2.0) & (y > -3.0) & (y < size + 2.0)
-        x, y = x[near], y[near]
-        c, r = colour[front][near], radius[front][near]
-        cx, cy = np.floor(x + 0.5).astype(np.int64), np.floor(y + 0.5).astype(np.int64)
-        for oy in range(-2, 3):
-            for ox in range(-2, 3):
-                ix, iy = cx + ox, cy + oy
-                dist2 = (ix - x) ** 2 + (iy - y) ** 2
-                w = np.clip(1.0 - dist2 / (r * r), 0.0, None)
-                ok = (w > 0) & (ix >= 0) & (ix < size) & (iy >= 0) & (iy < size)
-                # add.at accumulates overlapping stars in index order: deterministic.
-                np.add.at(linear[f], (iy[ok], ix[ok]), (w[ok] * w[ok])[:, None] * c[ok])
-    return _rgba8(linear_to_srgb(linear + _STAR_BACKGROUND))
+
+def _erf(x: np.ndarray) -> np.ndarray:
+    """The error function to within 1.5e-7 (Abramowitz and Stegun 7.1.26), vectorised."""
+    t = 1.0 / (1.0 + 0.3275911 * np.abs(x))
+    poly = t * (0.254829592 + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429))))
+    return np.sign(x) * (1.0 - poly * np.exp(-x * x))
+
+
+def _texel_shares(position: np.ndarray, sigma: float, centre: np.ndarray, offsets: range) -> np.ndarray:
+    """Share of a 1-D Gaussian at ``position`` (texel centres at integers) that falls in texel
+    centre + k for each k of ``offsets``, normalised over those texels: (len(offsets), n)."""
+    edges = np.stack([(centre + k - 0.5 - position) for k in (*offsets, offsets[-1] + 1)])
+    cdf = 0.5 * (1.0 + _erf(edges / (sigma * math.sqrt(2.0))))
+    shares = np.diff(cdf, axis=0)
+    return shares / shares.sum(axis=0)
+
+
+def _star_light(catalogue: dict, face: int, size: int) -> tuple[np.ndarray, np.ndarray]:
+    """The lit texels of one face of the star cube: flat indices (n,) and linear colours (n, 3).
+
+    Each star is a Gaussian of STAR_SIGMA texels at 2048 (STAR_SIGMA * size / 2048 here),
+    integrated over the texels around it, so the texels share the star's light; a texel of size S
+    covers (2048 / S)^2 texels of 2048 and holds their mean, so the light per solid angle is the
+    same at every size. A star is drawn onto every face whose (extended) plane it projects
+    near, so a dot on an edge continues onto the neighbour.
+    """
+    axis, sign, (ua, us), (va, vs) = _FACES[face]
+    directions, colour = catalogue["direction"], catalogue["colour"]
+    major = sign * directions[:, axis]
+    front = major > 0.05  # stars behind the plane (or nearly in it) cannot land here
+    m, d, c = major[front], directions[front], colour[front]
+    # Continuous texel coordinates: texel centres at integers, as cube_face_directions.
+    x = (us * d[:, ua] / m + 1.0) * (size / 2.0) - 0.5
+    y = (vs * d[:, va] / m + 1.0) * (size / 2.0) - 0.5
+    near = (x > -3.0) & (x < size + 2.0) & (y > -3.0) & (y < size + 2.0)
+    x, y, c = x[near], y[near], c[near]
+    scale = size / STAR_RESOLUTION
+    sigma = max(STAR_SIGMA * scale, 1e-3)
+    flux = c * (scale * scale)  # the light of one 2048 texel, spread over a texel of this size
+    cx, cy = np.floor(x + 0.5).astype(np.int64), np.floor(y + 0.5).astype(np.int64)
+    reach = range(-2, 3)
+    wx, wy = _texel_shares(x, sigma, cx, reach), _texel_shares(y, sigma, cy, reach)
+    texels, shares, stars = [], [], []
+    for j, oy in enumerate(reach):
+        for i, ox in enumerate(reach):
+            ix, iy = cx + ox, cy + oy
+            ok = np.nonzero((ix >= 0) & (ix < size) & (iy >= 0) & (iy < size))[0]
+            texels.append(iy[ok] * size + ix[ok])
+            shares.append(wx[i, ok] * wy[j, ok])
+            stars.append(ok)
+    lit, where = np.unique(np.concatenate(texels), return_inverse=True)
+    shares, stars = np.concatenate(shares), np.concatenate(stars)
+    # bincount sums the overlapping stars in a fixed order: deterministic.
+    channels = [np.bincount(where, shares * flux[stars, ch], minlength=len(lit)) for ch in range(3)]
+    return lit, np.stack(channels, axis=-1)
+
+
+def star_face(catalogue: dict, face: int, size: int) -> np.ndarray:
+    """One face of the star cube: (size, size, 4) uint8, sRGB display values, black between the stars."""
+    image = np.zeros((size * size, 4), dtype=np.uint8)
+    image[:, 3] = 255
+    lit, linear = _star_light(catalogue, face, size)
+    image[lit] = _rgba8(linear_to_srgb(linear))
+    return image.reshape(size, size, 4)
+
+
+def star_cubemap(size: int = 256, seed: int = 1) -> np.ndarray:
+    """The night sky: (6, size, size, 4) uint8 RGBA, sRGB display values, alpha 255.
+
+    The stars of :func:`star_catalogue` on a black sky, drawn at ``size`` conserving their light
+    (see :func:`_star_light`); at 2048 a face they have the original's statistics. Colours are a
+    random mix of bluish and orange-white.
+    """
+    catalogue = star_catalogue(seed)
+    return np.stack([star_face(catalogue, f, size) for f in range(6)])
 
 
 # --------------------------------------------------------------------------------------
 # Nebula cubemap
 # --------------------------------------------------------------------------------------
 
+# The original's clouds, measured at 2048^2 a face (REFERENCE.md), as the intensity C of
+# sky_intensity: per face a mean of 0.43 to 0.73; with the default threshold 0.4 a cloud alpha
+# (C - 0.4) / 0.6 of mean 0.07 to 0.54 per face (0.27 over the sky), p90 0.18 to 0.70, at most
+# 0.82; correlation 0.90 at 1/32 of a face, 0.61 at 1/8, 0.34 at 1/4. The model: a broad
+# brightening towards one random direction (the per-face spread) plus fBm of 3-D gradient noise
+# (the within-face structure), rising to a soft ceiling. Its constants were fitted to those
+# figures (least squares, by random search) over seeds 1-6 at 128^2 a face; the statistics hardly
+# change with the size; tests/test_assets.py checks them.
+NEBULA_FREQUENCY = 1.44  # lattice cells per unit of direction, octave 0
+NEBULA_OCTAVES = 6
+NEBULA_PERSISTENCE = 0.668
+NEBULA_MEAN = 0.559  # C where both parts are 0
+NEBULA_BROAD = 0.101  # standard deviation of the broad part, in C
+NEBULA_DETAIL = 0.087  # standard deviation of the fBm part, in C
+NEBULA_CEILING = 0.970  # C approaches this, never reaches it
 # Tints (sRGB display values) the nebula drifts between: blue, violet, pink.
 _NEBULA_TINTS = np.array([[0.55, 0.68, 1.00], [0.72, 0.60, 1.00], [1.00, 0.64, 0.88]])
 _NEBULA_SATURATION = 0.6
 
 
-def nebula_cubemap(size: int = 256, seed: int = 1) -> np.ndarray:
-    """Coloured nebula clouds: (6, size, size, 4) uint8 RGBA, sRGB, alpha 255.
+def _standardised(x: np.ndarray) -> np.ndarray:
+    return (x - x.mean()) / x.std()
 
-    The renderer reads it as grey intensity C = sRGB-encode(Rec.709 luma(linear colour)) and
-    calls C > 1 - cloudProportion cloud, so C is what is designed here: 6-octave fBm of 3-D
-    gradient noise evaluated at the sphere directions of the texels (seamless across faces,
-    large blobs from the low octaves, fine detail from the high ones), remapped by its
-    empirical CDF so C is uniform on (0, 1) (60% of texels above 0.4: the default cloud
-    proportion 0.6 covers 60% of the sky). The colour is then chosen so that its luma is
-    exactly linear(C): a slowly varying blue/violet/pink tint, desaturated towards white
-    where full saturation would need a channel above 1.
-    """
+
+def nebula_intensity(size: int = 256, seed: int = 1) -> np.ndarray:
+    """The designed cloud intensity C of every texel of the nebula cube, (6, size, size) float64."""
     rng = np.random.default_rng(seed)
     noise = _GradientNoise(rng, 3)
-    offsets = rng.random((6, 3)) * 64.0
-    tint_offsets = rng.random((3, 3)) * 64.0
+    offsets = rng.random((NEBULA_OCTAVES, 3)) * 64.0
+    towards = _random_unit_vectors(rng, 1, 3)[0]
     dirs = cube_face_directions(size)
+    broad = _standardised(dirs[..., 0] * towards[0] + dirs[..., 1] * towards[1] + dirs[..., 2] * towards[2])
+    detail = _standardised(_fbm(noise, dirs * NEBULA_FREQUENCY, NEBULA_OCTAVES, offsets,
+                                persistence=NEBULA_PERSISTENCE))
+    headroom = NEBULA_CEILING - NEBULA_MEAN
+    return NEBULA_MEAN + headroom * np.tanh((NEBULA_BROAD * broad + NEBULA_DETAIL * detail) / headroom)
 
-    # Intensity: base frequency 1.6 on the unit sphere gives a handful of large clouds.
-    intensity = _rank_uniform(_fbm(noise, dirs * 1.6, 6, offsets))
 
-    # Tint parameter t in [0, 1] from a smooth 3-octave field, piecewise blue->violet->pink.
-    t = _fbm(noise, dirs * 1.1, 3, tint_offsets)
+def nebula_cubemap(size: int = 256, seed: int = 1) -> np.ndarray:
+    """Coloured nebula clouds: (6, size, size, 4) uint8 RGBA, sRGB display values, alpha 255.
+
+    The renderer reads it as grey intensity C (:func:`sky_intensity`) and calls C > 1 -
+    cloudProportion cloud, so C is what is designed (:func:`nebula_intensity`). The colour is
+    then chosen so that its display luma is exactly srgb_to_linear(C): a slowly varying
+    blue/violet/pink tint, desaturated towards white where full saturation would need a channel
+    above 1.
+    """
+    intensity = nebula_intensity(size, seed)
+    rng = np.random.default_rng([seed, 1])  # the tint's own draws: C does not depend on them
+    noise = _GradientNoise(rng, 3)
+    t = _fbm(noise, cube_face_directions(size) * 1.1, 3, rng.random((3, 3)) * 64.0)
     t = ((t - t.min()) / (t.max() - t.min()))[..., None]
-    tints = srgb_to_linear(_NEBULA_TINTS)
-    tints = tints / _luma(tints)[:, None]  # each tint now has luma 1 (to rounding)
+    tints = _NEBULA_TINTS / _luma(_NEBULA_TINTS)[:, None]  # each tint now has luma 1 (to rounding)
     low = tints[0] + (tints[1] - tints[0]) * np.clip(2.0 * t, 0.0, 1.0)
     tint = low + (tints[2] - tints[1]) * np.clip(2.0 * t - 1.0, 0.0, 1.0)
 
@@ -345,8 +429,7 @@ def nebula_cubemap(size: int = 256, seed: int = 1) -> np.ndarray:
     excess = np.max(tint, axis=-1, keepdims=True) - 1.0
     s_max = (1.0 / np.maximum(luma, 1e-12) - 1.0) / np.maximum(excess, 1e-12)
     s = np.minimum(_NEBULA_SATURATION, s_max)
-    linear = luma * (1.0 + s * (tint - 1.0))
-    return _rgba8(linear_to_srgb(linear))
+    return _rgba8(luma * (1.0 + s * (tint - 1.0)))
 
 
 # --------------------------------------------------------------------------------------
@@ -354,33 +437,36 @@ def nebula_cubemap(size: int = 256, seed: int = 1) -> np.ndarray:
 # --------------------------------------------------------------------------------------
 
 
-def _gradient_stops(table: list[dict]) -> tuple[np.ndarray, np.ndarray]:
-    heights = np.array([float(stop["sun_height"]) for stop in table])
-    colours = np.array([[float(c) for c in stop["color"]] for stop in table])
-    if colours.shape[1:] != (3,) or np.any(np.diff(heights) <= 0):
-        raise ValueError("sky_gradient.toml: stops need color = [r, g, b] and increasing sun_height")
-    return heights, colours
+GRADIENT_WIDTH = 4096  # the original's texture: 4096 x 1
 
 
-def sky_gradient(width: int = 256) -> np.ndarray:
+def _hex_colour(text) -> list[float]:
+    if not (isinstance(text, str) and len(text) == 6 and all(c in "0123456789abcdefABCDEF" for c in text)):
+        raise ValueError(f"sky_gradient.toml: color = {text!r} is not allowed: six hex digits RRGGBB")
+    return [int(text[i:i + 2], 16) / 255.0 for i in (0, 2, 4)]
+
+
+def gradient_stops() -> tuple[np.ndarray, np.ndarray]:
+    """The gradient's stops from ``assets/sky_gradient.toml``: u (n,) increasing, display colours (n, 3)."""
+    with open(data_file("assets", "sky_gradient.toml"), "rb") as f:
+        table = tomllib.load(f).get("stop", [])
+    u = np.array([float(stop["u"]) for stop in table])
+    colours = np.array([_hex_colour(stop["color"]) for stop in table]).reshape(-1, 3)
+    if len(u) < 2 or np.any(np.diff(u) <= 0) or u[0] < 0.0 or u[-1] > 1.0:
+        raise ValueError("sky_gradient.toml: needs at least two [[stop]] tables with u increasing within 0..1")
+    return u, colours
+
+
+def sky_gradient(width: int = GRADIENT_WIDTH) -> np.ndarray:
     """The 1-D sky gradient texture: (width, 4) uint8 RGBA, sRGB display values, alpha 255.
 
-    Stops are data, in ``assets/sky_gradient.toml`` (``[[peak]]`` and ``[[horizon]]`` tables
-    of ``sun_height`` and ``color``), interpolated linearly in sun height. Texel k has centre
-    u = (k + 0.5) / width. The left half (u < 0.5) holds the sun-peak colour for sun height
-    L.y = 4u - 1 (the shader's a1 = 0.25 (L.y + 1)); the right half holds the horizon colour
-    for L.y = 3 - 4u (a2 = 1 - a1: u = 0.5 is noon, u = 1 is midnight).
+    Laid out as the original's: texel k has centre u = (k + 0.5) / width and holds the stops'
+    piecewise-linear colour there, clamped beyond the first and last stop. The sky pass reads
+    the sun-peak colour at u = (L.y + 1) / 4 and the horizon colour at 1 - u (see the TOML file).
     """
-    with open(data_file("assets", "sky_gradient.toml"), "rb") as f:
-        table = tomllib.load(f)
+    stops, colours = gradient_stops()
     u = (np.arange(width) + 0.5) / width
-    left = u < 0.5
-    sun_height = np.where(left, 4.0 * u - 1.0, 3.0 - 4.0 * u)
-    rgb = np.empty((width, 3))
-    for half, key in ((left, "peak"), (~left, "horizon")):
-        heights, colours = _gradient_stops(table[key])
-        for ch in range(3):
-            rgb[half, ch] = np.interp(sun_height[half], heights, colours[:, ch])
+    rgb = np.stack([np.interp(u, stops, colours[:, ch]) for ch in range(3)], axis=-1)
     return _rgba8(rgb)
 
 

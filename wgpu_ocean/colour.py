@@ -1,7 +1,7 @@
 """The sRGB transfer curve, in float64 numpy: the one CPU copy (assets, uniform packing, bench).
 
 The original's colours are display values (sRGB-encoded), and so are the renderer's; the curve is
-needed where the original applied it (the clouds' intensity) and where assets are built in linear light.
+needed where light adds up physically (the stars' flux) and where the original applied it (clouds).
 """
 
 from __future__ import annotations

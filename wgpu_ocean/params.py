@@ -83,7 +83,7 @@ class SkyParams:
     animate: bool = param(False, "advance the time of day in the viewer")
     seconds_per_hour: float = param(1.0, "real seconds per simulated hour while animating", 0.0, 60.0)
     cubemap_size: int = param(256, "sky cubemap face size in texels (the original used 2048; 256 is where the error curve flattens, see README)", 64, 2048)
-    seed: int = param(1, "seed of the procedural star and nebula cubemaps", 0)
+    seed: int = param(6, "seed of the procedural star and nebula cubemaps (6: its clouds veil the default view as the original's did)", 0)
 
 
 @dataclass

@@ -14,18 +14,17 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32) -> @builtin(position) vec4<
     return fullscreen_position(vertex_index);
 }
 
-// The two halves of the gradient must not bleed into each other at noon (u = 0.5).
-fn gradient_half(u: f32, lo: f32, hi: f32) -> vec3<f32> {
-    let half_texel = 0.5 / f32(textureDimensions(gradient).x);
-    let x = clamp(u, lo + half_texel, hi - half_texel);
-    return textureSampleLevel(gradient, sky_sampler, vec2<f32>(x, 0.5), 0.0).rgb;
+// One piecewise-linear gradient over u in [0, 1]; the clamp-to-edge sampler holds its end colours.
+fn gradient_at(u: f32) -> vec3<f32> {
+    return textureSampleLevel(gradient, sky_sampler, vec2<f32>(u, 0.5), 0.0).rgb;
 }
 
-// Layer 2: atmosphere and sun from the 1-D gradient (left half: sun peak, right half: horizon).
+// Layer 2: atmosphere and sun from the gradient: the sun-peak colour at a1 = (L.y + 1) / 4 (u up to
+// 0.5), the horizon colour at 1 - a1 (u from 0.5), both read from the same ramp, as the original.
 fn atmosphere(n: vec3<f32>, l: vec3<f32>) -> vec4<f32> {
     let a1 = 0.25 * (l.y + 1.0);
-    let peak = gradient_half(a1, 0.0, 0.5);
-    let horizon = mix(gradient_half(1.0 - a1, 0.5, 1.0), vec3<f32>(0.0), sky.horizon_darkness);
+    let peak = gradient_at(a1);
+    let horizon = mix(gradient_at(1.0 - a1), vec3<f32>(0.0), sky.horizon_darkness);
     let d = dot(n, l);
     var color: vec3<f32>;
     if (d >= 0.0) {

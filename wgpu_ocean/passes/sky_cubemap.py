@@ -1,10 +1,18 @@
 """Sky cubemap pass: stars, atmosphere and sun, clouds and fog composed into a cube texture.
 
 Reads: the star and nebula cubemaps and the sky gradient (procedural assets), sky and fog
-parameters. Writes: ``cube`` (rgba16float, six faces of ``sky.cubemap_size``), sampled by the
-composite pass, as the sky behind everything and in the water's reflection.
+parameters. Writes: ``cube`` (rgba16float display values, six faces of ``sky.cubemap_size``),
+sampled by the composite pass, as the sky behind everything and in the water's reflection.
 Runs: only when one of its inputs changed. The original re-rendered it every frame at 2048^2,
 which on a software rasteriser costs more than the whole rest of the frame.
+
+Each sky-cube texel samples the star and nebula cubes once, at its centre, so a layer finer than
+the sky cube only aliases and a coarser one blurs. The stars, a texel or less across, follow the
+sky cube's size (the next power of two, so only a few sizes are ever built) up to 2048, where their
+catalogue has the original's statistics; below it each texel holds the light of the stars it
+covers. The nebula is smooth over several texels at 256 (correlation 0.90 at 1/32 of a face), so
+one 256 cube serves every sky size: larger ones magnify it a little, smaller ones skip texels of a
+field that barely changes between them.
 """
 
 from __future__ import annotations
@@ -17,8 +25,12 @@ from ..frame import sky_uniforms
 from ..shaders import load_wgsl, struct_dtype
 
 CUBE_FORMAT = wgpu.TextureFormat.rgba16float
-STAR_SIZE = 512
 NEBULA_SIZE = 256
+
+
+def star_size(cubemap_size: int) -> int:
+    """Face size of the star cube for a sky cube of ``cubemap_size``: the next power of two, at most 2048."""
+    return min(assets.STAR_RESOLUTION, 1 << (cubemap_size - 1).bit_length())
 
 
 class SkyCubemapPass:
@@ -51,17 +63,19 @@ class SkyCubemapPass:
             device.create_buffer(size=struct_dtype("SkyLayers").itemsize, usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
             for _ in range(6)
         ]
-        self.seed = None
+        self.layers = None  # (seed, star size) of the loaded layer cubes
         self.cube_texture = None
         self.cube = None
         self._inputs = None
         self.bind_groups = None
 
-    def _load_layers(self, seed: int) -> None:
-        # Stars and nebula are sampled in display values too, hence the non-sRGB view of the data.
-        self.stars = self._display_cube(assets.asset("stars", size=STAR_SIZE, seed=seed), "stars")
-        self.nebula = self._display_cube(assets.asset("nebula", size=NEBULA_SIZE, seed=seed), "nebula")
-        self.seed = seed
+    def _load_layers(self, layers: tuple[int, int]) -> None:
+        # Stars and nebula are sampled as display values too, hence the non-sRGB format.
+        seed, stars = layers
+        self.stars = self._display_cube(assets.asset("stars", size=stars, seed=seed), "stars")
+        if self.layers is None or self.layers[0] != seed:
+            self.nebula = self._display_cube(assets.asset("nebula", size=NEBULA_SIZE, seed=seed), "nebula")
+        self.layers = layers
 
     def _display_cube(self, faces: np.ndarray, label: str):
         size = faces.shape[1]
@@ -85,8 +99,9 @@ class SkyCubemapPass:
 
     def _ensure_targets(self, scene) -> None:
         size = scene.sky.cubemap_size
-        if self.seed != scene.sky.seed:
-            self._load_layers(scene.sky.seed)
+        layers = (scene.sky.seed, star_size(size))
+        if self.layers != layers:
+            self._load_layers(layers)
             self.bind_groups = None
         if self.cube_texture is None or self.cube_texture.size[0] != size:
             self.cube_texture = self.device.create_texture(
