@@ -69,13 +69,13 @@ ASSET_VERSION = 2
 # Colour helpers
 # --------------------------------------------------------------------------------------
 
-# Rec.709 luma weights, on linear colour (the renderer's cloud intensity uses the same).
+# Rec.709 luma weights: of linear colour for light, of display values for the clouds' intensity.
 _LUMA = np.array([0.2126, 0.7152, 0.0722])
 
 
-def _luma(linear: np.ndarray) -> np.ndarray:
-    """Rec.709 luma of (..., 3) linear colour, written out (no BLAS matmul: fixed order)."""
-    return _LUMA[0] * linear[..., 0] + _LUMA[1] * linear[..., 1] + _LUMA[2] * linear[..., 2]
+def _luma(rgb: np.ndarray) -> np.ndarray:
+    """Rec.709 luma of (..., 3) colour, written out (no BLAS matmul: fixed order)."""
+    return _LUMA[0] * rgb[..., 0] + _LUMA[1] * rgb[..., 1] + _LUMA[2] * rgb[..., 2]
 
 
 def _to_unorm8(display: np.ndarray) -> np.ndarray:
@@ -259,14 +259,14 @@ def sky_intensity(rgba: np.ndarray) -> np.ndarray:
 # C above 0.3 a face, 3,900 above 0.7, and 2.5 % of the texels above 0.05 (nearly all of the face
 # is black). The catalogue below is made for that resolution: STARS_PER_FACE stars a face's worth
 # of sky, uniformly spread, their light (linear luma, in 2048 texels) following a power law
-# N(> light) ~ light^-STAR_PEAK_SLOPE from STAR_PEAK_MIN, each a Gaussian of STAR_SIGMA texels at
+# N(> light) ~ light^-STAR_LIGHT_SLOPE from STAR_LIGHT_MIN, each a Gaussian of STAR_SIGMA texels at
 # 2048. At any other size the same stars are drawn conserving each star's light (its flux per
 # solid angle), as a downsampled 2048 cube would hold them. tests/test_assets.py renders the
 # catalogue at 2048 and checks the three figures.
 STAR_RESOLUTION = 2048
 STARS_PER_FACE = 29500
-STAR_PEAK_MIN = 0.006
-STAR_PEAK_SLOPE = 0.53
+STAR_LIGHT_MIN = 0.006
+STAR_LIGHT_SLOPE = 0.53
 STAR_SIGMA = 0.23
 # Colour temperature range (linear, luma 1 after normalising), from hot bluish to cool orange-white.
 _STAR_BLUE = np.array([0.62, 0.74, 1.00])
@@ -280,7 +280,7 @@ def star_catalogue(seed: int = 1) -> dict[str, np.ndarray]:
     count = 6 * STARS_PER_FACE
     directions = _random_unit_vectors(rng, count, 3)
     # Inverse-CDF draw of the power law (1 - U lies in (0, 1]).
-    light = STAR_PEAK_MIN * (1.0 - rng.random(count)) ** (-1.0 / STAR_PEAK_SLOPE)
+    light = STAR_LIGHT_MIN * (1.0 - rng.random(count)) ** (-1.0 / STAR_LIGHT_SLOPE)
     temperature = rng.random(count)[:, None]
     tint = _STAR_BLUE + (_STAR_ORANGE - _STAR_BLUE) * temperature
     colour = light[:, None] * tint / _luma(tint)[:, None]
