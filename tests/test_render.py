@@ -127,6 +127,34 @@ def test_default_frame_looks_like_sky_over_sea(renderer):
     assert sea.std() > 3, "waves give the water structure"
 
 
+def test_dither_keeps_smooth_gradients_free_of_bands(gpu, monkeypatch):
+    """Quantising the sky and deep water to 8 bits leaves contour bands of up to half a step; with the
+    dither, the 16x16 local mean of the 8-bit frame follows the unquantised frame within 0.25 steps
+    (the horizon's edge, where a block would straddle sky and water, is left out)."""
+    import wgpu_ocean.frame as frame
+
+    size, block = 256, 16
+    slabs = (slice(0, 112), slice(144, 256))  # sky, and water, clear of the horizon at row 128
+    scene = apply_overrides(default_scene(), ["terrain.enabled=false", "sky.cloud_proportion=0"])
+    exact = Renderer(size, size, ctx=gpu, color_format="rgba16float")
+    eight_bit = Renderer(size, size, ctx=gpu)
+
+    def local_means(image):
+        parts = [image[rows, :, :3].astype(np.float64) for rows in slabs]
+        return np.concatenate([p.reshape(len(p) // block, block, size // block, block, 3).mean(axis=(1, 3))
+                               for p in parts])
+
+    monkeypatch.setattr(frame, "DITHER_STEPS", 0.0)
+    exact.device.queue.submit([exact.encode(scene)])
+    data = exact.device.queue.read_texture({"texture": exact.color_target},
+                                           {"bytes_per_row": size * 8, "rows_per_image": size}, (size, size, 1))
+    truth = local_means(np.frombuffer(data, dtype=np.float16).reshape(size, size, 4) * 255.0)
+    banded = np.max(np.abs(local_means(eight_bit.render(scene)) - truth))
+    monkeypatch.undo()
+    dithered = np.max(np.abs(local_means(eight_bit.render(scene)) - truth))
+    assert dithered < 0.25 < banded, (dithered, banded)
+
+
 def test_sky_cube_renders_only_when_its_inputs_change(renderer):
     scene = default_scene()
     renderer.render(scene)

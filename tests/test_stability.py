@@ -55,7 +55,8 @@ def fast(scene, *overrides):
 
 def render_float(renderer, scene) -> np.ndarray:
     """One frame into the rgba16float target, read back as float32 (height, width, 4)."""
-    renderer.device.queue.submit([renderer.encode(scene, renderer.color_target.create_view())])
+    # encode() may rebuild the targets (water.local_scale): let it pick the colour target it renders.
+    renderer.device.queue.submit([renderer.encode(scene)])
     w, h = renderer.width, renderer.height
     data = renderer.device.queue.read_texture({"texture": renderer.color_target},
                                               {"bytes_per_row": w * 8, "rows_per_image": h}, (w, h, 1))
