@@ -155,6 +155,12 @@ def test_dither_keeps_smooth_gradients_free_of_bands(gpu, monkeypatch):
     assert dithered < 0.25 < banded, (dithered, banded)
 
 
+def test_an_srgb_colour_target_is_refused(gpu):
+    """The frame writes display values: an sRGB target would encode them again and blend in linear light."""
+    with pytest.raises(ValueError, match="non-sRGB"):
+        Renderer(8, 8, ctx=gpu, color_format="rgba8unorm-srgb")
+
+
 def test_sky_cube_renders_only_when_its_inputs_change(renderer):
     scene = default_scene()
     renderer.render(scene)
