@@ -312,7 +312,8 @@ BRIGHT_LUMA, BRIGHT_WATER_LIMIT = 150.0, 0.003  # the original: 0.06 %
 # horizon (row 512), where the water mirrors the bright horizon sky at grazing incidence. The bright
 # share is taken over the water the original had.
 ORIGINAL_WATER_TOP = 539 / 1024
-# Region means and saturation at 512x512 equal those at 1024 to within 0.2 steps and 0.001.
+# Region means and saturation at 512x512 equal those at 1024 to within 0.2 steps and 0.001; the
+# bright share is 0.06 % at 512 and 0.17 % at 1024 (thin crest lines), both under the limit.
 LOOK_SIZE = 512
 
 
