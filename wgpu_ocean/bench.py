@@ -7,6 +7,12 @@ one-pixel read-back waits for it); per-pass times come from the renderer's times
 the report says so. The floor is one clear plus one flat full-screen triangle at the same size
 and format (rgba8unorm), timed the same way in the same run.
 
+Soak (``--soak N``): N animated frames, the process's resident memory (RSS) sampled after each;
+the report gives RSS every 1000 frames (every N/10 for shorter runs), the growth after the
+warm-up frames, its least-squares slope per 1000 frames, and the device objects a steady frame
+created. A steady frame should hold RSS flat: anything per frame that is kept (a cache that never
+evicts, a driver compiling a shader per draw) shows as a slope.
+
 Sweeps (``--sweep grid cubemap local_scale waves``) render each setting, time it and compare its
 image with the highest setting (RMSE in linear RGB and PSNR); the grid sweep also measures the
 geometric error: the rendered depth along sampled view rays against a ray-march of the exact
@@ -17,8 +23,11 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import io
 import json
 import math
+import os
+import resource
 import sys
 import time
 from pathlib import Path
@@ -28,7 +37,9 @@ import wgpu
 from tqdm import tqdm
 
 from . import waves as wavemath
+from .cli import at_least, window_size
 from .colour import srgb_to_linear
+from .io import check_output, write_bytes, write_text
 from .params import apply_overrides
 from .reference import SurfaceReference, pixel_rays, ray_surface_distance
 
@@ -52,6 +63,19 @@ GEOMETRY_SAMPLES = 24  # sampled pixels per side for the geometric error
 CREATE_METHODS = ("create_buffer", "create_buffer_with_data", "create_texture", "create_sampler", "create_bind_group",
                   "create_bind_group_layout", "create_pipeline_layout", "create_render_pipeline",
                   "create_compute_pipeline", "create_shader_module", "create_query_set")
+
+
+SOAK_REPORTS = 10  # RSS lines of a soak shorter than 10,000 frames; longer ones report every 1000
+
+
+def resident_mb() -> float:
+    """This process's resident set size in MiB (Linux: now, from /proc; elsewhere: the peak so far)."""
+    try:
+        with open("/proc/self/statm") as f:
+            return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
+    except (OSError, ValueError, IndexError):
+        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+        return peak / 2**20 if sys.platform == "darwin" else peak / 1024  # bytes on macOS, KiB elsewhere
 
 
 def percentiles(values) -> dict:
@@ -161,6 +185,39 @@ def time_frames(renderer, scene, frames: int, warmup: int, label: str, per_frame
     if floor is not None:
         result["floor_ms"] = percentiles(floor_ms)
     return result
+
+
+def soak(renderer, scene, frames: int, warmup: int, counter: CreationCounter | None = None) -> dict:
+    """RSS over ``frames`` animated frames after ``warmup``: samples, growth, slope per 1000 frames."""
+    scene = copy.deepcopy(scene)
+    start_time = scene.time
+    progress = Progress(warmup + frames, "soak")
+    rss, created = [], []
+    for i in range(warmup + frames):
+        scene.time = start_time + i * FRAME_DT
+        before = counter.count if counter else 0
+        render_frame(renderer, scene)
+        if i >= warmup:
+            rss.append(resident_mb())
+            created.append((counter.count if counter else 0) - before)
+        progress.step()
+    every = 1000 if frames >= 10_000 else max(1, frames // SOAK_REPORTS)
+    samples = [(0, rss[0])] + [(n, rss[n - 1]) for n in range(every, frames + 1, every)]
+    slope = float(np.polyfit(np.arange(frames), rss, 1)[0]) * 1000.0 if frames > 1 else 0.0
+    growth = rss[-1] - rss[0]
+    return {"frames": frames, "warmup": warmup, "rss_mb": samples, "growth_mb": growth,
+            "growth_percent": 100.0 * growth / rss[0], "mb_per_1000_frames": slope,
+            "created_per_frame": float(np.max(created)) if created else 0.0}
+
+
+def print_soak(result: dict) -> None:
+    print("| frames after warm-up | RSS MB |")
+    print("| --- | --- |")
+    for n, mb in result["rss_mb"]:
+        print(f"| {n} | {mb:.1f} |")
+    print(f"RSS growth after {result['warmup']} warm-up frames: {result['growth_mb']:+.1f} MB "
+          f"({result['growth_percent']:+.2f} %), slope {result['mb_per_1000_frames']:+.2f} MB per 1000 frames; "
+          f"objects created per steady frame: {result['created_per_frame']:.0f} (most in any frame)")
 
 
 # -- savings ---------------------------------------------------------------------------------
@@ -298,7 +355,7 @@ def sweep_markdown(name: str, rows: list[dict], context: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-def plot_sweeps(results: dict[str, list[dict]], path: Path) -> None:
+def plot_sweeps(results: dict[str, list[dict]], path: Path, option: str) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -319,25 +376,53 @@ def plot_sweeps(results: dict[str, list[dict]], path: Path) -> None:
         ax.set_title(f"{SWEEPS[name][0]}")
         ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    png = io.BytesIO()
+    fig.savefig(png, format="png", dpi=110)
     plt.close(fig)
+    write_bytes(path, png.getvalue(), option, ".png")
 
 
 # -- the command -------------------------------------------------------------------------------
 
 
-def run(args, scene) -> int:
-    from .renderer import Renderer
-
+def check_arguments(args) -> None:
+    """Everything about the command line that can fail, checked before the first frame."""
+    if args.plot and not args.sweep:
+        raise ValueError("--plot needs --sweep: it plots the sweeps run")
+    if args.soak and (args.sweep or args.savings or args.compare_faithful):
+        raise ValueError("--soak runs alone: leave out --sweep, --savings and --compare-faithful")
     if args.sweep or args.plot:
         try:
             import matplotlib  # noqa: F401  (the sweep plots; checked before minutes of sweeping)
         except ImportError:
             raise ValueError("--sweep and --plot need matplotlib: pip install 'wgpu-ocean[bench]'") from None
+    if args.json:
+        check_output(args.json, "--json", ".json")
+    if args.plot:
+        check_output(args.plot, "--plot", ".png")
+    if args.sweep:
+        try:
+            Path(args.results).mkdir(parents=True, exist_ok=True)
+        except OSError as error:
+            raise ValueError(f"--results {args.results}: cannot make the folder: {error.strerror or error}") from None
+
+
+def run(args, scene) -> int:
+    from .renderer import Renderer
+
+    check_arguments(args)
     width, height = args.size
     renderer = Renderer(width, height, adapter=args.adapter)
     counter = CreationCounter(renderer.device)
     timing = renderer.stats.timing
+    if args.soak:
+        print(f"adapter: {renderer.ctx.description}; {width}x{height}; soak: {args.soak} frames after {args.warmup} warm-up")
+        result = soak(renderer, scene, args.soak, args.warmup, counter)
+        print_soak(result)
+        if args.json:
+            report = {"adapter": renderer.ctx.description, "size": [width, height], "soak": result}
+            print(f"wrote {write_text(args.json, json.dumps(report, indent=2) + chr(10), '--json', '.json')}")
+        return 0
     print(f"adapter: {renderer.ctx.description}; {width}x{height}; {args.frames} frames after {args.warmup} warm-up")
     if timing != "gpu-timestamps":
         print("per-pass GPU times: not available (no timestamp queries); frame times are CPU submit-to-done")
@@ -383,7 +468,6 @@ def run(args, scene) -> int:
 
     if args.sweep:
         results_dir = Path(args.results)
-        results_dir.mkdir(parents=True, exist_ok=True)
         sweeps = {}
         context = f"{renderer.ctx.description}, {width}x{height}, {args.frames} frames, CPU frame times"
         for name in args.sweep:
@@ -391,15 +475,13 @@ def run(args, scene) -> int:
             sweeps[name] = rows
             table = sweep_markdown(name, rows, context)
             print(table)
-            (results_dir / f"sweep_{name}.md").write_text(table)
-            plot_sweeps({name: rows}, results_dir / f"sweep_{name}.png")
+            write_text(results_dir / f"sweep_{name}.md", table, "--results", ".md")
+            plot_sweeps({name: rows}, results_dir / f"sweep_{name}.png", "--results")
         report["sweeps"] = sweeps
         if args.plot:
-            plot_sweeps(sweeps, Path(args.plot))
+            plot_sweeps(sweeps, Path(args.plot), "--plot")
     if args.json:
-        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.json).write_text(json.dumps(report, indent=2, default=float))
-        print(f"wrote {args.json}")
+        print(f"wrote {write_text(args.json, json.dumps(report, indent=2, default=float), '--json', '.json')}")
     return 0
 
 
@@ -407,23 +489,13 @@ def print_times(label: str, stats: dict) -> None:
     print(f"{label:<52} median {stats['median']:8.2f} ms   p10 {stats['p10']:8.2f}   p90 {stats['p90']:8.2f}")
 
 
-def parse_size(text: str) -> tuple[int, int]:
-    import argparse
-
-    try:
-        w, h = (int(v) for v in text.lower().split("x"))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a size: allowed WxH, e.g. 1024x1024") from None
-    if w < 1 or h < 1:
-        raise argparse.ArgumentTypeError(f"{text!r}: width and height must be at least 1")
-    return w, h
-
-
 def add_arguments(parser) -> None:
-    parser.add_argument("--size", type=parse_size, default=(1024, 1024), help="WxH (default 1024x1024)")
-    parser.add_argument("--frames", type=int, default=30, help="timed frames per measurement (default 30)")
-    parser.add_argument("--warmup", type=int, default=5, help="untimed frames first (default 5)")
-    parser.add_argument("--json", help="write the results as JSON here")
+    parser.add_argument("--size", type=window_size, default=(1024, 1024), help="WxH (default 1024x1024)")
+    parser.add_argument("--frames", type=at_least(1), default=30, help="timed frames per measurement (default 30)")
+    parser.add_argument("--warmup", type=at_least(0), default=5, help="untimed frames first (default 5)")
+    parser.add_argument("--soak", type=at_least(2), metavar="N",
+                        help="instead of timing: N frames, reporting the resident memory every 1000 and its growth")
+    parser.add_argument("--json", help="write the results as JSON here (a .json file)")
     parser.add_argument("--sweep", nargs="+", choices=list(SWEEPS), default=[], help="speed-versus-error sweeps")
     parser.add_argument("--plot", help="PNG of all the sweeps run")
     parser.add_argument("--results", default="bench/results", help="folder for sweep tables and plots")

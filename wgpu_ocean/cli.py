@@ -25,14 +25,21 @@ class UsageError(Exception):
     """Bad input found after argument parsing; printed as one line, exit status 2."""
 
 
-def positive_size(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer number of pixels") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{value} is not allowed: at least 1 pixel")
-    return value
+def at_least(least: int, unit: str = ""):
+    """An argparse type: an integer >= ``least`` (of ``unit``, named in the error)."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer{unit and ' number of ' + unit}") from None
+        if value < least:
+            raise argparse.ArgumentTypeError(f"{value} is not allowed: at least {least}{unit and ' ' + unit}")
+        return value
+
+    return parse
+
+
+positive_size = at_least(1, "pixels")
 
 
 def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
@@ -188,7 +195,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_scene_arguments(view)
     view.add_argument("--size", type=window_size, default=(1024, 1024), metavar="WxH",
                       help="window size in pixels (default 1024x1024)")
-    view.add_argument("--frames", type=positive_size, metavar="N", help="draw N frames, then exit")
+    view.add_argument("--frames", type=at_least(1), metavar="N", help="draw N frames, then exit")
     view.add_argument("--screenshot", type=Path, metavar="PATH.png",
                       help="with --frames: save the last frame's 3-D image (no panel) as PNG")
     view.add_argument("--script", type=Path, metavar="FILE",

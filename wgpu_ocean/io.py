@@ -1,0 +1,87 @@
+"""Writing result files (PNG, JSON, TOML): checked before the work, written atomically, umask honoured.
+
+Every file the CLI, the viewer and the bench write goes through here:
+
+* :func:`check_output` runs before any rendering: the name has the right suffix, its folder exists
+  and is writable, and the name is not a folder or a device (``/dev/full``), so a bad ``--out`` is
+  found before minutes of work, not after.
+* :func:`write_bytes` and the helpers on top of it write to a temporary file in the same folder and
+  move it over the target with ``os.replace``: a failed write (a full disk, an interrupt) leaves no
+  half-written file and an existing one untouched. The new file gets the mode any other tool
+  would give it: an existing file's mode when overwriting, else 0666 less the umask (a temporary
+  file alone would be 0600).
+
+Failures are :class:`OutputError`, whose str is one line naming the file and the reason.
+"""
+
+from __future__ import annotations
+
+import os
+import stat
+import tempfile
+from pathlib import Path
+
+NEW_FILE_MODE = 0o666  # before the umask, as open(..., "w") creates files
+
+
+class OutputError(ValueError):
+    """A result file that cannot be written; its str is one line."""
+
+
+def check_output(path: str | os.PathLike, option: str, suffix: str) -> Path:
+    """``path`` made absolute, if a ``suffix`` file can be written there (checked before any work)."""
+    path = Path(os.path.abspath(path))
+    if path.suffix.lower() != suffix:
+        raise OutputError(f"{option} {path} is not allowed: the file name must end in {suffix}")
+    if path.is_dir():
+        raise OutputError(f"{option} {path} is a folder: name a {suffix} file to write")
+    if path.exists() and not path.is_file():
+        raise OutputError(f"{option} {path} is not a regular file: name a {suffix} file to write")
+    if not path.parent.is_dir():
+        raise OutputError(f"{option} {path}: folder {path.parent} does not exist")
+    if not os.access(path.parent, os.W_OK | os.X_OK):
+        raise OutputError(f"{option} {path}: folder {path.parent} is not writable")
+    return path
+
+
+def _current_umask() -> int:
+    mask = os.umask(0o022)  # reading the umask means setting it; put it straight back
+    os.umask(mask)
+    return mask
+
+
+def _mode_for(path: Path) -> int:
+    try:
+        return stat.S_IMODE(path.stat().st_mode)
+    except FileNotFoundError:
+        return NEW_FILE_MODE & ~_current_umask()
+
+
+def write_bytes(path: str | os.PathLike, data: bytes, option: str, suffix: str) -> Path:
+    """Check ``path`` (as :func:`check_output`) and write ``data`` there atomically; returns the path."""
+    path = check_output(path, option, suffix)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())  # a full disk may only show here
+        os.chmod(tmp, _mode_for(path))
+        os.replace(tmp, path)
+    except OSError as error:
+        raise OutputError(f"{option}: cannot write {path}: {error.strerror or error}") from error
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    return path
+
+
+def write_text(path: str | os.PathLike, text: str, option: str, suffix: str) -> Path:
+    return write_bytes(path, text.encode("utf-8"), option, suffix)
+
+
+def write_png(path: str | os.PathLike, image, option: str = "--out") -> Path:
+    """An (h, w, 3 or 4) uint8 image as PNG, atomically."""
+    import imageio.v3 as iio
+
+    return write_bytes(path, iio.imwrite("<bytes>", image, extension=".png"), option, ".png")
