@@ -1,8 +1,13 @@
-"""wgpu-ocean bench: the JSON report's schema, the floor ratio, and a sweep row with its errors."""
+"""wgpu-ocean bench: the JSON report's schema, the floor ratio, a sweep row with its errors, the soak."""
 
 import json
 
-from wgpu_ocean import cli
+import numpy as np
+
+from wgpu_ocean import bench, cli
+from wgpu_ocean.bench import CreationCounter
+from wgpu_ocean.params import apply_overrides, default_scene
+from wgpu_ocean.renderer import Renderer
 
 
 def test_bench_json_report(tmp_path, capsys):
@@ -37,3 +42,32 @@ def test_bench_bad_size_is_one_line(capsys):
         code = exit.code
     assert code == 2
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
+
+
+SOAK_FRAMES = 200
+# Resident memory moves by a few MB as allocators map and unmap; a leak of 0.4 MB a frame (what
+# lavapipe's per-draw shader recompiles cost, see wgsl/surface.wgsl) would add 60 MB over these frames.
+SOAK_GROWTH_MB = 15.0
+
+
+def test_soak_holds_resident_memory_flat(gpu):
+    """Animated frames keep RSS flat and create no device objects (a few hundred frames)."""
+    renderer = Renderer(64, 64, ctx=gpu)
+    scene = apply_overrides(default_scene(), ["water.grid=17", "terrain.resolution=17"])
+    counter = CreationCounter(renderer.device)
+    result = bench.soak(renderer, scene, SOAK_FRAMES, 20, counter)
+    rss = [mb for _, mb in result["rss_mb"]]
+    fifth = len(rss) // 5
+    growth = float(np.median(rss[-fifth:]) - np.median(rss[:fifth]))
+    assert growth < SOAK_GROWTH_MB, f"RSS grew {growth:.1f} MB over {SOAK_FRAMES} frames: {result['rss_mb']}"
+    assert result["created_per_frame"] == 0
+
+
+def test_bench_soak_reports_rss_per_interval(tmp_path, capsys):
+    out = tmp_path / "soak.json"
+    assert cli.main(["bench", "--soak", "20", "--warmup", "2", "--size", "32x32", "--set", "water.grid=9",
+                     "--set", "terrain.resolution=17", "--json", str(out)]) == 0
+    soak = json.loads(out.read_text())["soak"]
+    assert soak["frames"] == 20 and [n for n, _ in soak["rss_mb"]] == list(range(0, 21, 2))
+    assert all(mb > 0 for _, mb in soak["rss_mb"]) and "mb_per_1000_frames" in soak
+    assert "RSS growth after 2 warm-up frames" in capsys.readouterr().out

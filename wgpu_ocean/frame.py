@@ -79,6 +79,12 @@ def bounce_offset(water, t: float) -> float:
 WATER_VIEWS = {"normals": 1, "fresnel": 2, "alpha": 3}
 
 
+def wave_count(scene) -> int:
+    """The waves the shaders loop over (the ``wave_count`` pipeline constant of surface.wgsl):
+    the active ones, packed first by water_uniforms."""
+    return sum(w.active for w in wavemath.prepare(scene.waves))
+
+
 def water_uniforms(scene, camera: Camera, corners: np.ndarray | None, grid_n: int, view: str = "final",
                    underwater: bool = False) -> np.ndarray:
     u = np.zeros((), dtype=struct_dtype("Water"))
@@ -90,12 +96,11 @@ def water_uniforms(scene, camera: Camera, corners: np.ndarray | None, grid_n: in
     prepared = wavemath.prepare(scene.waves)
     origin = camera.origin
     phases = wavemath.phase_offsets(prepared, scene.time, (origin[0], origin[2]))
-    # Inactive waves are left out of the shader's loop: a zero-amplitude wave costs nothing.
+    # Inactive waves are left out of the shaders' loops (see wave_count): a zero-amplitude wave costs nothing.
     active = [(w, p) for w, p in zip(prepared, phases) if w.active]
     for i, (w, phase) in enumerate(active):
         u["wave_a"][i] = (w.direction[0], w.direction[1], w.amplitude, w.frequency)
         u["wave_b"][i] = (w.q, phase, 0.0, 0.0)
-    u["wave_count"] = len(active)
     water = scene.water
     # The mirrored heightmap repeats every BUMP_UV_PERIOD in uv, so the origin's uv is reduced in float64.
     origin_uv = np.mod(water.bump_scale * np.array([origin[0], -origin[2]]), BUMP_UV_PERIOD)

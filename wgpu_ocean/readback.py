@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
-from .frame import water_uniforms
+from .frame import water_uniforms, wave_count
 from .shaders import load_wgsl
 
 
@@ -17,10 +17,17 @@ class SurfaceReadback:
     def __init__(self, renderer):
         self.renderer = renderer
         device = self.device = renderer.device
-        module = device.create_shader_module(code=load_wgsl("displace.wgsl"))
-        self.pipeline = device.create_compute_pipeline(layout="auto", compute={"module": module, "entry_point": "cs_main"})
+        self.module = device.create_shader_module(code=load_wgsl("displace.wgsl"))
+        self.pipelines = {}
         self.uniforms = device.create_buffer(size=renderer.water.uniforms.size,
                                              usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
+
+    def pipeline(self, waves: int):
+        """The read-back for ``waves`` active waves (a pipeline constant of surface.wgsl)."""
+        if waves not in self.pipelines:
+            self.pipelines[waves] = self.device.create_compute_pipeline(
+                layout="auto", compute={"module": self.module, "entry_point": "cs_main", "constants": {"wave_count": waves}})
+        return self.pipelines[waves]
 
     def positions(self, scene, xz_world) -> np.ndarray:
         """World-space surface points (N, 3) for world rest positions ``xz_world`` (N, 2), as the GPU computes them."""
@@ -32,7 +39,8 @@ class SurfaceReadback:
         rest = device.create_buffer_with_data(data=local, usage=wgpu.BufferUsage.STORAGE)
         out = device.create_buffer(size=len(local) * 16, usage=wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.COPY_SRC)
         water = self.renderer.water
-        group = device.create_bind_group(layout=self.pipeline.get_bind_group_layout(0), entries=[
+        pipeline = self.pipeline(wave_count(scene))
+        group = device.create_bind_group(layout=pipeline.get_bind_group_layout(0), entries=[
             {"binding": 0, "resource": {"buffer": self.uniforms}},
             {"binding": 1, "resource": water.bump_sampler},
             {"binding": 2, "resource": water.heightmap},
@@ -41,7 +49,7 @@ class SurfaceReadback:
         ])
         encoder = device.create_command_encoder()
         cpass = encoder.begin_compute_pass()
-        cpass.set_pipeline(self.pipeline)
+        cpass.set_pipeline(pipeline)
         cpass.set_bind_group(0, group)
         cpass.dispatch_workgroups(-(-len(local) // 64))
         cpass.end()

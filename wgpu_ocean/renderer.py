@@ -40,7 +40,7 @@ import wgpu
 
 from . import waves as wavemath
 from .camera import Camera
-from .frame import frame_uniforms, water_uniforms
+from .frame import frame_uniforms, water_uniforms, wave_count
 from .gpu import GpuContext, create_context
 from .passes import composite, debug, depth_prepass, reflection, refraction
 from .passes.composite import Composite
@@ -203,8 +203,9 @@ class Renderer:
         corners = grid_corners(camera, wavemath.displacement_bound(scene), self.height, wavemath.horizontal_bound(scene))
         self.device.queue.write_buffer(self.frame_buffer, 0, frame_uniforms(scene, camera, self.width, self.height).tobytes())
         underwater = self.eye_under_water(scene, camera)
+        waves = wave_count(scene)
         self.water.update(water_uniforms(scene, camera, corners, scene.water.grid, self.view_mode, underwater),
-                          corners is not None)
+                          corners is not None, waves, scene.water.vertex_normals)
         ran = {m.NAME: m.needed(self.objects) for m in (reflection, refraction, depth_prepass)}
 
         encoder = self.device.create_command_encoder(label="frame")
@@ -227,7 +228,7 @@ class Renderer:
             passes.append(debug.NAME)
         else:
             self._record_main(encoder, color_view)
-            self.composite.record(encoder, color_view, self.depth_view, self._composite_group(ran), self.timer)
+            self.composite.record(encoder, color_view, self.depth_view, self._composite_group(ran), waves, self.timer)
             passes += ["main", composite.NAME]
         self.timer.resolve(encoder)
         self.stats = FrameStats(passes=passes, timing=self.timer.kind)

@@ -47,10 +47,10 @@ struct Water {
     clarity: f32,
     tint_depth: f32,                // fractions of Frame.far
     soft_edge_depth: f32,
-    wave_count: u32,
     grid_n: u32,                    // vertices per side
     view: u32,                      // what the composite writes for water: VIEW_* below
-    vertex_normals: u32,            // 1: the original's per-vertex finite-difference normals
+    vertex_normals: u32,            // 1: the original's per-vertex finite-difference normals (the
+                                    // composite's copy; water.wgsl has it as a pipeline constant)
     underwater: u32,                // 1: the eye is below the surface
     visibility: f32,                // under water: distance (fractions of Frame.far) light falls to 1/e
     grid_stride: u32,               // vertex ids per grid row, >= grid_n (see passes/water.py)

@@ -2,6 +2,11 @@
 // vertical bounce. Shared by the water geometry, the composite and the read-back (displace.wgsl), so
 // the tests check the very code that draws. Needs `water`, `heightmap` and `bump_sampler`.
 
+// The active waves (water.wave_a/b[0..wave_count]), a pipeline constant rather than a uniform: a
+// loop bound read from a uniform makes lavapipe (Mesa 22.3) compile a new copy of the shader with
+// the value inlined at every draw, and never free it (about 0.3 MB a frame for the water grid).
+override wave_count: u32;
+
 fn wave_theta(i: u32, xz: vec2<f32>) -> f32 {
     let a = water.wave_a[i];
     return a.w * dot(a.xy, xz) + water.wave_b[i].y;
@@ -10,7 +15,7 @@ fn wave_theta(i: u32, xz: vec2<f32>) -> f32 {
 // Gerstner displacement (GPU Gems 1, ch. 1) of the camera-relative rest position xz.
 fn gerstner(xz: vec2<f32>) -> vec3<f32> {
     var p = vec3<f32>(xz.x, 0.0, xz.y);
-    for (var i = 0u; i < water.wave_count; i++) {
+    for (var i = 0u; i < wave_count; i++) {
         let a = water.wave_a[i];
         let theta = wave_theta(i, xz);
         let horizontal = water.wave_b[i].x * a.z * cos(theta);
@@ -31,7 +36,7 @@ fn resolvable(wavelength: f32, footprint: f32) -> f32 {
 fn gerstner_tangents(xz: vec2<f32>, footprint: f32) -> array<vec3<f32>, 2> {
     var dx = vec3<f32>(1.0, 0.0, 0.0);
     var dz = vec3<f32>(0.0, 0.0, 1.0);
-    for (var i = 0u; i < water.wave_count; i++) {
+    for (var i = 0u; i < wave_count; i++) {
         let a = water.wave_a[i];
         let theta = wave_theta(i, xz);
         let wa = a.w * a.z * resolvable(2.0 * PI / a.w, footprint);

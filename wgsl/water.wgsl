@@ -12,6 +12,10 @@
 
 #include "surface.wgsl"
 
+// The original's finite-difference vertex normals: a pipeline constant, as wave_count (surface.wgsl),
+// since a branch on a uniform here would make lavapipe recompile the vertex shader at every draw.
+override vertex_normals: bool;
+
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) rest_xz: vec2<f32>,
@@ -41,7 +45,7 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32) -> VertexOut {
     out.clip = frame.view_proj * vec4<f32>(surface_position(xz), 1.0);
     out.rest_xz = xz;
     out.normal_xz = vec2<f32>(0.0);
-    if (water.vertex_normals == 1u) {
+    if (vertex_normals) {
         out.normal_xz = vertex_normal(column, row).xz;
     }
     return out;

@@ -39,21 +39,28 @@ class Composite:
             texture(6), texture(7), texture(8, "depth"),
             texture(9, "unfilterable-float"),
         ])
-        layout = device.create_pipeline_layout(bind_group_layouts=[self.layout])
-        # The full-screen triangle lies at depth 0: "greater-equal" keeps the cleared (empty) pixels,
-        # "less" every pixel the main pass drew into.
-        self.pipelines = [
-            device.create_render_pipeline(
-                label=f"composite {entry}", layout=layout,
-                vertex={"module": module, "entry_point": "vs_main"},
-                fragment={"module": module, "entry_point": entry,
-                          "targets": [{"format": color_format, "blend": ALPHA_BLEND}]},
-                primitive={"topology": "triangle-list"},
-                depth_stencil={"format": DEPTH_FORMAT, "depth_write_enabled": False, "depth_compare": compare},
-            )
-            for entry, compare in (("fs_sky", "greater-equal"), ("fs_water", "less"))
-        ]
+        self.module, self.color_format = module, color_format
+        self.pipeline_layout = device.create_pipeline_layout(bind_group_layouts=[self.layout])
+        self.pipelines = {}
         self.groups = {}
+
+    def pipelines_for(self, wave_count: int) -> list:
+        """The sky and water draws for ``wave_count`` waves (a pipeline constant, see surface.wgsl)."""
+        if wave_count not in self.pipelines:
+            # The full-screen triangle lies at depth 0: "greater-equal" keeps the cleared (empty) pixels,
+            # "less" every pixel the main pass drew into.
+            self.pipelines[wave_count] = [
+                self.device.create_render_pipeline(
+                    label=f"composite {entry}", layout=self.pipeline_layout,
+                    vertex={"module": self.module, "entry_point": "vs_main"},
+                    fragment={"module": self.module, "entry_point": entry, "constants": {"wave_count": wave_count},
+                              "targets": [{"format": self.color_format, "blend": ALPHA_BLEND}]},
+                    primitive={"topology": "triangle-list"},
+                    depth_stencil={"format": DEPTH_FORMAT, "depth_write_enabled": False, "depth_compare": compare},
+                )
+                for entry, compare in (("fs_sky", "greater-equal"), ("fs_water", "less"))
+            ]
+        return self.pipelines[wave_count]
 
     def bind_group(self, sky_cube, reflection, refraction, scene_depth, surface):
         """The bind group over these views, built once per combination (targets change only on resize)."""
@@ -75,14 +82,14 @@ class Composite:
     def forget_targets(self) -> None:
         self.groups = {}
 
-    def record(self, encoder, color_view, depth_view, group, timer) -> None:
+    def record(self, encoder, color_view, depth_view, group, wave_count: int, timer) -> None:
         rpass = encoder.begin_render_pass(
             color_attachments=[{"view": color_view, "load_op": "load", "store_op": "store"}],
             depth_stencil_attachment={"view": depth_view, "depth_read_only": True},
             timestamp_writes=timer.writes(NAME),
         )
         rpass.set_bind_group(0, group)
-        for pipeline in self.pipelines:
+        for pipeline in self.pipelines_for(wave_count):
             rpass.set_pipeline(pipeline)
             rpass.draw(3)
         rpass.end()

@@ -81,24 +81,29 @@ class WaterSurface:
         self.grid_n = None
         self.index_buffer = None
         self.visible = False
+        self.wave_count = 0
+        self.vertex_normals = False
 
     def pipeline(self, wireframe: bool = False):
-        """The fill pipeline, or the wireframe one (``polygon-mode-line``), built on first use."""
-        if wireframe not in self.pipelines:
+        """The fill pipeline, or the wireframe one (``polygon-mode-line``), for this frame's wave count
+        and normal mode (pipeline constants: see surface.wgsl), built on first use."""
+        key = (wireframe, self.wave_count, self.vertex_normals)
+        if key not in self.pipelines:
             # The projector can mirror the grid, so its winding says nothing about facing.
             primitive = {"topology": "triangle-list", "cull_mode": "none"}
             if wireframe:
                 primitive["polygon_mode"] = "Line"  # wgpu-py 0.32 maps only "Line"; "line" silently fills
-            self.pipelines[wireframe] = self.device.create_render_pipeline(
+            self.pipelines[key] = self.device.create_render_pipeline(
                 label="water wireframe" if wireframe else "water",
                 layout=self.pipeline_layout,
-                vertex={"module": self.module, "entry_point": "vs_main"},
+                vertex={"module": self.module, "entry_point": "vs_main",
+                        "constants": {"wave_count": self.wave_count, "vertex_normals": float(self.vertex_normals)}},
                 fragment={"module": self.module, "entry_point": "fs_main",
                           "targets": main_targets(self.color_format, "surface")},
                 primitive=primitive,
                 depth_stencil=depth_state(True),
             )
-        return self.pipelines[wireframe]
+        return self.pipelines[key]
 
     def _ensure_grid(self, n: int) -> None:
         if n != self.grid_n:
@@ -108,8 +113,9 @@ class WaterSurface:
             self.index_count = len(indices)
             self.grid_n = n
 
-    def update(self, uniforms: np.ndarray, visible: bool) -> None:
+    def update(self, uniforms: np.ndarray, visible: bool, wave_count: int, vertex_normals: bool) -> None:
         self.visible = visible
+        self.wave_count, self.vertex_normals = wave_count, vertex_normals
         self._ensure_grid(int(uniforms["grid_n"]))
         uniforms["grid_stride"] = self.grid_stride
         self.device.queue.write_buffer(self.uniforms, 0, uniforms.tobytes())
