@@ -206,6 +206,10 @@ BAD_INPUTS = [
     (["--width", "abc"], "width"),
     (["--out", "/nonexistent-folder/frame.png"], "does not exist"),
     (["--stats", "stats.txt"], "--stats"),
+    (["--width", "16385"], "width = 16385"),
+    # Accepted side by side, but the rgba32float G-buffer passes the device's 2 GiB per texture.
+    (["--width", "11586", "--height", "11586"], "too large for this adapter"),
+    (["--width", "16384", "--height", "16384"], "too large for this adapter"),
 ]
 
 
@@ -337,3 +341,37 @@ def test_default_view_without_terrain_looks_like_the_original(gpu):
     luma = image @ np.array([0.2126, 0.7152, 0.0722])
     theirs = water & (np.arange(h)[:, None] >= ORIGINAL_WATER_TOP * h)
     assert np.mean(luma[theirs] > BRIGHT_LUMA) < BRIGHT_WATER_LIMIT, np.mean(luma[theirs] > BRIGHT_LUMA)
+
+
+def test_a_refused_size_keeps_the_renderer_working(renderer):
+    before = renderer.render(default_scene())
+    with pytest.raises(ValueError, match="too large for this adapter") as error:
+        renderer.resize(11586, 11586)
+    assert "\n" not in str(error.value)
+    assert (renderer.width, renderer.height) == (SIZE, SIZE)
+    assert renderer.render(default_scene()).tobytes() == before.tobytes()
+
+
+def fake_context(adapter_type: str, max_buffer: int = 2**31 - 1):
+    from types import SimpleNamespace
+
+    limits = {"max-texture-dimension-2d": 16384, "max-buffer-size": max_buffer}
+    return SimpleNamespace(device=SimpleNamespace(limits=limits), adapter=SimpleNamespace(info={"adapter_type": adapter_type}))
+
+
+def test_size_budget_counts_every_target(monkeypatch):
+    """Per texture: the padded bytes against max-buffer-size; on a CPU adapter, all targets against host memory."""
+    from wgpu_ocean import renderer as module
+
+    module.check_size(fake_context("CPU"), 11584, 11584)  # rgba32float: 2,147,024,896 bytes, just under 2 GiB
+    with pytest.raises(ValueError, match="water G-buffer"):
+        module.check_size(fake_context("CPU"), 11585, 11584)  # padded to 11648 columns: over
+    with pytest.raises(ValueError, match="at most about 2048x2048"):
+        module.check_size(fake_context("DiscreteGPU", max_buffer=2**26), 4096, 4096)
+    # 1024x1024 at local scale 1: 40 bytes a pixel in targets, 8 more for the read-back.
+    monkeypatch.setattr(module, "available_host_memory", lambda: 48 * 2**20 - 1)
+    with pytest.raises(ValueError, match="GiB of memory"):
+        module.check_size(fake_context("CPU"), 1024, 1024)
+    module.check_size(fake_context("DiscreteGPU"), 1024, 1024)  # GPU memory is not host memory: not counted
+    monkeypatch.setattr(module, "available_host_memory", lambda: 48 * 2**20)
+    module.check_size(fake_context("CPU"), 1024, 1024)

@@ -253,3 +253,32 @@ def test_bad_render_mode_event_is_a_one_line_error(display, tmp_path):
                             env=env, text=True, capture_output=True, timeout=60)
     errors = [line for line in result.stderr.splitlines() if "XDG_RUNTIME_DIR" not in line]
     assert result.returncode == 2 and len(errors) == 1 and "xray" in errors[0], result.stderr
+
+
+def failed_run(display, *args, code=None, timeout=60):
+    """(exit status, stderr lines but lavapipe's harmless one) of a viewer run expected to fail."""
+    env = dict(os.environ, DISPLAY=display, PYTHONPATH=str(ROOT))
+    command = [sys.executable, "-c", code] if code else [sys.executable, "-m", "wgpu_ocean.cli", *map(str, args)]
+    result = subprocess.run(command, env=env, text=True, capture_output=True, timeout=timeout)
+    return result.returncode, [line for line in result.stderr.splitlines() if "XDG_RUNTIME_DIR" not in line]
+
+
+@pytest.mark.parametrize("how", ["start", "script", "window"])
+def test_a_size_past_the_device_is_a_one_line_error(display, tmp_path, how):
+    """At start, from a script and from the window itself: one line, exit 2, never a Rust panic."""
+    if how == "start":
+        code, errors = failed_run(display, "view", "--size", "16385x128", "--no-panel", "--frames", 3)
+    elif how == "script":
+        script = tmp_path / "script.toml"
+        script.write_text('[[events]]\nt = 0.05\ntype = "resize"\nwidth = 20000\nheight = 20000\n')
+        code, errors = failed_run(display, "view", "--size", "64x64", "--no-panel", "--script", script, *FAST)
+    else:  # the window manager (here: the test) makes the window too large
+        code, errors = failed_run(display, code=(
+            "import sys; from wgpu_ocean import cli, viewer\n"
+            "real = viewer.Viewer.__init__\n"
+            "def grow_later(self, *a, **k):\n"
+            "    real(self, *a, **k)\n"
+            "    self.loop.call_later(0.2, lambda: self.canvas.set_logical_size(20000, 20000))\n"
+            "viewer.Viewer.__init__ = grow_later\n"
+            "sys.exit(cli.main(['view', '--size', '64x64', '--no-panel', '--frames', '100000', '--set', 'water.grid=17']))\n"))
+    assert code == 2 and len(errors) == 1 and ("16385" in errors[0] or "20000" in errors[0]), errors

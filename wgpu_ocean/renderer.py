@@ -57,6 +57,68 @@ from .timing import PassTimer
 OFFSCREEN_FORMAT = wgpu.TextureFormat.rgba8unorm
 VIEWS = ("final", "reflection", "refraction", "depth", "normals", "fresnel", "alpha")
 WIREFRAME_PARTS = ("water", "terrain", "objects")
+TEXEL_BYTES = {"rgba8unorm": 4, "rgba8unorm-srgb": 4, "bgra8unorm": 4, "bgra8unorm-srgb": 4, "rgba16float": 8,
+               "rgba32float": 16, "depth32float": 4}
+# Software rasterisers lay textures out in tiles: llvmpipe pads the width of a render target to
+# 64 pixels and its height to a few; a texture's memory is estimated with both sides padded to 64.
+TILE = 64
+GIB = 2**30
+
+
+def _padded(n: int) -> int:
+    return -(-n // TILE) * TILE
+
+
+def screen_targets(width: int, height: int, local_scale: float, color_format) -> dict[str, tuple]:
+    """Every size-dependent target the frame uses: name -> ((width, height), format)."""
+    screen = (width, height)
+    local = (max(1, round(width * local_scale)), max(1, round(height * local_scale)))
+    return {"colour": (screen, color_format), "depth": (screen, DEPTH_FORMAT),
+            "water G-buffer": (screen, SURFACE_FORMAT), "scene depth": (screen, DEPTH_FORMAT),
+            "local reflection": (local, LOCAL_COLOR_FORMAT), "local refraction": (local, LOCAL_COLOR_FORMAT),
+            "local depth": (local, DEPTH_FORMAT)}
+
+
+def available_host_memory() -> int | None:
+    """Bytes of memory the system can still give (Linux MemAvailable), or None where unknown."""
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    return None
+
+
+def check_size(ctx: GpuContext, width, height, local_scale: float = 1.0, color_format=OFFSCREEN_FORMAT) -> None:
+    """ValueError (one line) unless the targets of a width x height frame fit this device.
+
+    No WebGPU limit covers a texture's bytes; wgpu reports the device's largest allocation as
+    max-buffer-size (2 GiB - 1 on lavapipe, its maxMemoryAllocationSize), and a texture over it
+    fails with "Not enough memory left". On a CPU adapter the textures live in host memory, so
+    all of them (and the read-back of a frame) must also fit what the system has available.
+    Checked before any target is made, so a refused size leaves the renderer as it was.
+    """
+    limits = ctx.device.limits
+    side = limits["max-texture-dimension-2d"]
+    for name, value in (("width", width), ("height", height)):
+        if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= side:
+            raise ValueError(f"{name} = {value!r} is not allowed: an integer 1..{side} pixels")
+    targets = screen_targets(width, height, local_scale, color_format)
+    per_texture = limits["max-buffer-size"]
+    sizes = {name: _padded(w) * _padded(h) * TEXEL_BYTES[fmt] for name, ((w, h), fmt) in targets.items()}
+    name, largest = max(sizes.items(), key=lambda item: item[1])
+    if largest > per_texture:
+        fits = (int((per_texture / TEXEL_BYTES[targets[name][1]]) ** 0.5) // TILE) * TILE
+        raise ValueError(f"size {width}x{height} is too large for this adapter: its {name} target "
+                         f"({targets[name][1]}) would take {largest:,} bytes, over the {per_texture:,} "
+                         f"a texture may have (at most about {fits}x{fits} fits)")
+    available = available_host_memory() if ctx.adapter.info["adapter_type"] == "CPU" else None
+    needed = sum(sizes.values()) + 2 * width * height * TEXEL_BYTES[color_format]  # + read-back and its copy
+    if available is not None and needed > available:
+        raise ValueError(f"size {width}x{height} is too large for this adapter: its targets need "
+                         f"{needed / GIB:.2f} GiB of memory, and {available / GIB:.2f} GiB is available")
 
 
 def check_modes(view: str, wireframe) -> None:
@@ -91,6 +153,7 @@ class Renderer:
             # The target would encode the display values again, and blend in linear light.
             raise ValueError(f"color_format {color_format!r} is not allowed: a non-sRGB format (the frame holds display values)")
         self.ctx = ctx or create_context(adapter)
+        check_size(self.ctx, width, height, 1.0, color_format)  # before building anything
         device = self.device = self.ctx.device
         self.color_format = color_format
         self.frame_buffer = device.create_buffer(size=struct_dtype("Frame").itemsize,
@@ -133,36 +196,32 @@ class Renderer:
         return color.create_view(), depth.create_view()
 
     def resize(self, width: int, height: int, local_scale: float | None = None) -> None:
-        """Rebuild every size-dependent target; the one place that depends on the viewport size."""
-        limit = self.device.limits["max-texture-dimension-2d"]
-        for name, value in (("width", width), ("height", height)):
-            if not isinstance(value, int) or not 1 <= value <= limit:
-                raise ValueError(f"{name} = {value!r} is not allowed: an integer 1..{limit} pixels")
+        """Rebuild every size-dependent target; the one place that depends on the viewport size.
+        A size the device cannot hold is a ValueError, and the renderer keeps its old targets."""
         local_scale = self.local_scale if local_scale is None else local_scale
         if (width, height, local_scale) == (self.width, self.height, self.local_scale):
             return
-        self.width, self.height, self.local_scale = width, height, local_scale
+        check_size(self.ctx, width, height, local_scale, self.color_format)
         attach = wgpu.TextureUsage.RENDER_ATTACHMENT
         sampled = attach | wgpu.TextureUsage.TEXTURE_BINDING
-
-        def target(label, size, fmt, usage):
-            return self.device.create_texture(label=label, size=(*size, 1), format=fmt, usage=usage).create_view()
-
-        self.color_target = self.device.create_texture(
-            label="colour", size=(width, height, 1), format=self.color_format,
-            usage=sampled | wgpu.TextureUsage.COPY_SRC,
-        )
-        self.color_view = self.color_target.create_view()
-        screen = (width, height)
-        local = (max(1, round(width * local_scale)), max(1, round(height * local_scale)))
-        self.depth_target = self.device.create_texture(label="depth", size=(width, height, 1), format=DEPTH_FORMAT,
-                                                       usage=attach | wgpu.TextureUsage.COPY_SRC)
-        self.depth_view = self.depth_target.create_view()
-        self.surface_view = target("water G-buffer", screen, SURFACE_FORMAT, sampled)
-        self.scene_depth_view = target("scene depth", screen, DEPTH_FORMAT, sampled)
-        self.reflection_view = target("local reflection", local, LOCAL_COLOR_FORMAT, sampled)
-        self.refraction_view = target("local refraction", local, LOCAL_COLOR_FORMAT, sampled)
-        self.local_depth_view = target("local depth", local, DEPTH_FORMAT, attach)
+        usage = {"colour": sampled | wgpu.TextureUsage.COPY_SRC, "depth": attach | wgpu.TextureUsage.COPY_SRC,
+                 "local depth": attach}
+        textures = {}
+        try:
+            for name, (size, fmt) in screen_targets(width, height, local_scale, self.color_format).items():
+                textures[name] = self.device.create_texture(label=name, size=(*size, 1), format=fmt,
+                                                            usage=usage.get(name, sampled))
+        except wgpu.GPUError as error:  # a driver that refuses what check_size let through
+            reason = " ".join(str(error).split())
+            raise ValueError(f"size {width}x{height} is too large for this adapter: {reason}") from None
+        self.width, self.height, self.local_scale = width, height, local_scale
+        self.color_target, self.depth_target = textures["colour"], textures["depth"]
+        self.color_view, self.depth_view = self.color_target.create_view(), self.depth_target.create_view()
+        self.surface_view = textures["water G-buffer"].create_view()
+        self.scene_depth_view = textures["scene depth"].create_view()
+        self.reflection_view = textures["local reflection"].create_view()
+        self.refraction_view = textures["local refraction"].create_view()
+        self.local_depth_view = textures["local depth"].create_view()
         self.composite.forget_targets()
         self.debug.forget_targets()
 

@@ -265,7 +265,7 @@ class Viewer:
         from rendercanvas.glfw import RenderCanvas, loop
 
         from .gpu import create_context
-        from .renderer import Renderer
+        from .renderer import Renderer, check_size
 
         self.loop = loop
         self.scene = scene
@@ -277,9 +277,11 @@ class Viewer:
         self.pending_events = collections.deque(script.events if script else ())
         self.show_panel = panel
 
+        ctx = create_context(adapter)
+        # Before the window exists: a surface configured past the device's limits is a Rust panic.
+        check_size(ctx, *size, scene.water.local_scale)
         self.canvas = RenderCanvas(size=size, title="wgpu-ocean", update_mode="continuous", max_fps=1000,
                                    vsync=vsync and self.fixed_step is None)
-        ctx = create_context(adapter)
         self.device = ctx.device
         self.context = self.canvas.get_wgpu_context()
         self.surface_format = _display_format(self.context.get_preferred_format(ctx.adapter))
@@ -379,7 +381,13 @@ class Viewer:
     def on_resize(self, event) -> None:
         width, height = self.canvas.get_physical_size()
         if width > 0 and height > 0:
-            self.renderer.resize(width, height)
+            try:
+                self.renderer.resize(width, height)
+            except ValueError as error:
+                # A window grown past what the device holds: the next draw closes it (not this
+                # handler, which glfw may be running from its event poll) before it would
+                # configure the surface at that size, and run() reports the error.
+                self.failure, self.closing = error, True
         elif self.fixed_step:
             # rendercanvas draws nothing while minimised; the script clock goes on without frames.
             self.loop.call_later(0.0, self._paused_tick)
@@ -413,6 +421,13 @@ class Viewer:
             if not self.set_param(d["key"], d["value"]):
                 raise ScriptError(f"script event at t = {event.t}: {self.error}")
         elif event.type == "resize":
+            if d["width"] > 0:
+                from .renderer import check_size
+
+                try:
+                    check_size(self.renderer.ctx, d["width"], d["height"], self.scene.water.local_scale)
+                except ValueError as error:
+                    raise ScriptError(f"script event at t = {event.t}: resize: {error}") from None
             # As a real resize, between frames: this frame's swap-chain texture keeps its size.
             self.loop.call_soon(self._resize_window, d["width"], d["height"])
         elif event.type == "screenshot":
@@ -476,6 +491,8 @@ class Viewer:
         return self.closing
 
     def _draw(self) -> None:
+        if self.closing:
+            return
         start = time.perf_counter()
         interval = (start - self.last_tick) * 1000.0 if self.last_tick is not None else 0.0
         self._advance()
