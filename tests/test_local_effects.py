@@ -31,11 +31,27 @@ def renderer(ctx):
     return Renderer(SIZE, SIZE, ctx=ctx)
 
 
+def box_obj_text() -> str:
+    """A unit cube at the origin: six quads, counter-clockwise from outside, each with its face normal."""
+    vertices, normals, faces = [], [], []
+    for axis in range(3):
+        for sign in (1.0, -1.0):
+            normal = sign * np.eye(3)[axis]
+            u, v = np.eye(3)[(axis + 1) % 3], np.eye(3)[(axis + 2) % 3]
+            if np.dot(np.cross(u, v), normal) < 0:
+                u, v = v, u
+            first = len(vertices) + 1
+            vertices += [0.5 * (normal + a * u + b * v) for a, b in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+            normals.append(normal)
+            faces.append(" ".join(f"{first + k}//{len(normals)}" for k in range(4)))
+    return "".join([*("v %g %g %g\n" % tuple(p) for p in vertices), *("vn %g %g %g\n" % tuple(n) for n in normals),
+                    *(f"f {f}\n" for f in faces)])
+
+
 @pytest.fixture(scope="module")
 def box_obj(tmp_path_factory):
-    trimesh = pytest.importorskip("trimesh")
     path = tmp_path_factory.mktemp("obj") / "box.obj"
-    trimesh.creation.box(extents=(1.0, 1.0, 1.0)).export(str(path))  # unit cube at the origin
+    path.write_text(box_obj_text())
     return str(path)
 
 
@@ -194,8 +210,11 @@ def _scene_with_object(tmp_path, obj_path):
     return scene
 
 
-@pytest.mark.parametrize("content, message", [(None, "cannot read OBJ file"), ("v 1 2\nf 1 2 9\n", "malformed OBJ"),
-                                              ("not an obj at all\n", "malformed OBJ")])
+@pytest.mark.parametrize("content, message", [
+    (None, "cannot read OBJ file"), ("v 1 2\nf 1 2 9\n", "malformed OBJ"), ("not an obj at all\n", "malformed OBJ"),
+    ("v 0 0 0\nv 1 0 0\nv 0 0 1\nf 0 1 2\n", "index 0 is not allowed"),
+    ("v 0 0 0\nv 1e39 0 0\nv 0 0 1\nf 1 2 3\n", "float32"),
+])
 def test_bad_obj_fails_with_one_line_and_exit_2(tmp_path, capsys, content, message):
     obj = tmp_path / "mesh.obj"
     if content is not None:

@@ -12,14 +12,22 @@ back faces stays right.
 
 from __future__ import annotations
 
+import collections
+import os
+import stat
 from dataclasses import dataclass
+
 import numpy as np
 
 from . import assets
-from .vertex_order import grid_cells, grid_stride
+from .obj import ObjError, parse_obj
 from .params import ParamError
+from .vertex_order import grid_cells, grid_stride
 
 TERRAIN_KEY = "terrain"
+OBJ_KEY = "obj"
+MAX_OBJ_BYTES = 2**30  # about 20 million triangles; a larger file (or a device such as /dev/zero) is refused
+SPARE_MESHES = 4  # meshes kept besides the scene's, so switching back (a seed, a file) is free
 
 
 @dataclass(frozen=True)
@@ -78,50 +86,82 @@ def terrain_key(terrain) -> tuple:
     return (TERRAIN_KEY, terrain.seed, terrain.resolution)
 
 
-def placement(key, anchor, scale, color, cache: "GeometryCache") -> Placement:
+def placement(key, anchor, scale, color, cache: "GeometryCache", where: str = "object") -> Placement:
     """A mesh drawn at anchor + scale * local; its world y range (for the local passes) from the geometry."""
-    lo, hi = cache.get(key).y_extent
+    lo, hi = cache.geometry(key, where).y_extent
     ys = (anchor[1] + scale[1] * lo, anchor[1] + scale[1] * hi)
     return Placement(key, tuple(anchor), tuple(scale), None if color is None else tuple(color), (min(ys), max(ys)))
 
 
-def load_obj(path: str, where: str = "object") -> Geometry:
-    """Triangles of an OBJ file, via trimesh; a missing or malformed file is a one-line ParamError."""
-    import trimesh
-
+def obj_key(path: str, mirrored: bool, where: str) -> tuple:
+    """The geometry key of an OBJ file as it is now: a changed file (time or size) is read again."""
     try:
-        with open(path, "rb") as f:
-            mesh = trimesh.load(f, file_type="obj", force="mesh", process=False)
+        info = os.stat(path)
     except OSError as e:
         raise ParamError(f"{where} = {path!r}: cannot read OBJ file: {e.strerror or e}") from e
-    except Exception as e:  # trimesh raises whatever its parser hits on a broken file
-        raise ParamError(f"{where} = {path!r}: malformed OBJ file ({type(e).__name__}: {e})") from e
-    vertices = np.asarray(getattr(mesh, "vertices", np.zeros((0, 3))), dtype=np.float64)
-    faces = np.asarray(getattr(mesh, "faces", np.zeros((0, 3))), dtype=np.int64)
-    if len(faces) == 0 or len(vertices) == 0:
-        raise ParamError(f"{where} = {path!r}: malformed OBJ file (no triangles found)")
-    if not np.isfinite(vertices).all() or faces.min() < 0 or faces.max() >= len(vertices):
-        raise ParamError(f"{where} = {path!r}: malformed OBJ file (bad vertex or face data)")
-    normals = np.asarray(mesh.vertex_normals, dtype=np.float64)
-    return Geometry(vertices, normals, faces.astype(np.uint32).ravel(),
-                    (float(vertices[:, 1].min()), float(vertices[:, 1].max())))
+    if not stat.S_ISREG(info.st_mode):
+        raise ParamError(f"{where} = {path!r}: not a regular file: allowed an OBJ file")
+    if info.st_size > MAX_OBJ_BYTES:
+        raise ParamError(f"{where} = {path!r}: {info.st_size:,} bytes is too large: allowed up to {MAX_OBJ_BYTES:,}")
+    return (OBJ_KEY, path, info.st_mtime_ns, info.st_size, mirrored)
 
 
-class GeometryCache:
-    """Geometry by placement key, loaded (terrain built, OBJ read) once per key."""
+def load_obj(path: str, where: str = "object") -> Geometry:
+    """Triangles and normals of an OBJ file (obj.py); a missing or malformed file is a one-line ParamError."""
+    try:
+        with open(path, "rb") as f:
+            data = f.read(MAX_OBJ_BYTES + 1)
+    except OSError as e:
+        raise ParamError(f"{where} = {path!r}: cannot read OBJ file: {e.strerror or e}") from e
+    try:
+        positions, normals, triangles = parse_obj(data)
+    except ObjError as e:
+        raise ParamError(f"{where} = {path!r}: malformed OBJ file ({e})") from e
+    return Geometry(positions, normals, triangles.astype(np.uint32).ravel(),
+                    (float(positions[:, 1].min()), float(positions[:, 1].max())))
 
-    def __init__(self):
-        self._geometry: dict[tuple, Geometry] = {}
 
-    def get(self, key: tuple) -> Geometry:
-        if key not in self._geometry:
-            if key[0] == TERRAIN_KEY:
-                self._geometry[key] = terrain_geometry(key[1], key[2])
-            else:
-                _, path, mirrored, index = key
-                geometry = load_obj(path, f"objects.{index}.path")
-                self._geometry[key] = reversed_winding(geometry) if mirrored else geometry
-        return self._geometry[key]
+class LruCache:
+    """Values by key, made on first use; besides the keys in use, at most ``spare`` are kept (the
+    least recently used go first), so a long session over many seeds or files stays bounded."""
+
+    def __init__(self, spare: int):
+        self.spare = spare
+        self._items: collections.OrderedDict = collections.OrderedDict()
+
+    def get(self, key, make):
+        if key in self._items:
+            self._items.move_to_end(key)
+        else:
+            self._items[key] = make()
+        return self._items[key]
+
+    def trim(self, in_use) -> None:
+        """Drop the least recently used entries not in ``in_use`` beyond ``spare``."""
+        idle = [key for key in self._items if key not in in_use]
+        for key in idle[:max(0, len(idle) - self.spare)]:
+            del self._items[key]
+
+    def __len__(self) -> int:
+        return len(self._items)
+
+
+class GeometryCache(LruCache):
+    """Geometry by placement key: the terrain built, each OBJ file read, once while it is cached."""
+
+    def __init__(self, spare: int = SPARE_MESHES):
+        super().__init__(spare)
+
+    def geometry(self, key: tuple, where: str = "object") -> Geometry:
+        if key[0] == TERRAIN_KEY:
+            return self.get(key, lambda: terrain_geometry(key[1], key[2]))
+        if key[-1]:  # mirrored: the file's geometry with its winding reversed
+            return self.get(key, lambda: reversed_winding(self.geometry((*key[:-1], False), where)))
+        return self.get(key, lambda: load_obj(key[1], where))
+
+    def trim(self, in_use) -> None:
+        # A mirrored mesh is made from the file's own geometry: that stays while the mirror is in use.
+        super().trim(set(in_use) | {(*key[:-1], False) for key in in_use if key[0] == OBJ_KEY})
 
 
 def reversed_winding(geometry: Geometry) -> Geometry:
@@ -142,6 +182,7 @@ def scene_placements(scene, cache: GeometryCache) -> list[Placement]:
         placements.append(placement(terrain_key(terrain), (terrain.center[0], 0.0, terrain.center[1]),
                                     (terrain.size, terrain.height, terrain.size), None, cache))
     for i, obj in enumerate(scene.objects):
-        mirrored = bool(np.prod(obj.scale) < 0)
-        placements.append(placement(("obj", obj.path, mirrored, i), obj.position, obj.scale, obj.color, cache))
+        where = f"objects.{i}.path"
+        key = obj_key(obj.path, bool(np.prod(obj.scale) < 0), where)
+        placements.append(placement(key, obj.position, obj.scale, obj.color, cache, where))
     return placements

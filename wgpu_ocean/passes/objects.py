@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
-from ..meshes import GeometryCache, scene_placements
+from ..meshes import SPARE_MESHES, GeometryCache, LruCache, scene_placements
 from ..shaders import load_wgsl, struct_dtype
 from .main_pass import depth_state, main_targets
 
@@ -85,7 +85,7 @@ class SceneObjects:
             ])
         self.pipelines = {}
         self.cache = GeometryCache()
-        self.gpu_meshes: dict[tuple, _GpuMesh] = {}
+        self.gpu_meshes = LruCache(SPARE_MESHES)  # _GpuMesh by placement key
         self.slots = []  # (placement, gpu mesh, model buffer, model bind group), in draw order
         self.placements = []
 
@@ -121,12 +121,14 @@ class SceneObjects:
         if [p.key for p in placements] != [p.key for p, *_ in self.slots]:
             self.slots = []
             for p in placements:
-                if p.key not in self.gpu_meshes:
-                    self.gpu_meshes[p.key] = _GpuMesh(self.device, self.cache.get(p.key))
+                mesh = self.gpu_meshes.get(p.key, lambda: _GpuMesh(self.device, self.cache.geometry(p.key)))
                 buffer = self.device.create_buffer(size=struct_dtype("Model").itemsize, usage=UNIFORM)
                 group = self.device.create_bind_group(layout=self.model_layout,
                                                       entries=[{"binding": 0, "resource": {"buffer": buffer}}])
-                self.slots.append((p, self.gpu_meshes[p.key], buffer, group))
+                self.slots.append((p, mesh, buffer, group))
+            in_use = {p.key for p in placements}
+            self.gpu_meshes.trim(in_use)
+            self.cache.trim(in_use)
         self.placements = placements
         for p, (_, _, buffer, _) in zip(placements, self.slots):
             self.device.queue.write_buffer(buffer, 0, model_uniforms(p, scene, origin).tobytes())
