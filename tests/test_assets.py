@@ -475,3 +475,22 @@ def test_asset_dispatch_fills_defaults_and_caches(cache):
         asset("moon")
     with pytest.raises(TypeError):
         asset("stars", colour="red")
+
+
+def test_the_disk_cache_keeps_its_most_recently_used_files_under_the_limit(cache, monkeypatch):
+    monkeypatch.setattr(assets, "CACHE_LIMIT_BYTES", 3 * 8000 + 400)  # three 1000-float64 files and their headers
+    for seed in range(3):
+        cached("seeded", {"seed": seed}, lambda: np.zeros(1000))
+    for i, seed in enumerate(range(3)):  # seed 0 oldest
+        os.utime(cache_path("seeded", {"seed": seed}), ns=(10**18 + i, 10**18 + i))
+    cached("seeded", {"seed": 0}, lambda: pytest.fail("a hit must not rebuild"))  # used again: now the newest
+    cached("seeded", {"seed": 3}, lambda: np.zeros(1000))  # over the limit: the least recently used goes
+    left = {seed for seed in range(4) if cache_path("seeded", {"seed": seed}).exists()}
+    assert left == {0, 2, 3}
+
+
+def test_a_file_larger_than_the_limit_is_still_kept(cache, monkeypatch):
+    monkeypatch.setattr(assets, "CACHE_LIMIT_BYTES", 100)
+    cached("big", {}, lambda: np.zeros(1000))
+    cached("bigger", {}, lambda: np.zeros(2000))
+    assert not cache_path("big", {}).exists() and cache_path("bigger", {}).exists()
