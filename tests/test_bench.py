@@ -3,6 +3,7 @@
 import json
 
 import numpy as np
+import pytest
 
 from wgpu_ocean import bench, cli
 from wgpu_ocean.bench import CreationCounter
@@ -71,3 +72,21 @@ def test_bench_soak_reports_rss_per_interval(tmp_path, capsys):
     assert soak["frames"] == 20 and [n for n, _ in soak["rss_mb"]] == list(range(0, 21, 2))
     assert all(mb > 0 for _, mb in soak["rss_mb"]) and "mb_per_1000_frames" in soak
     assert "RSS growth after 2 warm-up frames" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("argv, named", [
+    (["--frames", "0"], "--frames"), (["--frames", "-1"], "--frames"), (["--warmup", "-1"], "--warmup"),
+    (["--soak", "1"], "--soak"), (["--plot", "p.png"], "--plot needs --sweep"),
+    (["--json", "/dev/full"], "must end in .json"), (["--json", "{folder}"], "is a folder"),
+    (["--soak", "5", "--savings"], "--soak runs alone"),
+])
+def test_bad_bench_arguments_are_one_line_before_any_frame(tmp_path, capsys, monkeypatch, argv, named):
+    folder = tmp_path / "out.json"
+    folder.mkdir()
+    monkeypatch.setattr(bench, "render_frame", lambda *a: pytest.fail("a frame ran first"))
+    try:
+        code = cli.main(["bench", "--size", "16x16", *(a.format(folder=folder) for a in argv)])
+    except SystemExit as exit:
+        code = exit.code
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1 and named in err, err

@@ -237,3 +237,18 @@ def test_a_steady_frame_creates_no_gpu_objects(renderer, monkeypatch):
         monkeypatch.setattr(renderer.device, name, lambda *a, _f=original, _n=name, **k: made.append(_n) or _f(*a, **k))
     renderer.render(scene)
     assert made == []
+
+
+def test_a_flattened_object_is_lit_like_a_nearly_flat_one(renderer, box_obj):
+    """A zero scale component: the normal is the flattened surface's, not 0 / 0 (a black object)."""
+    def looking_down(scale_y):
+        scene = apply_overrides(default_scene(), ["terrain.enabled=false", "camera.position=0,6,66", "camera.pitch=-45"])
+        scene.objects = [ObjectParams(path=box_obj, position=(0.0, 1.0, 60.0), scale=(4.0, scale_y, 4.0),
+                                      color=(0.9, 0.2, 0.1))]
+        return renderer.render(scene)[..., :3].astype(int)
+
+    flat, thin = looking_down(0.0), looking_down(1e-3)
+    red = lambda image: image[..., 0] > image[..., 1] + 80  # noqa: E731  (the box's lit top)
+    both = red(flat) & red(thin)
+    assert both.sum() > 1000 and (red(flat) ^ red(thin)).sum() < 2 * SIZE  # the same square, to an edge row
+    assert np.abs(flat - thin)[both].max() <= 2

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -207,6 +208,11 @@ BAD_INPUTS = [
     (["--out", "/nonexistent-folder/frame.png"], "does not exist"),
     (["--stats", "stats.txt"], "--stats"),
     (["--width", "16385"], "width = 16385"),
+    (["--set", "time=5 # x"], "one value, without comments"),
+    (["--set", "time=5\nsky.time_of_day=3"], "one value, without comments"),
+    (["--set", "time=" + "[" * 5000], "time = '[[[["),
+    (["--set", "camera.position=0,1e38,70"], "camera.position"),
+    (["--scene", "/dev/zero"], "not a regular file"),
     # Accepted side by side, but the rgba32float G-buffer passes the device's 2 GiB per texture.
     (["--width", "11586", "--height", "11586"], "too large for this adapter"),
     (["--width", "16384", "--height", "16384"], "too large for this adapter"),
@@ -375,3 +381,44 @@ def test_size_budget_counts_every_target(monkeypatch):
     module.check_size(fake_context("DiscreteGPU"), 1024, 1024)  # GPU memory is not host memory: not counted
     monkeypatch.setattr(module, "available_host_memory", lambda: 48 * 2**20)
     module.check_size(fake_context("CPU"), 1024, 1024)
+
+
+@pytest.mark.parametrize("option", ["--out", "--stats"])
+def test_an_existing_folder_as_output_is_refused_before_rendering(tmp_path, capsys, monkeypatch, option):
+    folder = tmp_path / ("frame.png" if option == "--out" else "stats.json")
+    folder.mkdir()
+    monkeypatch.setattr("wgpu_ocean.renderer.Renderer.render", lambda *a: pytest.fail("rendered first"))
+    assert run_cli(["render", option, str(folder)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "is a folder" in err, err
+    assert folder.is_dir() and not any(folder.iterdir())
+
+
+def test_a_scene_with_a_byte_order_mark_is_read(tmp_path):
+    from wgpu_ocean.params import load_scene
+
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf[sky]\ntime_of_day = 18\n")
+    assert load_scene(path).sky.time_of_day == 18.0
+
+
+def test_error_lines_stay_short(tmp_path, capsys):
+    scene = tmp_path / "huge.toml"
+    scene.write_text("[camera]\nposition = [" + ", ".join(["1.0"] * 100_000) + "]\n")
+    assert run_cli(["render", "--scene", str(scene), "--out", str(tmp_path / "x.png")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "camera.position" in err and len(err) < 500, len(err)
+
+
+def test_the_entry_point_prints_no_runtime_dir_warnings(tmp_path):
+    """Run as .venv/bin/wgpu-ocean is, with no XDG_RUNTIME_DIR: nothing on stderr."""
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k != "XDG_RUNTIME_DIR"}
+    out = tmp_path / "frame.png"
+    result = subprocess.run([sys.executable, "-c", "import sys; from wgpu_ocean.cli import main; sys.exit(main())",
+                             "render", "--width", "8", "--height", "8", "--out", str(out)],
+                            env=env, capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0 and out.exists(), result.stderr
+    assert result.stderr == ""

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import os
 import shutil
+import stat
 import subprocess
 import sys
 import time
@@ -118,6 +119,13 @@ def test_drag_and_scroll():
     ('[[events]]\nt = 0\ntype = "drag"\ndx = 3', "field 'dy' is missing"),
     ('[[events]]\nt = 0\ntype = "resize"\nwidth = 0\nheight = 5', "both > 0, or 0x0"),
     ('dt = 0\n', "dt = 0 is not allowed"),
+    ('events = 5\n', "events = 5 is not allowed"),
+    ('[[events]]\nt = 0\ntype = "drag"\ndx = nan\ndy = 0', "dx = nan is not allowed"),
+    ('[[events]]\nt = 0\ntype = "drag"\ndx = inf\ndy = 0', "dx = inf is not allowed"),
+    ('[[events]]\nt = 0\ntype = "scroll"\nnotches = -inf', "notches = -inf is not allowed"),
+    ('[[events]]\nt = 0\ntype = "save_scene"\npath = "no-such-folder/s.toml"', "does not exist"),
+    ('[[events]]\nt = 0\ntype = "screenshot"\npath = "shot.jpg"', "must end in .png"),
+    ('dt = ' + '[' * 5000, "nested too deeply"),
 ])
 def test_bad_scripts_are_one_line_errors(tmp_path, text, message):
     path = tmp_path / "bad.toml"
@@ -146,6 +154,9 @@ def test_screenshot_matches_render(display, tmp_path, panel):
     shot = tmp_path / "view.png"
     wgpu_ocean(display, "view", "--size", "256x256", "--frames", 30, "--screenshot", shot, *still, *panel)
     assert_same(image(shot), rendered(display, tmp_path, 256, 256, *still))
+    umask = os.umask(0o022)
+    os.umask(umask)
+    assert stat.S_IMODE(os.stat(shot).st_mode) == 0o666 & ~umask  # as any tool would write it, not 0600
 
 
 def test_scripted_keys_drag_and_scroll(display, tmp_path):
@@ -282,3 +293,78 @@ def test_a_size_past_the_device_is_a_one_line_error(display, tmp_path, how):
             "viewer.Viewer.__init__ = grow_later\n"
             "sys.exit(cli.main(['view', '--size', '64x64', '--no-panel', '--frames', '100000', '--set', 'water.grid=17']))\n"))
     assert code == 2 and len(errors) == 1 and ("16385" in errors[0] or "20000" in errors[0]), errors
+
+
+def test_a_scripted_save_onto_a_folder_is_refused_at_load(tmp_path):
+    (tmp_path / "scene.toml").mkdir()
+    script = tmp_path / "script.toml"
+    script.write_text(f'[[events]]\nt = 0\ntype = "save_scene"\npath = "{tmp_path / "scene.toml"}"\n')
+    with pytest.raises(ScriptError, match="is a folder"):
+        load_script(script)
+
+
+def test_animated_time_wraps_inside_its_range(display, tmp_path):
+    """Past time's maximum the clock wraps, so later `set` events (which validate the scene) still work."""
+    saved = tmp_path / "scene.toml"
+    run_script(display, tmp_path, f"""
+dt = 0.05
+events = [
+  {{ t = 0.3, type = "set", key = "sky.time_of_day", value = 12 }},
+  {{ t = 0.3, type = "save_scene", path = "{saved}" }},
+  {{ t = 0.3, type = "quit" }},
+]
+""", "--size", "32x32", "--no-panel", "--set", "time=999999999.95", *FAST)
+    scene = load_scene(saved)
+    assert 0.0 <= scene.time < 1.0 and scene.sky.time_of_day == 12.0
+
+
+def test_a_failed_save_from_the_panel_is_shown_there_and_from_a_script_ends_the_run(tmp_path):
+    from types import SimpleNamespace
+
+    from wgpu_ocean.io import write_text
+    from wgpu_ocean.viewer import Viewer
+
+    viewer = SimpleNamespace(error="", message="")
+    missing = tmp_path / "missing" / "scene.toml"
+    Viewer._deliver(viewer, missing, True, lambda: write_text(missing, "", "save_scene", ".toml"))
+    assert "does not exist" in viewer.error and viewer.message == ""
+    with pytest.raises(ScriptError, match="does not exist"):
+        Viewer._deliver(viewer, missing, False, lambda: write_text(missing, "", "save_scene", ".toml"))
+    saved = tmp_path / "scene.toml"
+    Viewer._deliver(viewer, saved, True, lambda: write_text(saved, "time = 1\n", "save_scene", ".toml"))
+    assert viewer.message == f"wrote {saved}" and saved.read_text() == "time = 1\n"
+
+
+def resident_mb_after(display, marker: Path, *args, interval=0.05):
+    """RSS samples (MB) of a viewer subprocess from when ``marker`` appears (the script's first
+    screenshot: start-up is over) until it exits, every ``interval`` seconds."""
+    env = dict(os.environ, DISPLAY=display, PYTHONPATH=str(ROOT))
+    process = subprocess.Popen([sys.executable, "-m", "wgpu_ocean.cli", *map(str, args)], env=env,
+                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    samples = []
+    while process.poll() is None:
+        if marker.exists():
+            try:
+                with open(f"/proc/{process.pid}/statm") as f:
+                    pages = int(f.read().split()[1])
+            except (OSError, ValueError, IndexError):
+                pages = 0
+            if pages:  # 0: exiting
+                samples.append(pages * os.sysconf("SC_PAGE_SIZE") / 2**20)
+        time.sleep(interval)
+    assert process.wait() == 0, process.stderr.read()[-2000:]
+    return samples
+
+
+@pytest.mark.skipif(not Path("/proc/self/statm").exists(), reason="reads RSS from /proc (Linux)")
+def test_the_viewer_holds_resident_memory_flat(display, tmp_path):
+    """A scripted session of a few hundred frames holds RSS flat once started (the water's
+    per-draw shader leak added 0.4 MB a frame)."""
+    marker, script = tmp_path / "started.png", tmp_path / "script.toml"
+    script.write_text(f'events = [{{ t = 0.5, type = "screenshot", path = "{marker}" }}, {{ t = 5.5, type = "quit" }}]\n')
+    samples = resident_mb_after(display, marker, "view", "--size", "64x64", "--no-panel", "--script", script,
+                                "--set", "water.grid=17", "--set", "terrain.resolution=17")
+    assert len(samples) > 20, samples
+    fifth = len(samples) // 5
+    growth = float(np.median(samples[-fifth:]) - np.median(samples[:fifth]))
+    assert growth < 15.0, f"RSS grew {growth:.1f} MB over 300 frames: {samples[::max(1, fifth // 4)]}"

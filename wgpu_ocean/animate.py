@@ -101,15 +101,16 @@ class FrameScenes(Sequence):
 
 def open_output(text: str, width: int, height: int):
     """A PngSequence, or the checked mp4 path; before anything renders."""
-    from .cli import UsageError, output_path
+    from .cli import UsageError
+    from .io import check_output
 
     if Path(text).suffix.lower() == MP4:
         check_video_size("--out", width, height)
-        return output_path(Path(text), "--out", MP4)
+        return check_output(text, "--out", MP4)
     if "%" not in text:
         raise UsageError(f"--out {text} is not allowed: a .mp4 file or a PNG sequence pattern like frames/%05d.png")
     sequence = PngSequence(text, "--out", width, height)
-    output_path(sequence.path(0), "--out", ".png")
+    check_output(sequence.path(0), "--out", ".png")
     return sequence
 
 

@@ -15,10 +15,12 @@ import time
 from pathlib import Path
 
 from .gpu import ADAPTER_CHOICES, AdapterError
+from .io import check_output, write_png, write_text
 from .keyframes import Animation
 from .params import ParamError, apply_overrides, default_scene, load_scene, override_keys
 
 EXIT_USAGE = 2
+MAX_ERROR_CHARS = 400  # an error is one readable line, whatever value it quotes
 
 
 class UsageError(Exception):
@@ -62,37 +64,12 @@ def animation_from_args(args) -> Animation:
     return animation
 
 
-def output_path(path: Path, option: str, suffix: str) -> Path:
-    """``path`` resolved, if a file ending in ``suffix`` can be written there; checked before rendering."""
-    path = path.resolve()
-    if path.suffix.lower() != suffix:
-        raise UsageError(f"{option} {path} is not allowed: the file name must end in {suffix}")
-    if not path.parent.is_dir():
-        raise UsageError(f"{option} {path}: folder {path.parent} does not exist")
-    return path
-
-
-def write_png(path: Path, image, option: str = "--out") -> None:
-    """Write atomically: a failed or interrupted write leaves no half-written file."""
-    import imageio.v3 as iio
-
-    path = output_path(path, option, ".png")
-    fd, tmp = tempfile.mkstemp(suffix=".png", dir=path.parent)
-    os.close(fd)
-    try:
-        iio.imwrite(tmp, image, extension=".png")
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
-
-
 def cmd_render(args) -> int:
     animation = animation_from_args(args)
     scene = animation.scene_at(animation.scene.time)  # keyframes resolved at the scene's time
-    output_path(args.out, "--out", ".png")
+    check_output(args.out, "--out", ".png")
     if args.stats:
-        output_path(args.stats, "--stats", ".json")
+        check_output(args.stats, "--stats", ".json")
     from .renderer import Renderer, check_modes
 
     wireframe = {part.strip() for part in args.wireframe.split(",") if part.strip()} if args.wireframe else set()
@@ -105,7 +82,7 @@ def cmd_render(args) -> int:
     start = time.perf_counter()
     image = renderer.render(scene)
     frame_ms = (time.perf_counter() - start) * 1000.0
-    write_png(args.out, image[..., :3])
+    write_png(args.out, image[..., :3], "--out")
     stats = renderer.stats
     print(f"frame: {frame_ms:.1f} ms ({args.width}x{args.height}, passes: {', '.join(stats.passes)})")
     print(f"wrote {args.out}")
@@ -114,7 +91,7 @@ def cmd_render(args) -> int:
         report = {"adapter": renderer.ctx.description, "width": args.width, "height": args.height,
                   "view": args.view, "passes": stats.passes, "timing": stats.timing,
                   "pass_ms": stats.pass_ms, "frame_cpu_ms": frame_ms}
-        args.stats.write_text(json.dumps(report, indent=2) + "\n")
+        write_text(args.stats, json.dumps(report, indent=2) + "\n", "--stats", ".json")
         print(f"wrote {args.stats}")
     return 0
 
@@ -131,7 +108,7 @@ def cmd_view(args) -> int:
     if args.screenshot is not None:
         if args.frames is None:
             raise UsageError("--screenshot needs --frames N: it saves the last of N frames")
-        output_path(args.screenshot, "--screenshot", ".png")
+        check_output(args.screenshot, "--screenshot", ".png")
     from . import viewer
 
     missing = viewer.missing_modules()
@@ -221,13 +198,35 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def private_runtime_dir() -> None:
+    """Give the process an XDG_RUNTIME_DIR where it has none that works: the Vulkan loader and
+    lavapipe's window-system code print "XDG_RUNTIME_DIR is invalid" several times on every
+    start otherwise, which breaks the promise of one line per error (scripts/setup.sh does the
+    same for the tests)."""
+    current = os.environ.get("XDG_RUNTIME_DIR")
+    if current and os.path.isdir(current) and os.access(current, os.W_OK | os.X_OK):
+        return
+    folder = Path(tempfile.gettempdir()) / f"wgpu-ocean-runtime-{os.getuid() if hasattr(os, 'getuid') else 0}"
+    try:
+        folder.mkdir(mode=0o700, exist_ok=True)
+    except OSError:
+        return  # nowhere to make one: the warnings are all that is lost
+    os.environ["XDG_RUNTIME_DIR"] = str(folder)
+
+
+def one_line(error: Exception) -> str:
+    text = " ".join(str(error).split())
+    return text if len(text) <= MAX_ERROR_CHARS else text[:MAX_ERROR_CHARS - 3] + "..."
+
+
 def main(argv: list[str] | None = None) -> int:
+    private_runtime_dir()
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         return args.run(args)
     except (ParamError, AdapterError, UsageError, ValueError) as error:
-        print(f"wgpu-ocean: error: {error}", file=sys.stderr)
+        print(f"wgpu-ocean: error: {one_line(error)}", file=sys.stderr)
         return EXIT_USAGE
 
 

@@ -1,4 +1,8 @@
-"""Writing result files (PNG, JSON, TOML): checked before the work, written atomically, umask honoured.
+"""Reading input files and writing result files (PNG, JSON, TOML), each checked before any work.
+
+Inputs (scene files, viewer scripts) are read by :func:`read_text`: a regular file (not a device
+such as ``/dev/zero``, which would be read until memory runs out), at most MAX_INPUT_BYTES, UTF-8
+with or without a byte-order mark.
 
 Every file the CLI, the viewer and the bench write goes through here:
 
@@ -11,7 +15,8 @@ Every file the CLI, the viewer and the bench write goes through here:
   would give it: an existing file's mode when overwriting, else 0666 less the umask (a temporary
   file alone would be 0600).
 
-Failures are :class:`OutputError`, whose str is one line naming the file and the reason.
+Failures are :class:`InputError` and :class:`OutputError`, whose str is one line naming the file
+and the reason.
 """
 
 from __future__ import annotations
@@ -22,10 +27,35 @@ import tempfile
 from pathlib import Path
 
 NEW_FILE_MODE = 0o666  # before the umask, as open(..., "w") creates files
+MAX_INPUT_BYTES = 16 * 2**20  # a scene or script file; the default scene is 3 KB
+
+
+class InputError(ValueError):
+    """An input file that cannot be read as text; its str is one line (without the file's name)."""
 
 
 class OutputError(ValueError):
     """A result file that cannot be written; its str is one line."""
+
+
+def read_text(path: str | os.PathLike, limit: int = MAX_INPUT_BYTES) -> str:
+    """The UTF-8 text of a small input file (a byte-order mark is dropped)."""
+    try:
+        info = os.stat(path)
+        if not stat.S_ISREG(info.st_mode):
+            raise InputError("not a regular file")
+        if info.st_size > limit:
+            raise InputError(f"{info.st_size:,} bytes is too large: allowed up to {limit:,}")
+        with open(path, "rb") as f:
+            data = f.read(limit + 1)
+    except OSError as error:
+        raise InputError(error.strerror or str(error)) from error
+    if len(data) > limit:
+        raise InputError(f"more than {limit:,} bytes: too large")
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as error:
+        raise InputError(f"not UTF-8 text (byte 0x{data[error.start]:02x} at offset {error.start})") from None
 
 
 def check_output(path: str | os.PathLike, option: str, suffix: str) -> Path:
@@ -80,7 +110,7 @@ def write_text(path: str | os.PathLike, text: str, option: str, suffix: str) -> 
     return write_bytes(path, text.encode("utf-8"), option, suffix)
 
 
-def write_png(path: str | os.PathLike, image, option: str = "--out") -> Path:
+def write_png(path: str | os.PathLike, image, option: str) -> Path:
     """An (h, w, 3 or 4) uint8 image as PNG, atomically."""
     import imageio.v3 as iio
 

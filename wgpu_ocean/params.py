@@ -25,6 +25,7 @@ import functools
 import math
 import numbers
 import os
+import reprlib
 import sys
 from dataclasses import MISSING, dataclass, field, fields, is_dataclass
 from pathlib import Path
@@ -37,7 +38,12 @@ else:
 
 import tomli_w
 
+from .io import InputError, read_text
+
 MAX_WAVES = 4  # the water shader has room for 4 Gerstner waves, as in the original
+# Beyond this the eye's height (which reaches the GPU in float32) costs the sky and water their
+# precision; x and z are camera-relative and would go further, but one range holds all three.
+MAX_CAMERA_COORDINATE = 1e6
 
 # Below this length a wave direction cannot be normalised reliably (float32 on the GPU).
 _MIN_DIRECTION_LENGTH = 1e-6
@@ -56,6 +62,17 @@ class ParamError(ValueError):
     """A bad parameter. Its str is one line naming the key, the bad value and what is allowed."""
 
 
+# Values in messages are shortened: a 12-million-element vector must not become a 60 MB line.
+_SHORT = reprlib.Repr()
+_SHORT.maxlevel, _SHORT.maxlist, _SHORT.maxtuple, _SHORT.maxdict = 3, 6, 6, 6
+_SHORT.maxstring = _SHORT.maxother = 80
+
+
+def shown(value: Any) -> str:
+    """``repr(value)``, cut to a readable length."""
+    return _SHORT.repr(value)
+
+
 def param(default: Any, doc: str, lo: float | None = None, hi: float | None = None, motion: str = "smooth") -> Any:
     """A parameter field; ``default=MISSING`` makes it required. ``motion``: one of MOTIONS."""
     return field(default=default, metadata={"doc": doc, "range": (lo, hi), "motion": motion})
@@ -64,7 +81,7 @@ def param(default: Any, doc: str, lo: float | None = None, hi: float | None = No
 @dataclass
 class CameraParams:
     position: tuple[float, float, float] = param((0.0, 4.0, 70.0), "eye position in world units (+Y up, water at y = 0)",
-                                                 motion="path")
+                                                 -MAX_CAMERA_COORDINATE, MAX_CAMERA_COORDINATE, motion="path")
     yaw: float = param(-90.0, "heading in degrees about +Y; -90 looks down -Z", -360.0, 360.0, motion="angle")
     pitch: float = param(0.0, "elevation in degrees above the horizon", -89.0, 89.0)
     fov: float = param(72.0, "vertical field of view in degrees", 15.0, 105.0)
@@ -234,7 +251,7 @@ def _field(cls: type, name: str, key: str, where: str):
             return f
     known = ", ".join(f.name for f in fields(cls))
     place = f" in {where}" if where else ""
-    raise ParamError(f"unknown key {key!r} (known keys{place}: {known})")
+    raise ParamError(f"unknown key {shown(key)} (known keys{place}: {known})")
 
 
 # --- value checking ------------------------------------------------------------------
@@ -276,7 +293,7 @@ def _coerce(key: str, value: Any, cls: type, f) -> Any:
     lo, hi = f.metadata["range"]
 
     def bad(why: str) -> ParamError:
-        return ParamError(f"{key} = {value!r} {why}: allowed {_allowed(typ, length, lo, hi)}")
+        return ParamError(f"{key} = {shown(value)} {why}: allowed {_allowed(typ, length, lo, hi)}")
 
     if typ is bool:
         if not isinstance(value, bool):
@@ -311,15 +328,15 @@ def _coerce(key: str, value: Any, cls: type, f) -> Any:
 def validate(scene: Scene) -> None:
     """Raise ParamError on the first problem: types, ranges and the cross-field rules."""
     if not isinstance(scene, Scene):
-        raise ParamError(f"scene = {scene!r} is not a Scene")
+        raise ParamError(f"scene = {shown(scene)} is not a Scene")
     for f in fields(Scene):
         value, hint = getattr(scene, f.name), _hints(Scene)[f.name]
         item_cls = _list_item_class(hint)
         if item_cls is not None:
             if not isinstance(value, list) or not all(isinstance(v, item_cls) for v in value):
-                raise ParamError(f"{f.name} = {value!r} is not a list: allowed a list of {item_cls.__name__}")
+                raise ParamError(f"{f.name} = {shown(value)} is not a list: allowed a list of {item_cls.__name__}")
         elif not _is_param(f) and not isinstance(value, hint):
-            raise ParamError(f"{f.name} = {value!r} is not a {hint.__name__}")
+            raise ParamError(f"{f.name} = {shown(value)} is not a {hint.__name__}")
     if len(scene.waves) > MAX_WAVES:
         raise ParamError(f"waves has {len(scene.waves)} entries: allowed at most {MAX_WAVES}")
     for key, owner, f in _leaves(scene):
@@ -327,15 +344,15 @@ def validate(scene: Scene) -> None:
         _coerce(key, value, type(owner), f)
         # Lists would break Scene equality (and so the TOML round trip); store tuples.
         if _kind(type(owner), f)[0] is tuple and not isinstance(value, tuple):
-            raise ParamError(f"{key} = {value!r} is not a tuple: allowed a tuple of numbers")
+            raise ParamError(f"{key} = {shown(value)} is not a tuple: allowed a tuple of numbers")
     if scene.fog.near > scene.fog.far:
         raise ParamError(
-            f"fog.near = {scene.fog.near!r} is greater than fog.far = {scene.fog.far!r}: allowed fog.near <= fog.far"
+            f"fog.near = {shown(scene.fog.near)} is greater than fog.far = {shown(scene.fog.far)}: allowed fog.near <= fog.far"
         )
     for i, wave in enumerate(scene.waves):
         if math.hypot(*wave.direction) < _MIN_DIRECTION_LENGTH:
             raise ParamError(
-                f"waves.{i}.direction = {wave.direction!r} has zero length: allowed any finite non-zero xz vector"
+                f"waves.{i}.direction = {shown(wave.direction)} has zero length: allowed any finite non-zero xz vector"
             )
     _check_keyframes(scene)
 
@@ -347,7 +364,7 @@ def keyframe_field(scene: Scene, key: str) -> tuple[type, Any]:
     """(owner class, field) of a parameter that keyframes may animate, or a ParamError saying why not."""
     owner, cls, f = _locate(scene, key, grow=False)
     if not _is_param(f):
-        raise ParamError(f"unknown key {key!r} ({key} is a section, not a parameter)")
+        raise ParamError(f"unknown key {shown(key)} ({key} is a section, not a parameter)")
     if cls is Scene and f.name == "time":
         raise ParamError("time cannot be keyframed: it is the clock keyframes follow (set the start with time)")
     typ = _kind(cls, f)[0]
@@ -391,7 +408,7 @@ def _check_keyframes(scene: Scene) -> None:
         values = _keyframe_values(scene, i, keyframe)
         for key, value in keyframe.values.items():
             if isinstance(values[key], tuple) and not isinstance(value, tuple):
-                raise ParamError(f"keyframes.{i}: {key} = {value!r} is not a tuple: allowed a tuple of numbers")
+                raise ParamError(f"keyframes.{i}: {key} = {shown(value)} is not a tuple: allowed a tuple of numbers")
 
 
 def _flatten(table: dict, prefix: str = ""):
@@ -406,11 +423,11 @@ def _flatten(table: dict, prefix: str = ""):
 
 def _keyframes_from_toml(data: Any) -> list[Keyframe]:
     if not isinstance(data, list):
-        raise ParamError(f"keyframes = {data!r} is not an array: allowed an array of tables [[keyframes]]")
+        raise ParamError(f"keyframes = {shown(data)} is not an array: allowed an array of tables [[keyframes]]")
     keyframes = []
     for i, table in enumerate(data):
         if not isinstance(table, dict):
-            raise ParamError(f"keyframes.{i} = {table!r} is not a table: allowed t = SECONDS and parameter keys")
+            raise ParamError(f"keyframes.{i} = {shown(table)} is not a table: allowed t = SECONDS and parameter keys")
         if "t" not in table:
             raise ParamError(f"keyframes.{i}.t is missing: every keyframe needs its time t (seconds)")
         values = {}
@@ -429,7 +446,7 @@ def _build(cls: type, data: Any, prefix: str):
     """An instance of the parameter dataclass ``cls`` from a TOML table."""
     if not isinstance(data, dict):
         known = ", ".join(f.name for f in fields(cls))
-        raise ParamError(f"{prefix} = {data!r} is not a table: allowed a table of {known}")
+        raise ParamError(f"{prefix} = {shown(data)} is not a table: allowed a table of {known}")
     values = {}
     for name, value in data.items():
         f = _field(cls, name, f"{prefix}.{name}", prefix)
@@ -448,7 +465,7 @@ def scene_from_dict(data: dict, base_dir: Path | None = None) -> Scene:
     directory if None), so the stored path works from anywhere.
     """
     if not isinstance(data, dict):
-        raise ParamError(f"scene = {data!r} is not a table")
+        raise ParamError(f"scene = {shown(data)} is not a table")
     values = {}
     for name, value in data.items():
         f = _field(Scene, name, name, "")
@@ -460,7 +477,7 @@ def scene_from_dict(data: dict, base_dir: Path | None = None) -> Scene:
             values[name] = _coerce(name, value, Scene, f)
         elif item_cls is not None:
             if not isinstance(value, list):
-                raise ParamError(f"{name} = {value!r} is not an array: allowed an array of tables [[{name}]]")
+                raise ParamError(f"{name} = {shown(value)} is not an array: allowed an array of tables [[{name}]]")
             values[name] = [_build(item_cls, item, f"{name}.{i}") for i, item in enumerate(value)]
         else:
             values[name] = _build(hint, value, name)
@@ -475,17 +492,25 @@ def scene_from_dict(data: dict, base_dir: Path | None = None) -> Scene:
     return scene
 
 
+def parse_toml(text: str) -> dict:
+    """``tomllib.loads``, its failures (a syntax error, arrays nested thousands deep) as ParamError."""
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise ParamError(f"invalid TOML: {e}") from e
+    except RecursionError:
+        raise ParamError("invalid TOML: nested too deeply") from None
+
+
 def load_scene(path: str | os.PathLike) -> Scene:
     """A validated Scene from a TOML file; every failure is a ParamError naming the file."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as e:
-        raise ParamError(f"{path}: cannot read scene file: {getattr(e, 'strerror', None) or e}") from e
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        raise ParamError(f"{path}: invalid TOML: {e}") from e
+        data = parse_toml(read_text(path))
+    except InputError as e:
+        raise ParamError(f"{path}: cannot read scene file: {e}") from e
+    except ParamError as e:
+        raise ParamError(f"{path}: {e}") from e
     try:
         return scene_from_dict(data, base_dir=path.resolve().parent)
     except ParamError as e:
@@ -523,23 +548,23 @@ def _locate(scene: Scene, key: str, grow: bool) -> tuple[Any, type, Any]:
     if _is_param(f):
         if len(parts) == 1:
             return scene, Scene, f
-        raise ParamError(f"unknown key {key!r} ({parts[0]} has no sub-keys)")
+        raise ParamError(f"unknown key {shown(key)} ({parts[0]} has no sub-keys)")
     hint = _hints(Scene)[f.name]
     item_cls = _list_item_class(hint)
     if item_cls is None:
         if len(parts) != 2:
             known = ", ".join(g.name for g in fields(hint))
-            raise ParamError(f"unknown key {key!r} (use {f.name}.KEY, known keys in {f.name}: {known})")
+            raise ParamError(f"unknown key {shown(key)} (use {f.name}.KEY, known keys in {f.name}: {known})")
         return getattr(scene, f.name), hint, _field(hint, parts[1], key, f.name)
     if len(parts) != 3:
-        raise ParamError(f"unknown key {key!r} (use {f.name}.N.KEY)")
+        raise ParamError(f"unknown key {shown(key)} (use {f.name}.N.KEY)")
     items = getattr(scene, f.name)
     # Only waves can grow: a new object would have no mesh path.
     limit = MAX_WAVES if grow and f.name == "waves" else len(items)
     index = parts[1]
     if not (index.isascii() and index.isdigit()) or int(index) >= limit:
         allowed = f"0..{limit - 1}" if limit else f"none, the scene has no {f.name}"
-        raise ParamError(f"bad index {index!r} in {key!r}: allowed {allowed}")
+        raise ParamError(f"bad index {shown(index)} in {shown(key)}: allowed {allowed}")
     i = int(index)
     while len(items) <= i:
         items.append(item_cls())
@@ -550,16 +575,16 @@ def get_param(scene: Scene, key: str) -> Any:
     """The value at ``key``, e.g. ``get_param(scene, "waves.0.amplitude")``."""
     owner, _, f = _locate(scene, key, grow=False)
     if not _is_param(f):
-        raise ParamError(f"unknown key {key!r} ({key} is a section, not a parameter)")
+        raise ParamError(f"unknown key {shown(key)} ({key} is a section, not a parameter)")
     return getattr(owner, f.name)
 
 
 def _set_in_place(scene: Scene, key: str, value: Any) -> None:
     owner, cls, f = _locate(scene, key, grow=True)
     if not _is_param(f):
-        raise ParamError(f"unknown key {key!r} ({key} is a section, not a parameter)")
+        raise ParamError(f"unknown key {shown(key)} ({key} is a section, not a parameter)")
     if _kind(cls, f)[0] is str:
-        raise ParamError(f"{key} = {value!r} cannot be set: allowed only in the scene file")
+        raise ParamError(f"{key} = {shown(value)} cannot be set: allowed only in the scene file")
     setattr(owner, f.name, _coerce(key, value, cls, f))
 
 
@@ -577,12 +602,16 @@ def set_param(scene: Scene, key: str, value: Any) -> Scene:
     return set_params(scene, {key: value})
 
 
-def _parse_value(text: str) -> Any:
-    """A TOML value (``18``, ``true``, ``[0, 10, 50]``), else comma-separated numbers as a
-    list, else the raw text (which then fails type checking with a message naming it)."""
+def _parse_value(key: str, text: str) -> Any:
+    """One TOML value (``18``, ``true``, ``[0, 10, 50]``), else comma-separated numbers as a
+    list, else the raw text (which then fails type checking with a message naming it). Nothing
+    settable is a string, so a ``#`` or a line break is never part of a value: a comment or a
+    second line of TOML is refused rather than quietly dropped or applied."""
+    if "#" in text or "\n" in text or "\r" in text:
+        raise ParamError(f"{key} = {shown(text)} is not allowed: one value, without comments or more lines")
     try:
-        return tomllib.loads(f"v = {text}")["v"]
-    except tomllib.TOMLDecodeError:
+        return parse_toml(f"v = {text}")["v"]
+    except ParamError:
         pass
     if "," in text:
         try:
@@ -592,12 +621,12 @@ def _parse_value(text: str) -> Any:
     return text
 
 
-def parse_value_list(text: str) -> list:
-    """The values of a comma list, each written as for --set: ``6,9,12``, ``true,false``,
+def parse_value_list(key: str, text: str) -> list:
+    """The values of a comma list for ``key``, each written as for --set: ``6,9,12``, ``true,false``,
     ``[0,4,70],[0,10,50]`` (vectors in brackets)."""
-    values = _parse_value(f"[{text}]")
+    values = _parse_value(key, f"[{text}]")
     if not isinstance(values, list) or not values:
-        raise ParamError(f"{text!r} is not a list of values: allowed a comma list, e.g. 6,9,12 or [0,4,70],[0,10,50]")
+        raise ParamError(f"{shown(text)} is not a list of values: allowed a comma list, e.g. 6,9,12 or [0,4,70],[0,10,50]")
     return values
 
 
@@ -616,8 +645,8 @@ def apply_overrides(scene: Scene, overrides: list[str]) -> Scene:
     for item in overrides:
         key, sep, text = item.partition("=")
         if not sep or not key.strip():
-            raise ParamError(f"malformed override {item!r}: allowed KEY=VALUE, e.g. sky.time_of_day=18")
-        _set_in_place(new, key.strip(), _parse_value(text.strip()))
+            raise ParamError(f"malformed override {shown(item)}: allowed KEY=VALUE, e.g. sky.time_of_day=18")
+        _set_in_place(new, key.strip(), _parse_value(key.strip(), text.strip()))
     validate(new)
     return new
 

@@ -46,7 +46,7 @@ def parse_vary(items: list[str]) -> dict[str, list]:
         if key in varied:
             raise ParamError(f"--vary {key} is given twice: allowed once per key")
         try:
-            varied[key] = parse_value_list(text.strip())
+            varied[key] = parse_value_list(key, text.strip())
         except ParamError as e:
             raise ParamError(f"--vary {key}: {e}") from None
     return varied
@@ -67,9 +67,9 @@ def run(args, animation) -> int:
     sequence = open_output(args.out, args.width, args.height)
     if not isinstance(sequence, PngSequence):
         raise ParamError(f"--out {args.out} is not allowed: sweep writes PNG images, e.g. sweep/%03d.png")
-    from .cli import output_path
+    from .io import check_output
 
-    index_path = output_path(args.index or sequence.path(0).parent / INDEX_NAME, "--index", ".json")
+    index_path = check_output(args.index or sequence.path(0).parent / INDEX_NAME, "--index", ".json")
     combinations = [dict(zip(varied, values)) for values in itertools.product(*varied.values())]
     scenes = []
     for values in combinations:

@@ -81,7 +81,6 @@ import collections
 import copy
 import math
 import os
-import sys
 import time
 from dataclasses import dataclass, replace
 from datetime import datetime
@@ -91,12 +90,9 @@ import numpy as np
 import wgpu
 
 from .camera import WORLD_UP, forward_vector
-from .params import MAX_WAVES, CameraParams, ParamError, WaveParams, param_specs, scene_to_toml, set_param, validate
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:
-    import tomli as tomllib
+from .io import InputError, OutputError, check_output, read_text, write_png, write_text
+from .params import (MAX_CAMERA_COORDINATE, MAX_WAVES, CameraParams, ParamError, WaveParams, default_scene, param_specs, parse_toml,
+                     scene_to_toml, set_param, shown, validate)
 
 VIEWER_MODULES = ("rendercanvas", "imgui_bundle")
 DEFAULT_STEP = 1.0 / 60.0
@@ -105,6 +101,7 @@ PLOT_SECONDS = 5.0
 DRAG_DEGREES_PER_PIXEL = 0.5
 FOV_DEGREES_PER_NOTCH = 10.0
 WHEEL_UNITS_PER_NOTCH = 100.0  # rendercanvas reports one glfw wheel notch as dy = 100
+TIME_LIMIT = next(spec.hi for spec in param_specs(default_scene()) if spec.key == "time")
 
 
 def missing_modules() -> list[str]:
@@ -158,6 +155,8 @@ class CameraController:
             return camera
         distance = self.speed * (self.fast_factor if fast else 1.0) * dt
         position = np.asarray(camera.position, dtype=np.float64) + distance * step
+        # Kept inside the parameter's range, so the scene stays valid (and saves) however far one flies.
+        position = np.clip(position, -MAX_CAMERA_COORDINATE, MAX_CAMERA_COORDINATE)
         return replace(camera, position=tuple(float(c) for c in position))
 
     def drag(self, camera: CameraParams, dx: float, dy: float) -> CameraParams:
@@ -187,6 +186,8 @@ EVENT_FIELDS = {
     "quit": {},
 }
 OPTIONAL_FIELDS = {"screenshot": {"panel": bool}}
+NUMBER_FIELDS = {"drag": ("dx", "dy"), "scroll": ("notches",)}  # TOML allows inf and nan: not as input
+OUTPUT_SUFFIX = {"screenshot": ".png", "save_scene": ".toml"}
 
 
 class ScriptError(ValueError):
@@ -210,26 +211,29 @@ def load_script(path: str | os.PathLike) -> Script:
     """A checked Script from a TOML file (format in the module docstring); ScriptError otherwise."""
     path = Path(path)
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError) as e:
-        raise ScriptError(f"{path}: cannot read script: {getattr(e, 'strerror', None) or e}") from e
-    except tomllib.TOMLDecodeError as e:
-        raise ScriptError(f"{path}: invalid TOML: {e}") from e
+        data = parse_toml(read_text(path))
+    except InputError as e:
+        raise ScriptError(f"{path}: cannot read script: {e}") from e
+    except ParamError as e:
+        raise ScriptError(f"{path}: {e}") from e
     unknown = set(data) - {"dt", "events"}
     if unknown:
-        raise ScriptError(f"{path}: unknown top-level key(s) {', '.join(sorted(unknown))}: allowed dt, events")
+        raise ScriptError(f"{path}: unknown top-level key(s) {shown(sorted(unknown))}: allowed dt, events")
     dt = data.get("dt", DEFAULT_STEP)
     if isinstance(dt, bool) or not isinstance(dt, (int, float)) or not 0 < dt <= MAX_STEP:
-        raise ScriptError(f"{path}: dt = {dt!r} is not allowed: seconds per frame, 0 < dt <= {MAX_STEP}")
+        raise ScriptError(f"{path}: dt = {shown(dt)} is not allowed: seconds per frame, 0 < dt <= {MAX_STEP}")
+    items = data.get("events", [])
+    if not isinstance(items, list):
+        raise ScriptError(f"{path}: events = {shown(items)} is not allowed: an array of tables ([[events]])")
     events = []
-    for i, item in enumerate(data.get("events", [])):
+    for i, item in enumerate(items):
         where = f"{path}: events[{i}]"
         kind = item.get("type") if isinstance(item, dict) else None
         if kind not in EVENT_FIELDS:
-            raise ScriptError(f"{where}: type = {kind!r} is not allowed: one of {', '.join(EVENT_FIELDS)}")
+            raise ScriptError(f"{where}: type = {shown(kind)} is not allowed: one of {', '.join(EVENT_FIELDS)}")
         t = item.get("t")
         if isinstance(t, bool) or not isinstance(t, (int, float)) or not 0 <= t < math.inf:
-            raise ScriptError(f"{where}: t = {t!r} is not allowed: seconds of viewer time, >= 0")
+            raise ScriptError(f"{where}: t = {shown(t)} is not allowed: seconds of viewer time, >= 0")
         needed, optional = EVENT_FIELDS[kind], OPTIONAL_FIELDS.get(kind, {})
         for name, types in needed.items():
             if name not in item or isinstance(item[name], bool) and types is not object or not isinstance(item[name], types):
@@ -243,7 +247,16 @@ def load_script(path: str | os.PathLike) -> Script:
             raise ScriptError(f"{where} ({kind}): unknown field(s) {', '.join(sorted(extra))}: allowed {allowed}")
         if kind == "resize" and not (item["width"] >= 0 and item["height"] >= 0 and (item["width"] > 0) == (item["height"] > 0)):
             raise ScriptError(f"{where} (resize): {item['width']}x{item['height']} is not allowed: both > 0, or 0x0")
-        events.append(ScriptEvent(float(t), kind, {k: v for k, v in item.items() if k not in ("t", "type")}))
+        for name in NUMBER_FIELDS.get(kind, ()):
+            if not math.isfinite(item[name]):
+                raise ScriptError(f"{where} ({kind}): {name} = {item[name]} is not allowed: a finite number")
+        data = {k: v for k, v in item.items() if k not in ("t", "type")}
+        if kind in OUTPUT_SUFFIX:  # checked now, not after the frames before it
+            try:
+                data["path"] = check_output(data["path"], kind, OUTPUT_SUFFIX[kind])
+            except OutputError as e:
+                raise ScriptError(f"{where}: {e}") from None
+        events.append(ScriptEvent(float(t), kind, data))
     # A stable sort: events at the same time keep their file order.
     return Script(float(dt), tuple(sorted(events, key=lambda e: e.t)))
 
@@ -296,7 +309,9 @@ class Viewer:
         self.last_tick = None
         self.frames_drawn = 0
         self.frame_times = collections.deque()  # (clock, frame interval ms, cpu ms, GPU ms per pass)
-        self.captures = []  # (path, include panel) for the frame being drawn
+        # Files to write after the frame being drawn: (path, include panel, from the panel), (path, from the panel).
+        # A failed write from the panel is shown there; from a script or --screenshot it ends the run.
+        self.captures = []
         self.scene_saves = []
         self.message = ""
         self.error = ""
@@ -431,9 +446,9 @@ class Viewer:
             # As a real resize, between frames: this frame's swap-chain texture keeps its size.
             self.loop.call_soon(self._resize_window, d["width"], d["height"])
         elif event.type == "screenshot":
-            self.captures.append((Path(d["path"]), d.get("panel", False)))
+            self.captures.append((d["path"], d.get("panel", False), False))
         elif event.type == "save_scene":
-            self.scene_saves.append(Path(d["path"]))
+            self.scene_saves.append((d["path"], False))
         elif event.type in ("view", "wireframe"):
             # The panel's render-mode and wireframe controls, checked as the command line checks them.
             from .renderer import check_modes
@@ -471,7 +486,8 @@ class Viewer:
         fast = "shift" in self.keys_held
         scene.camera = self.controller.update(scene.camera, dt, self.keys_held, fast)
         if scene.water.animate:
-            scene.time += dt
+            # Wrapped inside the parameter's range, or every later set_param would fail on it.
+            scene.time = math.fmod(scene.time + dt, TIME_LIMIT)
         if scene.sky.animate and scene.sky.seconds_per_hour > 0:
             scene.sky.time_of_day = math.fmod(scene.sky.time_of_day + dt / scene.sky.seconds_per_hour, 24.0)
         return dt
@@ -498,12 +514,12 @@ class Viewer:
         self._advance()
         self._run_due_events()
         if self.frames_left is not None and self.frames_left == 1 and self.final_screenshot:
-            self.captures.append((self.final_screenshot, False))
+            self.captures.append((self.final_screenshot, False, False))
 
         texture = self.context.get_current_texture()
         commands = [self.renderer.encode(self.scene, texture.create_view())]
-        frame_only = [path for path, panel in self.captures if not panel]
-        with_panel = [path for path, panel in self.captures if panel]
+        frame_only = [(path, interactive) for path, panel, interactive in self.captures if not panel]
+        with_panel = [(path, interactive) for path, panel, interactive in self.captures if panel]
         if frame_only:
             commands.append(self._copy_to_buffer(texture))
         self.device.queue.submit(commands)
@@ -519,8 +535,9 @@ class Viewer:
             self.device.queue.submit([self._copy_to_buffer(texture)])
             self._save_captures(with_panel)
         self.captures = []
-        for path in self.scene_saves:
-            self._write_scene(path, scene_drawn)
+        text = scene_to_toml(scene_drawn) if self.scene_saves else ""
+        for path, interactive in self.scene_saves:
+            self._deliver(path, interactive, lambda: write_text(path, text, "save_scene", ".toml"))
         self.scene_saves = []
 
         self.frames_drawn += 1
@@ -542,9 +559,7 @@ class Viewer:
                                                               "rows_per_image": height}, (width, height, 1))
         return encoder.finish()
 
-    def _save_captures(self, paths) -> None:
-        from .cli import write_png
-
+    def _save_captures(self, requests) -> None:
         buffer, stride, width, height = self._readback
         buffer.map_sync("read")
         pixels = np.frombuffer(buffer.read_mapped(), dtype=np.uint8).reshape(height, stride)[:, :width * 4]
@@ -552,22 +567,26 @@ class Viewer:
         image = pixels.reshape(height, width, 4)[..., :3]
         if self.surface_format.startswith("bgra"):
             image = image[..., ::-1]
-        for path in paths:
-            write_png(path, np.ascontiguousarray(image), option="screenshot")
+        image = np.ascontiguousarray(image)
+        for path, interactive in requests:
+            self._deliver(path, interactive, lambda: write_png(path, image, "screenshot"))
+
+    def _deliver(self, path, interactive: bool, write) -> None:
+        """Write one requested file; a failure goes to the panel, or (scripted) ends the run."""
+        try:
+            write()
+        except OutputError as error:
+            if not interactive:
+                raise ScriptError(str(error)) from None
+            self.error = str(error)
+        else:
             self.message = f"wrote {path}"
 
-    def _write_scene(self, path: Path, scene) -> None:
-        text = scene_to_toml(scene)
-        tmp = path.with_name(path.name + ".tmp")
-        tmp.write_text(text, encoding="utf-8")
-        os.replace(tmp, path)
-        self.message = f"wrote {path}"
-
     def save_screenshot(self, panel: bool) -> None:
-        self.captures.append((Path(datetime.now().strftime("wgpu-ocean-%Y%m%d-%H%M%S.png")).resolve(), panel))
+        self.captures.append((Path(datetime.now().strftime("wgpu-ocean-%Y%m%d-%H%M%S.png")).resolve(), panel, True))
 
     def save_scene(self) -> None:
-        self.scene_saves.append(Path(datetime.now().strftime("wgpu-ocean-%Y%m%d-%H%M%S.toml")).resolve())
+        self.scene_saves.append((Path(datetime.now().strftime("wgpu-ocean-%Y%m%d-%H%M%S.toml")).resolve(), True))
 
     def summary(self) -> str:
         intervals = [ms for _, ms, _, _ in self.frame_times if ms > 0]

@@ -43,9 +43,13 @@ fn vs_main(in: VertexIn) -> VertexOut {
     var out: VertexOut;
     out.clip = frame.view_proj * vec4<f32>(p, 1.0);
     out.position = p;
-    // Normals of a scaled mesh follow the inverse scale. The reflection shades with the object's
-    // own normal (the mirrored normal flipped back), so a mirrored face shows the face's colour.
-    out.normal = in.normal / model.scale.xyz;
+    // Normals of a scaled mesh follow the inverse scale. Written as its cofactor (the inverse times
+    // the determinant, signed back), so a zero scale component, a flattened object, gives the
+    // flattened surface's normal instead of a division by zero. The reflection shades with the
+    // object's own normal (the mirrored normal flipped back), so a mirrored face shows the face's colour.
+    let s = model.scale.xyz;
+    let cofactor = vec3<f32>(s.y * s.z, s.x * s.z, s.x * s.y);
+    out.normal = in.normal * cofactor * select(1.0, -1.0, s.x * s.y * s.z < 0.0);
     out.world_y = world.y;
     out.kept = pass_info.clip_side * world.y;
     {{CLIP_WRITE}}
@@ -72,7 +76,8 @@ fn fs_main(in: FragmentIn) -> @location(0) vec4<f32> {
     if (discard_clip && in.kept < 0.0) {
         discard;
     }
-    let n = normalize(in.normal);
+    // Zero only on faces a zero scale flattened to nothing, which cover no pixel; kept finite anyway.
+    let n = select(vec3<f32>(0.0, 1.0, 0.0), normalize(in.normal), dot(in.normal, in.normal) > 0.0);
     var base = model.color.rgb;
     if (model.color.a == 0.0) {
         base = terrain_color(in.world_y / max(model.terrain_height, 1e-6), n.y);
