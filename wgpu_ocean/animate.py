@@ -20,7 +20,8 @@ from pathlib import Path
 from tqdm import tqdm
 
 from .farm import Farm, in_order
-from .outputs import Mp4Writer, PngSequence, check_video_size, png_image
+from .io import png_image
+from .outputs import Mp4Writer, PngSequence, check_video_size
 
 EXIT_INTERRUPTED = 130
 DEFAULT_FPS = 30.0

@@ -191,16 +191,16 @@ def soak(renderer, scene, frames: int, warmup: int, counter: CreationCounter | N
     """RSS over ``frames`` animated frames after ``warmup``: samples, growth, slope per 1000 frames."""
     scene = copy.deepcopy(scene)
     start_time = scene.time
-    progress = Progress(warmup + frames, "soak")
     rss, created = [], []
-    for i in range(warmup + frames):
-        scene.time = start_time + i * FRAME_DT
-        before = counter.count if counter else 0
-        render_frame(renderer, scene)
-        if i >= warmup:
-            rss.append(resident_mb())
-            created.append((counter.count if counter else 0) - before)
-        progress.step()
+    with tqdm(total=warmup + frames, desc="soak", unit="frame", file=sys.stderr) as progress:
+        for i in range(warmup + frames):
+            scene.time = start_time + i * FRAME_DT
+            before = counter.count if counter else 0
+            render_frame(renderer, scene)
+            if i >= warmup:
+                rss.append(resident_mb())
+                created.append((counter.count if counter else 0) - before)
+            progress.update()
     every = 1000 if frames >= 10_000 else max(1, frames // SOAK_REPORTS)
     samples = [(0, rss[0])] + [(n, rss[n - 1]) for n in range(every, frames + 1, every)]
     slope = float(np.polyfit(np.arange(frames), rss, 1)[0]) * 1000.0 if frames > 1 else 0.0

@@ -1,7 +1,7 @@
 """Rendering many independent frames: in this process, or on the workers of a Dask cluster.
 
 A job is a resolved scene (no keyframes left: keyframes.Animation.scene_at); its result is the
-frame as PNG bytes (outputs.png_bytes), small enough to send back to the client, which writes or
+frame as PNG bytes (io.png_bytes), small enough to send back to the client, which writes or
 encodes them; so workers need no shared file system. Each process keeps one Renderer per adapter
 choice (``_RENDERERS``) and resizes it, so a worker creates its device, pipelines and assets once
 for all its frames. A frame is a pure function of its scene, so any worker, in any order, gives
@@ -20,7 +20,7 @@ import logging
 import uuid
 from collections.abc import Iterable, Iterator
 
-from .outputs import png_bytes
+from .io import png_bytes
 from .params import Scene
 
 RETRIES = 2

@@ -87,22 +87,34 @@ def _mode_for(path: Path) -> int:
         return NEW_FILE_MODE & ~_current_umask()
 
 
-def write_bytes(path: str | os.PathLike, data: bytes, option: str, suffix: str) -> Path:
-    """Check ``path`` (as :func:`check_output`) and write ``data`` there atomically; returns the path."""
-    path = check_output(path, option, suffix)
+def move_into_place(temporary: str | os.PathLike, path: Path) -> None:
+    """Rename a finished temporary file (made 0600 by tempfile) onto ``path``, with the mode
+    ``path`` has, or a new file's under the umask."""
+    os.chmod(temporary, _mode_for(path))
+    os.replace(temporary, path)
+
+
+def write_atomic(path: Path, data: bytes) -> None:
+    """``data`` at ``path``: either all of it or, if writing fails (OSError), the file as it was."""
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
         with os.fdopen(fd, "wb") as f:
             f.write(data)
             f.flush()
             os.fsync(f.fileno())  # a full disk may only show here
-        os.chmod(tmp, _mode_for(path))
-        os.replace(tmp, path)
-    except OSError as error:
-        raise OutputError(f"{option}: cannot write {path}: {error.strerror or error}") from error
+        move_into_place(tmp, path)
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
+
+
+def write_bytes(path: str | os.PathLike, data: bytes, option: str, suffix: str) -> Path:
+    """Check ``path`` (as :func:`check_output`) and write ``data`` there atomically; returns the path."""
+    path = check_output(path, option, suffix)
+    try:
+        write_atomic(path, data)
+    except OSError as error:
+        raise OutputError(f"{option}: cannot write {path}: {error.strerror or error}") from error
     return path
 
 
@@ -110,8 +122,21 @@ def write_text(path: str | os.PathLike, text: str, option: str, suffix: str) -> 
     return write_bytes(path, text.encode("utf-8"), option, suffix)
 
 
-def write_png(path: str | os.PathLike, image, option: str) -> Path:
-    """An (h, w, 3 or 4) uint8 image as PNG, atomically."""
+def png_bytes(image) -> bytes:
+    """An (h, w, 3 or 4) uint8 image encoded as PNG: the one encoder every PNG goes through, so
+    an animation frame equals render's file byte for byte."""
     import imageio.v3 as iio
 
-    return write_bytes(path, iio.imwrite("<bytes>", image, extension=".png"), option, ".png")
+    return iio.imwrite("<bytes>", image, extension=".png")
+
+
+def png_image(data: bytes):
+    """The image of PNG bytes (as png_bytes made them)."""
+    import imageio.v3 as iio
+
+    return iio.imread(data, extension=".png")
+
+
+def write_png(path: str | os.PathLike, image, option: str) -> Path:
+    """An image as a PNG file, atomically."""
+    return write_bytes(path, png_bytes(image), option, ".png")

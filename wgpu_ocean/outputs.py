@@ -1,6 +1,6 @@
 """Where many rendered frames go: a PNG sequence (resumable) or an H.264 mp4 (all or nothing).
 
-Frames travel as PNG bytes (``png_bytes``, the encoder ``render`` writes its PNG with, so a frame
+Frames travel as PNG bytes (``io.png_bytes``, the encoder ``render`` writes its PNG with, so a frame
 file equals ``render``'s file byte for byte). A sequence is named by a printf pattern
 (``frames/%05d.png``); each frame is written to a temporary file beside it and renamed, so a frame
 file is either complete or absent, and a rerun skips the frames that are there (``is_complete``).
@@ -19,48 +19,13 @@ from pathlib import Path
 
 import numpy as np
 
+from .io import OutputError, move_into_place, write_atomic
+
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 PNG_END = b"\x00\x00\x00\x00IEND\xaeB`\x82"  # the IEND chunk: empty, and its CRC
 FRAME_NUMBER = re.compile(r"%0?\d*d")
 H264_CRF = 18  # x264's constant-quality scale, 0 lossless .. 51; 18 is visually lossless
 VIDEO_PIXELS = "yuv420p"  # what players expect of H.264; it needs even sizes (chroma is halved)
-
-
-class OutputError(ValueError):
-    """An output that cannot be written; one line, raised before anything renders."""
-
-
-def png_bytes(image: np.ndarray) -> bytes:
-    import imageio.v3 as iio
-
-    return iio.imwrite("<bytes>", image, extension=".png")
-
-
-def png_image(data: bytes) -> np.ndarray:
-    import imageio.v3 as iio
-
-    return iio.imread(data, extension=".png")
-
-
-def _move_into_place(temporary: str | Path, path: Path) -> None:
-    """Rename a finished temporary file onto ``path``, with the mode a new file gets under the umask
-    (temporary files are created 0600)."""
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(temporary, 0o666 & ~umask)
-    os.replace(temporary, path)
-
-
-def write_atomic(path: Path, data: bytes) -> None:
-    """``data`` at ``path``: either the whole of it or, if writing fails, the file as it was."""
-    handle = tempfile.NamedTemporaryFile(dir=path.parent, prefix=f".{path.name}.", suffix=".part", delete=False)
-    try:
-        with handle:
-            handle.write(data)
-        _move_into_place(handle.name, path)
-    except BaseException:
-        os.unlink(handle.name)
-        raise
 
 
 def is_complete(path: Path, width: int, height: int) -> bool:
@@ -81,7 +46,7 @@ def is_complete(path: Path, width: int, height: int) -> bool:
 
 class PngSequence:
     """Frames ``pattern % index``; ``pattern`` holds exactly one printf integer field (``%05d``).
-    The caller checks that the folder exists (cli.output_path on ``path(0)``)."""
+    The caller checks that the folder exists (io.check_output on ``path(0)``)."""
 
     def __init__(self, pattern: str, option: str, width: int, height: int):
         fields = FRAME_NUMBER.findall(pattern.replace("%%", ""))
@@ -132,6 +97,6 @@ class Mp4Writer:
         try:
             self.encoder.close()
             if complete:
-                _move_into_place(self.temporary, self.path)
+                move_into_place(self.temporary, self.path)
         finally:
             self.temporary.unlink(missing_ok=True)

@@ -17,7 +17,8 @@ import os
 from pathlib import Path
 
 from .animate import add_farm_arguments, open_output, render_sequence, run_farm, sequence_state
-from .outputs import PngSequence, write_atomic
+from .io import write_atomic
+from .outputs import PngSequence
 from .params import ParamError, parse_value_list
 
 INDEX_NAME = "index.json"
