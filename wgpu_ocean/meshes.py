@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import assets
-from .obj import ObjError, parse_obj
+from .obj import ObjError, read_obj
 from .params import ParamError
 from .vertex_order import grid_cells, grid_stride
 
@@ -107,14 +107,14 @@ def obj_key(path: str, mirrored: bool, where: str) -> tuple:
 
 
 def load_obj(path: str, where: str = "object") -> Geometry:
-    """Triangles and normals of an OBJ file (obj.py); a missing or malformed file is a one-line ParamError."""
+    """Triangles and normals of an OBJ file (obj.py: trimesh); a missing or malformed file is a one-line ParamError."""
     try:
         with open(path, "rb") as f:
             data = f.read(MAX_OBJ_BYTES + 1)
     except OSError as e:
         raise ParamError(f"{where} = {path!r}: cannot read OBJ file: {e.strerror or e}") from e
     try:
-        positions, normals, triangles = parse_obj(data)
+        positions, normals, triangles = read_obj(data)
     except ObjError as e:
         raise ParamError(f"{where} = {path!r}: malformed OBJ file ({e})") from e
     return Geometry(positions, normals, triangles.astype(np.uint32).ravel(),
