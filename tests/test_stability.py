@@ -274,6 +274,10 @@ def range_ends():
     """Overrides putting each parameter at each end of its range (vectors: every component at once)."""
     base = default_scene()
     for spec in param_specs(base):
+        # The renderer does not draw the spectrum sea yet: tests/test_spectrum.py puts its
+        # parameters at their ends (spectrum_range_ends) and checks the fields it makes.
+        if spec.key.startswith("spectrum."):
+            continue
         if spec.type is bool:
             yield [f"{spec.key}={str(not spec.default).lower()}"]
             continue

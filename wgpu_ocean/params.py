@@ -144,6 +144,33 @@ class WaveParams:
 
 
 @dataclass
+class SpectrumParams:
+    """The FFT spectrum sea (wgpu_ocean/spectrum/): wind sea, swell, depth and the cascades that sample it."""
+
+    wind_speed: float = param(10.0, "U10, wind speed 10 m above the sea in m/s (0: no wind sea, only the swell)", 0.0, 40.0)
+    wind_direction: float = param(90.0, "degrees; where the wind and its sea travel towards (0 = +X, 90 = +Z)", -360.0, 360.0)
+    fetch: float = param(1e5, "m of open water the wind has blown over (JONSWAP fetch law; fully developed past "
+                         "about 2.6e4 U10^2 / g)", 100.0, 1e7)
+    gamma: float = param(3.3, "JONSWAP peak enhancement (1: Pierson-Moskowitz, 3.3: the JONSWAP mean)", 1.0, 7.0)
+    spread: float = param(1.0, "angular width of the wind sea relative to Donelan-Banner spreading "
+                          "(below 1: longer crests)", 0.1, 4.0)
+    swell_height: float = param(0.5, "significant height 4 sqrt(m0) of the swell in m (0: none)", 0.0, 10.0)
+    swell_period: float = param(10.0, "peak period of the swell in s", 2.0, 30.0)
+    swell_direction: float = param(60.0, "degrees; where the swell travels towards (0 = +X, 90 = +Z)", -360.0, 360.0)
+    swell_spread: float = param(50.0, "swell spreading exponent s of cos^2s(theta / 2) (Goda: 25 young swell, "
+                                "75 long-travelled)", 1.0, 200.0)
+    depth: float = param(1000.0, "water depth in m: finite-depth dispersion and the TMA depth factor", 0.1, 1e4)
+    choppiness: float = param(1.0, "lambda: horizontal displacement scale (0: heights only; crests fold past about 1)", 0.0, 3.0)
+    cascades: int = param(3, "number of FFT cascades (patches), each band-limited to its own wavenumber annulus", 1, 4)
+    patch_lengths: tuple[float, float, float, float] = param(
+        (250.0, 35.0, 5.0, 0.75), "side in m of each cascade's square patch; the first `cascades` must decrease",
+        0.25, 5000.0)
+    resolution: int = param(256, "FFT size N: texels per patch side, a power of two", 64, 512)
+    seed: int = param(1, "seed of the initial spectrum's Gaussian amplitudes", 0)
+    loop_period: float = param(1000.0, "s after which the sea repeats exactly (frequencies are quantised to it)", 60.0, 1e5)
+
+
+@dataclass
 class TerrainParams:
     enabled: bool = param(True, "draw the procedural mountain terrain")
     seed: int = param(7, "seed of the terrain heightfield", 0)
@@ -192,6 +219,7 @@ class Scene:
     water: WaterParams = field(default_factory=WaterParams)
     terrain: TerrainParams = field(default_factory=TerrainParams)
     waves: list[WaveParams] = field(default_factory=_default_waves)
+    spectrum: SpectrumParams = field(default_factory=SpectrumParams)
     time: float = param(0.0, "wave animation time in seconds", 0.0, 1e9)
     objects: list[ObjectParams] = field(default_factory=list)
     keyframes: list[Keyframe] = field(default_factory=list)
@@ -349,6 +377,7 @@ def validate(scene: Scene) -> None:
         raise ParamError(
             f"fog.near = {shown(scene.fog.near)} is greater than fog.far = {shown(scene.fog.far)}: allowed fog.near <= fog.far"
         )
+    _validate_spectrum(scene.spectrum)
     for i, wave in enumerate(scene.waves):
         if math.hypot(*wave.direction) < _MIN_DIRECTION_LENGTH:
             raise ParamError(
@@ -437,6 +466,16 @@ def _keyframes_from_toml(data: Any) -> list[Keyframe]:
             values[key] = value
         keyframes.append(Keyframe(t=_keyframe_time(i, table["t"]), values=values))
     return keyframes
+
+
+def _validate_spectrum(spectrum: SpectrumParams) -> None:
+    n = spectrum.resolution
+    if n & (n - 1):
+        raise ParamError(f"spectrum.resolution = {n!r} is not a power of two: allowed 64, 128, 256 or 512")
+    used = spectrum.patch_lengths[: spectrum.cascades]
+    if any(b >= a for a, b in zip(used, used[1:])):
+        raise ParamError(f"spectrum.patch_lengths = {spectrum.patch_lengths!r} do not decrease over the first "
+                         f"{spectrum.cascades} (spectrum.cascades): allowed each patch shorter than the one before")
 
 
 # --- TOML ----------------------------------------------------------------------------
