@@ -1,0 +1,361 @@
+"""Spectrum FFT: the spectrum sea's fields for this frame's time, in textures the water samples.
+
+Reads: the spectrum parameters (``scene.spectrum``) and the time. Writes: ``displacement`` and
+``derivatives``, float 2-D arrays (one layer per cascade, N x N, full mip chain):
+displacement texel (dx, h, dz, dDx/dz), derivatives texel (dh/dx, dh/dz, dDx/dx, dDz/dz), the
+choppiness lambda already applied; texel (i, j) of layer c is the field at x = i L_c / N,
+z = j L_c / N, repeating with period L_c. wgsl/spectrum_surface.wgsl samples them.
+Runs: when the time or the spectrum changed since the last call: one compute pass (evolve + FFT
+along x, one dispatch per cascade over its rows that hold waves; FFT along z; one dispatch per mip
+level) into buffers laid out as the textures, then a copy per mip level into them. The initial
+spectrum h0 is made (on the CPU, float64, by spectrum.SpectrumModel) and uploaded only when a
+parameter other than the choppiness changes; a new size or cascade count also remakes the textures.
+Why a pass of its own: it is compute work whose result outlives the frame (a still frame reuses
+it), and both water passes sample it.
+
+The textures are rgba32float where the device can filter it (``float32-filterable``), else
+rgba16float: a half float is off by up to one unit in its last place (lavapipe truncates when it
+stores one), about 1e-3 of the height itself, which is the whole error budget against the float64
+twin; float32 keeps the GPU within 1e-6 of it. The mip chain (2x2 means) is the anti-aliasing:
+the sampling chunk picks each cascade's level from a pixel's footprint.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import math
+import re
+
+import numpy as np
+import wgpu
+
+from ..shaders import load_wgsl, struct_dtype
+from ..spectrum import SpectrumModel
+
+FIRST_RADIX = 16  # step one of each line's transform; step two has N / 16 points
+MAX_THREADS_PER_LINE = 16
+INVOCATIONS_PER_WORKGROUP = 16  # lines are packed until a workgroup has this many
+MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side
+COPY_ROW_ALIGNMENT = 256  # bytes_per_row of a buffer-to-texture copy
+UNIFORM_OFFSET_ALIGNMENT = 256
+TEXEL_BYTES = {wgpu.TextureFormat.rgba32float: 16, wgpu.TextureFormat.rgba16float: 8}
+
+
+def dft_wgsl(name: str, size: int) -> str:
+    """WGSL ``fn name(x: array<vec4<f32>, size>) -> array<vec4<f32>, size>``: the inverse DFT
+    X[k] = sum_n x[n] e^{+2 pi i n k / size} of the two complex sequences in (xy, zw), as
+    straight-line radix-2 butterflies with the twiddles as literals (lavapipe runs loops and indexed
+    private arrays slowly, straight arithmetic fast)."""
+    bits = size.bit_length() - 1
+    current = [f"x[{int(format(i, f'0{bits}b')[::-1], 2)}]" for i in range(size)] if bits else ["x[0]"]
+    lines = []
+    for stage in range(bits):
+        half = 1 << stage
+        following = [""] * size
+        for start in range(0, size, 2 * half):
+            for pos in range(half):
+                i0, i1 = start + pos, start + pos + half
+                product = f"p{stage}_{i1}"
+                lines.append(f"    let {product} = {_twiddled(current[i1], pos, 2 * half)};")
+                lines.append(f"    let s{stage}_{i0} = {current[i0]} + {product};")
+                lines.append(f"    let s{stage}_{i1} = {current[i0]} - {product};")
+                following[i0], following[i1] = f"s{stage}_{i0}", f"s{stage}_{i1}"
+        current = following
+    body = "\n".join(lines)
+    return (f"fn {name}(x: array<vec4<f32>, {size}>) -> array<vec4<f32>, {size}> {{\n{body}\n"
+            f"    return array<vec4<f32>, {size}>({', '.join(current)});\n}}\n")
+
+
+def _twiddled(value: str, pos: int, span: int) -> str:
+    """``value`` times e^{+2 pi i pos / span}, with the trivial factors 1 and i spelled out."""
+    if pos == 0:
+        return value
+    if 4 * pos == span:
+        return f"times_i2({value})"
+    angle = 2.0 * math.pi * pos / span
+    return f"cmul2({value}, vec2<f32>({math.cos(angle):.17g}, {math.sin(angle):.17g}))"
+
+
+def fft_layout(n: int) -> dict[str, int]:
+    """The transform's constants for size ``n``: M = n / 16 points in step two, threads and lines per workgroup."""
+    m = n // FIRST_RADIX
+    threads = min(m, MAX_THREADS_PER_LINE)
+    return {"N": n, "M": m, "THREADS": threads, "LINES": INVOCATIONS_PER_WORKGROUP // threads}
+
+
+def texture_format(device) -> str:
+    """rgba32float where the device filters it, else rgba16float (see the module docstring)."""
+    if "float32-filterable" in device.features:
+        return wgpu.TextureFormat.rgba32float
+    return wgpu.TextureFormat.rgba16float
+
+
+_UNROLL = re.compile(r"^(\s*)//unroll (\w+): (.*)$", re.M)
+
+
+def expand_unrolled(source: str, constants: dict[str, int]) -> str:
+    """Each line ``//unroll COUNT: BODY`` as COUNT lines of BODY with {i} = 0, 1, ... (COUNT: a number or a constant)."""
+    def expand(match):
+        indent, count, body = match.groups()
+        times = int(count) if count.isdigit() else constants[count]
+        return "\n".join(indent + body.replace("{i}", str(i)) for i in range(times))
+    return _UNROLL.sub(expand, source)
+
+
+def _codec(fmt: str) -> str:
+    return load_wgsl(f"spectrum_texel_{fmt}.wgsl")
+
+
+def fft_source(n: int, fmt: str) -> str:
+    layout = fft_layout(n)
+    functions = dft_wgsl("dft_16", FIRST_RADIX) + "\n" + dft_wgsl("dft_m", layout["M"])
+    source = load_wgsl("spectrum_fft.wgsl", {**{k: str(v) for k, v in layout.items()}, "DFT_FUNCTIONS": functions,
+                                              "TEXEL_CODEC": _codec(fmt)})
+    return expand_unrolled(source, layout)
+
+
+@dataclasses.dataclass(frozen=True)
+class MipLevel:
+    """Where one mip level lives in the texel buffers: rows padded to the copy's 256-byte alignment."""
+
+    level: int
+    size: int  # texels per side
+    offset: int  # bytes from the buffer's start to layer 0, texel (0, 0)
+    pitch: int  # bytes per row
+
+
+def mip_levels(n: int, cascades: int, texel_bytes: int) -> list[MipLevel]:
+    levels, offset = [], 0
+    for level in range(n.bit_length()):  # n, n / 2, ..., 1
+        size = n >> level
+        pitch = -(-size * texel_bytes // COPY_ROW_ALIGNMENT) * COPY_ROW_ALIGNMENT
+        levels.append(MipLevel(level, size, offset, pitch))
+        offset += pitch * size * cascades
+    return levels
+
+
+def mode_table(model: SpectrumModel) -> np.ndarray:
+    """(cascades, N, N, 8) float32 per mode: h0(k), conj(h0(-k)), kx, kz, 1/|k|, frequency index (bits)."""
+    n = model.params.resolution
+    table = np.zeros((len(model.cascades), n, n, 8), dtype=np.float32)
+    for c in model.cascades:
+        k = np.hypot(c.kx, c.kz)
+        table[c.index, ..., 0], table[c.index, ..., 1] = c.h0.real, c.h0.imag
+        table[c.index, ..., 2], table[c.index, ..., 3] = c.h0_mirror.real, c.h0_mirror.imag
+        table[c.index, ..., 4], table[c.index, ..., 5] = c.kx, c.kz
+        table[c.index, ..., 6] = np.divide(1.0, k, out=np.zeros_like(k), where=k > 0.0)
+        table[c.index, ..., 7] = c.frequency_index.astype(np.uint32).view(np.float32)
+    return table
+
+
+def _h0_key(params):
+    """What the initial spectrum depends on: everything but the choppiness (a per-frame uniform)."""
+    return dataclasses.replace(params, choppiness=0.0)
+
+
+class SpectrumFFT:
+    """The GPU side of the spectrum sea: h0 upload on change, the per-frame evolve + FFT + mips."""
+
+    name = "spectrum_fft"
+
+    def __init__(self, device, fmt: str | None = None):
+        """``fmt`` forces the texture format (rgba32float or rgba16float); None picks by the device."""
+        self.device = device
+        self.format = fmt or texture_format(device)
+        self.sampler = device.create_sampler(
+            label="spectrum", mag_filter="linear", min_filter="linear", mipmap_filter="linear",
+            address_mode_u="repeat", address_mode_v="repeat")
+        self.evolve_uniforms = device.create_buffer(
+            label="spectrum evolve", size=struct_dtype("SpectrumEvolve", "spectrum_fft.wgsl").itemsize,
+            usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
+        mips = device.create_shader_module(label="spectrum mips",
+                                           code=load_wgsl("spectrum_mips.wgsl", {"TEXEL_CODEC": _codec(self.format)}))
+        self.mip_pipeline = device.create_compute_pipeline(
+            label="spectrum mips", layout="auto", compute={"module": mips, "entry_point": "downsample"})
+        self._pipelines: dict[int, tuple] = {}
+        self._shape = None  # (N, cascades) of the current textures
+        self._h0_params = None
+        self._recorded_state = None  # (tick, choppiness) of the textures' contents
+        self.model: SpectrumModel | None = None
+
+    # -- what the water binds ------------------------------------------------------------------
+
+    @property
+    def resolution(self) -> int:
+        return self._shape[0]
+
+    @property
+    def cascade_count(self) -> int:
+        return self._shape[1]
+
+    def wgsl_defines(self) -> dict[str, str]:
+        """Placeholders of wgsl/spectrum_surface.wgsl for the current textures."""
+        return {"SPECTRUM_CASCADES": str(self.cascade_count)}
+
+    def surface_uniforms(self, origin_xz=(0.0, 0.0)) -> np.ndarray:
+        """The SpectrumSurface block for camera-relative positions around world ``origin_xz``.
+
+        Per cascade (1 / L, uv offset, texels per m); the offset is the origin modulo the patch,
+        reduced in float64, plus half a texel (texel centres sit at (i + 0.5) / N).
+        """
+        block = np.zeros((), dtype=struct_dtype("SpectrumSurface", "spectrum_surface.wgsl"))
+        n = self.resolution
+        for c in self.model.cascades:
+            offset = [math.fmod(o, c.length) / c.length + 0.5 / n for o in origin_xz]
+            block["cascades"][c.index] = (1.0 / c.length, offset[0], offset[1], n / c.length)
+        return block
+
+    # -- per frame ------------------------------------------------------------------------------
+
+    def update(self, params) -> bool:
+        """Make and upload h0 if ``params`` (a SpectrumParams) changed it; True when it did."""
+        key = _h0_key(params)
+        if key == self._h0_params:
+            # The twin follows the choppiness, which needs no new h0.
+            self.model.params = dataclasses.replace(self.model.params, choppiness=params.choppiness)
+            return False
+        self.upload(SpectrumModel(copy.deepcopy(params)))
+        return True
+
+    def upload(self, model: SpectrumModel) -> None:
+        """Upload ``model``'s initial spectra (its cascades as they are: tests may edit them first)."""
+        params = model.params
+        shape = (params.resolution, params.cascades)
+        if shape != self._shape:
+            self._build(*shape)
+        self.model = model
+        self.device.queue.write_buffer(self.modes, 0, mode_table(model).tobytes())
+        self._upload_live_rows()
+        self._h0_params = _h0_key(params)
+        self._recorded_state = None
+
+    def record(self, encoder, params, t: float, timer=None) -> bool:
+        """Record the update to time ``t`` into ``encoder``; nothing when the textures already hold it.
+
+        Returns whether anything was recorded. ``timer`` (timing.PassTimer) times the compute pass.
+        """
+        self.update(params)
+        state = (self.model.tick(t), float(params.choppiness))
+        if state == self._recorded_state:
+            return False
+        uniforms = np.zeros((), dtype=struct_dtype("SpectrumEvolve", "spectrum_fft.wgsl"))
+        uniforms["tick"], uniforms["choppiness"] = state
+        self.device.queue.write_buffer(self.evolve_uniforms, 0, uniforms.tobytes())
+        n, cascades = self._shape
+        groups = n // fft_layout(n)["LINES"]
+        rows_pipeline, columns_pipeline = self._pipelines[n]
+        writes = timer.writes(self.name) if timer is not None else None
+        cpass = encoder.begin_compute_pass(label=self.name, timestamp_writes=writes)
+        cpass.set_pipeline(rows_pipeline)
+        for group, count in zip(self._rows_groups, self._live_row_groups):
+            cpass.set_bind_group(0, group)
+            cpass.dispatch_workgroups(count)
+        cpass.set_pipeline(columns_pipeline)
+        cpass.set_bind_group(0, self._columns_group)
+        cpass.dispatch_workgroups(groups, cascades)
+        cpass.set_pipeline(self.mip_pipeline)
+        for level, group in zip(self._levels[1:], self._mip_groups):
+            size = -(-level.size // MIP_WORKGROUP)
+            cpass.set_bind_group(0, group)
+            cpass.dispatch_workgroups(size, size, cascades)
+        cpass.end()
+        for texels, texture in ((self._texels[0], self.displacement), (self._texels[1], self.derivatives)):
+            for level in self._levels:
+                encoder.copy_buffer_to_texture(
+                    {"buffer": texels, "offset": level.offset, "bytes_per_row": level.pitch, "rows_per_image": level.size},
+                    {"texture": texture, "mip_level": level.level}, (level.size, level.size, cascades))
+        self._recorded_state = state
+        return True
+
+    # -- resources --------------------------------------------------------------------------------
+
+    def _build(self, n: int, cascades: int) -> None:
+        """Textures, buffers and bind groups for ``cascades`` patches of ``n`` x ``n``."""
+        device = self.device
+        if n not in self._pipelines:
+            module = device.create_shader_module(label=f"spectrum fft {n}", code=fft_source(n, self.format))
+            self._pipelines[n] = tuple(
+                device.create_compute_pipeline(label=f"spectrum {entry} {n}", layout="auto",
+                                               compute={"module": module, "entry_point": entry})
+                for entry in ("evolve_rows", "transform_columns"))
+        self._levels = mip_levels(n, cascades, TEXEL_BYTES[self.format])
+        usage = wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_DST | wgpu.TextureUsage.COPY_SRC
+        self.displacement, self.derivatives = (
+            device.create_texture(label=f"spectrum {name}", size=(n, n, cascades), format=self.format,
+                                  mip_level_count=len(self._levels), usage=usage)
+            for name in ("displacement", "derivatives"))
+        self.displacement_view = self.displacement.create_view(dimension="2d-array")
+        self.derivatives_view = self.derivatives.create_view(dimension="2d-array")
+        points = cascades * n * n
+        storage = wgpu.BufferUsage.STORAGE
+        self.modes = device.create_buffer(label="spectrum modes", size=points * 32,
+                                          usage=storage | wgpu.BufferUsage.COPY_DST)
+        rows = self._rows = device.create_buffer(label="spectrum rows", size=points * 32,
+                                                 usage=storage | wgpu.BufferUsage.COPY_DST)
+        self._live_rows = device.create_buffer(label="spectrum live rows", size=cascades * n * 4,
+                                               usage=storage | wgpu.BufferUsage.COPY_DST)
+        texel_bytes = self._levels[-1].offset + self._levels[-1].pitch * cascades
+        self._texels = [device.create_buffer(label=f"spectrum {name} texels", size=texel_bytes,
+                                             usage=storage | wgpu.BufferUsage.COPY_SRC)
+                        for name in ("displacement", "derivatives")]
+        rows_pipeline, columns_pipeline = self._pipelines[n]
+        rows_dtype = struct_dtype("SpectrumRows", "spectrum_fft.wgsl")
+        per_cascade = np.zeros(cascades, dtype=np.dtype({"names": ["block"], "formats": [rows_dtype],
+                                                          "itemsize": UNIFORM_OFFSET_ALIGNMENT}))
+        per_cascade["block"]["cascade"] = np.arange(cascades)
+        per_cascade["block"]["first"] = np.arange(cascades) * n
+        rows_of = device.create_buffer_with_data(data=per_cascade.tobytes(), usage=wgpu.BufferUsage.UNIFORM)
+        self._rows_groups = [device.create_bind_group(layout=rows_pipeline.get_bind_group_layout(0), entries=[
+            {"binding": 0, "resource": {"buffer": self.evolve_uniforms}},
+            {"binding": 1, "resource": {"buffer": self.modes}},
+            {"binding": 2, "resource": {"buffer": rows}},
+            {"binding": 5, "resource": {"buffer": rows_of, "offset": c * UNIFORM_OFFSET_ALIGNMENT,
+                                        "size": rows_dtype.itemsize}},
+            {"binding": 6, "resource": {"buffer": self._live_rows}},
+        ]) for c in range(cascades)]
+        self._columns_group = device.create_bind_group(layout=columns_pipeline.get_bind_group_layout(0), entries=[
+            {"binding": 2, "resource": {"buffer": rows}},
+            {"binding": 3, "resource": {"buffer": self._texels[0]}},
+            {"binding": 4, "resource": {"buffer": self._texels[1]}},
+        ])
+        self._mip_groups = self._make_mip_groups(self._levels)
+        self._shape = (n, cascades)
+
+    def _upload_live_rows(self) -> None:
+        """Each cascade's rows that hold a wave, padded to whole workgroups by repeating the last
+        (recomputed to the same values); the rows buffer is cleared so that the others read zero."""
+        n = self.model.params.resolution
+        lines = fft_layout(n)["LINES"]
+        table = np.zeros((len(self.model.cascades), n), dtype=np.uint32)
+        self._live_row_groups = []
+        for c in self.model.cascades:
+            live = np.flatnonzero(c.live.any(axis=1))
+            if len(live) == 0:
+                live = np.array([0])
+            groups = -(-len(live) // lines)
+            padded = np.concatenate([live, np.full(groups * lines - len(live), live[-1])])
+            table[c.index, :len(padded)] = padded
+            self._live_row_groups.append(groups)
+        self.device.queue.write_buffer(self._live_rows, 0, table.tobytes())
+        encoder = self.device.create_command_encoder()
+        encoder.clear_buffer(self._rows)
+        self.device.queue.submit([encoder.finish()])
+
+    def _make_mip_groups(self, levels: list[MipLevel]) -> list:
+        """One bind group per level past 0, each with its SpectrumMipLevel block (offsets in texels)."""
+        dtype = struct_dtype("SpectrumMipLevel", "spectrum_mips.wgsl")
+        texel = TEXEL_BYTES[self.format]
+        blocks = np.zeros(len(levels) - 1, dtype=np.dtype({"names": ["block"], "formats": [dtype],
+                                                           "itemsize": UNIFORM_OFFSET_ALIGNMENT}))
+        for i, (source, target) in enumerate(zip(levels, levels[1:])):
+            b = blocks[i]["block"]
+            b["source_offset"], b["source_pitch"] = source.offset // texel, source.pitch // texel
+            b["target_offset"], b["target_pitch"], b["size"] = target.offset // texel, target.pitch // texel, target.size
+        uniforms = self.device.create_buffer_with_data(data=blocks.tobytes(), usage=wgpu.BufferUsage.UNIFORM)
+        layout = self.mip_pipeline.get_bind_group_layout(0)
+        return [self.device.create_bind_group(layout=layout, entries=[
+            {"binding": 0, "resource": {"buffer": uniforms, "offset": i * UNIFORM_OFFSET_ALIGNMENT, "size": dtype.itemsize}},
+            {"binding": 1, "resource": {"buffer": self._texels[0]}},
+            {"binding": 2, "resource": {"buffer": self._texels[1]}},
+        ]) for i in range(len(levels) - 1)]
