@@ -1,0 +1,56 @@
+"""GPU read-back of the spectrum sea through wgsl/spectrum_surface.wgsl, the chunk the water samples with.
+
+For tests and the bench: the displacement, Jacobian and normal at chosen rest positions, computed
+by the chunk's own functions from a SpectrumFFT's textures, so a test of these numbers against the
+float64 twin tests the sampling code the water passes include (addressing, cascade sums, mips).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import wgpu
+
+from ..shaders import load_wgsl
+
+
+class SpectrumReadback:
+    def __init__(self, fft):
+        self.fft = fft
+        device = self.device = fft.device
+        code = load_wgsl("spectrum_readback.wgsl", fft.wgsl_defines())
+        self.pipeline = device.create_compute_pipeline(
+            layout="auto", compute={"module": device.create_shader_module(code=code), "entry_point": "cs_main"})
+        self.uniforms = device.create_buffer(size=fft.surface_uniforms().nbytes,
+                                             usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
+
+    def sample(self, xz_world, footprint=0.0, origin_xz=(0.0, 0.0)) -> dict[str, np.ndarray]:
+        """``displacement`` (M, 3), ``jacobian`` (M,), ``normal`` (M, 3) at world rest positions ``xz_world`` (M, 2).
+
+        Positions reach the shader camera-relative to ``origin_xz``, as the water passes give them;
+        ``footprint`` (scalar or (M,)) is a pixel's size in world units (0: full detail).
+        """
+        xz = np.asarray(xz_world, dtype=np.float64)
+        queries = np.zeros((len(xz), 4), dtype=np.float32)
+        queries[:, :2] = xz - np.asarray(origin_xz, dtype=np.float64)
+        queries[:, 2] = footprint
+        device, fft = self.device, self.fft
+        device.queue.write_buffer(self.uniforms, 0, fft.surface_uniforms(origin_xz).tobytes())
+        source = device.create_buffer_with_data(data=queries, usage=wgpu.BufferUsage.STORAGE)
+        answers = device.create_buffer(size=len(xz) * 32, usage=wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.COPY_SRC)
+        group = device.create_bind_group(layout=self.pipeline.get_bind_group_layout(0), entries=[
+            {"binding": 0, "resource": {"buffer": self.uniforms}},
+            {"binding": 1, "resource": fft.displacement_view},
+            {"binding": 2, "resource": fft.derivatives_view},
+            {"binding": 3, "resource": fft.sampler},
+            {"binding": 4, "resource": {"buffer": source}},
+            {"binding": 5, "resource": {"buffer": answers}},
+        ])
+        encoder = device.create_command_encoder()
+        cpass = encoder.begin_compute_pass()
+        cpass.set_pipeline(self.pipeline)
+        cpass.set_bind_group(0, group)
+        cpass.dispatch_workgroups(-(-len(xz) // 64))
+        cpass.end()
+        device.queue.submit([encoder.finish()])
+        out = np.frombuffer(device.queue.read_buffer(answers), dtype=np.float32).reshape(-1, 2, 4).astype(np.float64)
+        return {"displacement": out[:, 0, :3], "jacobian": out[:, 0, 3], "normal": out[:, 1, :3]}
