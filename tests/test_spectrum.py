@@ -8,6 +8,7 @@ read-back.
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 
 import numpy as np
@@ -16,6 +17,7 @@ import pytest
 from wgpu_ocean.params import ParamError, SpectrumParams, apply_overrides, default_scene, param_specs
 from wgpu_ocean.passes.spectrum_fft import SpectrumFFT, expand_unrolled
 from wgpu_ocean.spectrum import SpectrumModel, band_edges, jacobian, surface_normals, tick
+from wgpu_ocean.spectrum import bench as spectrum_bench
 from wgpu_ocean.spectrum import physics
 from wgpu_ocean.spectrum.readback import SpectrumReadback
 
@@ -473,3 +475,44 @@ def test_sampling_chunk_filters_by_footprint(fft):
 def test_unroll_directive_expands_with_constant_indices():
     source = "a\n    //unroll M: x[{i}] = y[{i} * 2];\nb"
     assert expand_unrolled(source, {"M": 3}) == "a\n    x[0] = y[0 * 2];\n    x[1] = y[1 * 2];\n    x[2] = y[2 * 2];\nb"
+
+
+# -- bench ------------------------------------------------------------------------------------------
+
+
+def test_bench_times_the_update_and_a_still_frame(tmp_path):
+    out = tmp_path / "spectrum.json"
+    assert spectrum_bench.main(["--set", "spectrum.resolution=64", "--updates", "3", "--warmup", "1",
+                                "--json", str(out)]) == 0
+    update_report = json.loads(out.read_text())["update"]
+    assert update_report["still_frame"] == {**update_report["still_frame"], "compute_passes": 0, "gpu_ms": 0.0}
+    assert update_report["cpu_ms"]["median"] > 0
+    assert update_report["gpu_ms"] is None or update_report["gpu_ms"]["median"] > 0
+
+
+def test_bench_sweep_rows(gpu):
+    rows = spectrum_bench.sweep(gpu, spectrum(), resolutions=(64, 128), cascade_counts=(1, 2), updates=2)
+    assert [(r["resolution"], r["cascades"]) for r in rows] == [(64, 1), (64, 2), (128, 1), (128, 2)]
+    finest = rows[-1]
+    assert finest["height_rms_m"] == 0.0 and finest["missing_rms_m"] == 0.0, "the finest setting is the reference"
+    assert all(r["height_rms_m"] > 0 and r["sampling_rms_m"] > 0 for r in rows[:-1])
+    assert rows[0]["missing_rms_m"] > rows[1]["missing_rms_m"], "a second cascade holds the shorter waves"
+
+
+@pytest.mark.parametrize("argv", [["--set", "spectrum.resolution=100"], ["--json", "out.txt"]])
+def test_bench_bad_input_is_one_line(argv, capsys):
+    assert spectrum_bench.main(argv) == 2
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1
+
+
+def test_updates_do_not_grow_memory(fft):
+    """lavapipe compiles (and keeps) a new shader at every dispatch whose control flow reads a uniform:
+    ten dispatches an update would grow the process by megabytes over these updates."""
+    params = spectrum(cascades=3)
+    update(fft, params, 0.0)
+    before = spectrum_bench.resident_mb()
+    for i in range(40):
+        update(fft, params, 1.0 + i / 60.0)
+    spectrum_bench.wait_for_gpu(fft)
+    if before is not None:
+        assert spectrum_bench.resident_mb() - before < 8.0

@@ -1,0 +1,198 @@
+"""The spectrum sea's FFT update: its cost, and what a coarser setting costs in height error.
+
+``python -m wgpu_ocean.spectrum.bench [--scene FILE] [--set spectrum.KEY=VALUE ...] [--updates 30]
+[--sweep] [--json FILE.json]`` (to be hooked into ``wgpu-ocean bench``):
+
+- the update (``SpectrumFFT.record`` to a new time) timed over ``--updates`` frames after a warm-up:
+  the compute pass's GPU time from timestamp queries, and the CPU time from submit until the GPU is
+  done (which includes the copies into the textures, outside the pass); median, p10, p90;
+- a still frame (the same time again): the compute passes it records (0) and so its GPU time (0);
+- the process's resident memory before and after the timed updates (lavapipe leaks a compiled
+  shader at every dispatch whose control flow reads a uniform: a growth here would show it);
+- with ``--sweep``: each N (64..512) and cascade count (1..4) with the update's median time and
+  three height errors in metres, all of the height the water samples (spectrum_surface.wgsl read
+  back at fixed rest positions):
+  - against the finest setting (RMS and max). Where a coarser N moves a band of waves from one
+    cascade to the next, that band is drawn afresh (each cascade has its own Gaussian numbers), so
+    this error also holds a different, equally likely sea;
+  - sampling: against the exact Fourier sum of the same setting's sea (the textures' resolution);
+  - missing: sqrt of the variance the finest setting holds and this one does not.
+
+On lavapipe a compute pass's end stamp is written only once a later pass begins, so each timed
+update is followed by an empty compute pass.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import dataclasses
+import json
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..bench import FRAME_DT, percentiles
+from ..cli import EXIT_USAGE, OneLineParser, UsageError, add_scene_arguments, output_path, positive_size, scene_from_args
+from ..gpu import AdapterError, create_context
+from ..params import ParamError
+from ..passes.spectrum_fft import SpectrumFFT
+from ..timing import PassTimer
+from .readback import SpectrumReadback
+
+SWEEP_RESOLUTIONS = (64, 128, 256, 512)
+SWEEP_CASCADES = (1, 2, 3, 4)
+SWEEP_POINTS = 4096  # rest positions the sweep compares heights at
+EXACT_POINTS = 512  # of those, the first ones also summed exactly (points x modes complex exponentials)
+SWEEP_SEED = 3
+
+
+def resident_mb() -> float | None:
+    """This process's resident memory in MB (Linux), else None."""
+    try:
+        pages = int(Path("/proc/self/statm").read_text().split()[1])
+    except (OSError, ValueError, IndexError):
+        return None
+    return pages * os.sysconf("SC_PAGE_SIZE") / 2**20
+
+
+def wait_for_gpu(fft: SpectrumFFT) -> None:
+    """Block until the queue is idle: a one-texel read-back (on_submitted_work_done is broken in wgpu-py 0.32)."""
+    smallest = fft.resolution.bit_length() - 1
+    fft.device.queue.read_texture({"texture": fft.displacement, "mip_level": smallest},
+                                  {"bytes_per_row": 256}, (1, 1, 1))
+
+
+def timed_update(fft: SpectrumFFT, timer: PassTimer, params, t: float) -> tuple[float, float | None, int]:
+    """(CPU submit-to-done ms, GPU ms of the pass or None, compute passes recorded) of one update to ``t``."""
+    device = fft.device
+    timer.begin()
+    encoder = device.create_command_encoder()
+    recorded = fft.record(encoder, params, t, timer)
+    encoder.begin_compute_pass().end()  # lets lavapipe write the end stamp (module docstring)
+    timer.resolve(encoder)
+    start = time.perf_counter()
+    device.queue.submit([encoder.finish()])
+    gpu = timer.read().get(fft.name)  # waits for the GPU when there are timestamps
+    if not timer.enabled:
+        wait_for_gpu(fft)
+    return (time.perf_counter() - start) * 1000.0, gpu, int(recorded)
+
+
+def time_updates(ctx, params, updates: int = 30, warmup: int = 3, fft: SpectrumFFT | None = None) -> dict:
+    """The update's cost over ``updates`` animated frames, and a still frame's."""
+    fft = fft or SpectrumFFT(ctx.device)
+    timer = PassTimer(ctx)
+    fft.update(params)
+    for i in range(warmup):
+        timed_update(fft, timer, params, i * FRAME_DT)
+    memory_before = resident_mb()
+    cpu, gpu = [], []
+    for i in range(updates):
+        ms, pass_ms, _ = timed_update(fft, timer, params, (warmup + i) * FRAME_DT)
+        cpu.append(ms)
+        if pass_ms is not None:
+            gpu.append(pass_ms)
+    memory_after = resident_mb()
+    still_cpu, still_gpu, still_passes = timed_update(fft, timer, params, (warmup + updates - 1) * FRAME_DT)
+    return {
+        "resolution": params.resolution, "cascades": params.cascades, "updates": updates,
+        "timing": timer.kind,
+        "gpu_ms": percentiles(gpu) if gpu else None,
+        "cpu_ms": percentiles(cpu),
+        "still_frame": {"compute_passes": still_passes, "gpu_ms": still_gpu or 0.0, "cpu_ms": still_cpu},
+        "resident_mb": {"before": memory_before, "after": memory_after},
+    }
+
+
+def sample_heights(fft: SpectrumFFT, readbacks: dict, params, points: np.ndarray, t: float) -> np.ndarray:
+    """Heights the water would sample at rest ``points`` (a read-back per cascade count, kept in ``readbacks``)."""
+    encoder = fft.device.create_command_encoder()
+    fft.record(encoder, params, t)
+    fft.device.queue.submit([encoder.finish()])
+    if params.cascades not in readbacks:
+        readbacks[params.cascades] = SpectrumReadback(fft)
+    return readbacks[params.cascades].sample(points, 0.0)["displacement"][:, 1]
+
+
+def sweep(ctx, params, resolutions=SWEEP_RESOLUTIONS, cascade_counts=SWEEP_CASCADES, updates: int = 10) -> list[dict]:
+    """Each (N, cascades): the update's time and the sampled height's errors (module docstring)."""
+    rng = np.random.default_rng(SWEEP_SEED)
+    points = rng.uniform(0.0, params.patch_lengths[0], (SWEEP_POINTS, 2))
+    t = 10.0
+    fft, readbacks = SpectrumFFT(ctx.device), {}
+    finest = dataclasses.replace(params, resolution=max(resolutions), cascades=max(cascade_counts))
+    reference = sample_heights(fft, readbacks, finest, points, t)
+    finest_variance = fft.model.band_variance()
+    rows = []
+    for n in resolutions:
+        for cascades in cascade_counts:
+            setting = dataclasses.replace(params, resolution=n, cascades=cascades)
+            heights = sample_heights(fft, readbacks, setting, points, t)
+            error = heights - reference
+            exact = fft.model.displacement_at(points[:EXACT_POINTS], t)[:, 1]
+            timing = time_updates(ctx, setting, updates=updates, warmup=2, fft=fft)
+            row = {"resolution": n, "cascades": cascades,
+                   "height_rms_m": float(np.sqrt(np.mean(error**2))), "height_max_m": float(np.abs(error).max()),
+                   "sampling_rms_m": float(np.sqrt(np.mean((heights[:EXACT_POINTS] - exact) ** 2))),
+                   "missing_rms_m": float(np.sqrt(max(0.0, finest_variance - fft.model.band_variance()))),
+                   "gpu_ms": (timing["gpu_ms"] or {}).get("median"), "cpu_ms": timing["cpu_ms"]["median"]}
+            rows.append(row)
+            print(f"N={n:4d} cascades={cascades}: vs finest rms {row['height_rms_m']:.2e} m (max {row['height_max_m']:.2e}), "
+                  f"sampling {row['sampling_rms_m']:.2e} m, missing {row['missing_rms_m']:.2e} m; update "
+                  f"{row['gpu_ms'] or float('nan'):.2f} ms GPU, {row['cpu_ms']:.2f} ms CPU", file=sys.stderr)
+    return rows
+
+
+def write_json(path: Path, report: dict) -> None:
+    """Atomically: an interrupted write leaves no half-written file."""
+    fd, tmp = tempfile.mkstemp(suffix=".json", dir=path.parent)
+    with os.fdopen(fd, "w") as f:
+        json.dump(report, f, indent=2)
+        f.write("\n")
+    os.replace(tmp, path)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = OneLineParser(prog="python -m wgpu_ocean.spectrum.bench",
+                           description="time the spectrum sea's FFT update; sweep N and the cascade count")
+    add_scene_arguments(parser)
+    parser.add_argument("--updates", type=positive_size, default=30, help="timed updates (default 30)")
+    parser.add_argument("--warmup", type=positive_size, default=3, help="untimed updates first (default 3)")
+    parser.add_argument("--sweep", action="store_true", help="also sweep N 64..512 and 1..4 cascades")
+    parser.add_argument("--sweep-updates", type=positive_size, default=10, help="timed updates per sweep row")
+    parser.add_argument("--json", type=Path, metavar="FILE.json", help="write the results as JSON here")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        params = copy.deepcopy(scene_from_args(args).spectrum)
+        out = output_path(args.json, "--json", ".json") if args.json else None
+        ctx = create_context(args.adapter)
+        print(f"adapter: {ctx.description}", file=sys.stderr)
+        report = {"adapter": ctx.description, "update": time_updates(ctx, params, args.updates, args.warmup)}
+        u = report["update"]
+        gpu = u["gpu_ms"]
+        print(f"update N={params.resolution} x {params.cascades} cascades: "
+              + (f"GPU median {gpu['median']:.2f} ms (p10 {gpu['p10']:.2f}, p90 {gpu['p90']:.2f}), " if gpu else "")
+              + f"CPU submit-to-done median {u['cpu_ms']['median']:.2f} ms; still frame: "
+              f"{u['still_frame']['compute_passes']} passes, {u['still_frame']['gpu_ms']:.2f} ms GPU")
+        if args.sweep:
+            report["sweep"] = sweep(ctx, params, updates=args.sweep_updates)
+        if out:
+            write_json(out, report)
+            print(f"wrote {out}")
+    except (ParamError, AdapterError, UsageError, ValueError) as error:
+        print(f"wgpu-ocean: error: {error}", file=sys.stderr)
+        return EXIT_USAGE
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
