@@ -18,6 +18,7 @@ fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let q = queries[id.x];
     let displacement = select(spectrum_displacement_filtered(q.xy, q.z), spectrum_displacement(q.xy), q.z == 0.0);
-    answers[2u * id.x] = vec4<f32>(displacement, spectrum_jacobian(q.xy, q.z));
-    answers[2u * id.x + 1u] = vec4<f32>(spectrum_normal(q.xy, q.z), 0.0);
+    let derivatives = spectrum_derivatives(q.xy, q.z);
+    answers[2u * id.x] = vec4<f32>(displacement, spectrum_jacobian_from(derivatives));
+    answers[2u * id.x + 1u] = vec4<f32>(spectrum_normal_from(derivatives), 0.0);
 }

@@ -58,17 +58,26 @@ fn spectrum_derivatives(xz: vec2<f32>, footprint: f32) -> SpectrumDerivatives {
     return SpectrumDerivatives(d, cross_term);
 }
 
-// Upward unit normal of the displaced surface at rest position xz: the cross product of its
+// Upward unit normal of the displaced surface from its derivatives: the cross product of the
 // tangents d(position)/dx = (1 + dDx/dx, dh/dx, dDz/dx) and d(position)/dz = (dDx/dz, dh/dz, 1 + dDz/dz).
-fn spectrum_normal(xz: vec2<f32>, footprint: f32) -> vec3<f32> {
-    let d = spectrum_derivatives(xz, footprint);
+fn spectrum_normal_from(d: SpectrumDerivatives) -> vec3<f32> {
     let tx = vec3<f32>(1.0 + d.slope_dxdx_dzdz.z, d.slope_dxdx_dzdz.x, d.dxdz);
     let tz = vec3<f32>(d.dxdz, d.slope_dxdx_dzdz.y, 1.0 + d.slope_dxdx_dzdz.w);
     return normalize(cross(tz, tx));
 }
 
 // Jacobian of the horizontal displacement: 1 on a flat sea, below 0 where crests fold (whitecaps).
-fn spectrum_jacobian(xz: vec2<f32>, footprint: f32) -> f32 {
-    let d = spectrum_derivatives(xz, footprint);
+fn spectrum_jacobian_from(d: SpectrumDerivatives) -> f32 {
     return (1.0 + d.slope_dxdx_dzdz.z) * (1.0 + d.slope_dxdx_dzdz.w) - d.dxdz * d.dxdz;
+}
+
+// The normal at rest position xz for a pixel of `footprint` world units. A pass that needs the
+// Jacobian too should call spectrum_derivatives once and use both *_from functions (each call
+// samples two textures per cascade).
+fn spectrum_normal(xz: vec2<f32>, footprint: f32) -> vec3<f32> {
+    return spectrum_normal_from(spectrum_derivatives(xz, footprint));
+}
+
+fn spectrum_jacobian(xz: vec2<f32>, footprint: f32) -> f32 {
+    return spectrum_jacobian_from(spectrum_derivatives(xz, footprint));
 }
