@@ -120,23 +120,19 @@ class SpectrumModel:
     # -- reach --------------------------------------------------------------------------------
 
     def bounds(self) -> tuple[float, float]:
-        """(vertical, horizontal) reach in m: |height| and |(dx, dz)| stay below these at all times.
+        """(vertical, horizontal) reach in m of |height| and |(dx, dz)|, for the projected grid's slab.
 
-        Per field the lesser of the strict bound (sum of all mode amplitudes, |h0(k)| + |h0(-k)|)
-        and STATISTICAL_REACH standard deviations of the realised amplitudes: the first is exact but
-        far too wide for a broad spectrum, the second is what a Gaussian sea reaches in practice.
+        Per field the lesser of the strict bound (the sum of every mode's |h0(k)| + |h0(-k)|, times
+        lambda sideways, as |k / |k|| = 1) and STATISTICAL_REACH standard deviations of the realised
+        amplitudes: the first holds always but is far too wide for a broad spectrum; the second is
+        what a Gaussian sea does not exceed in practice (tests check the fields over a loop).
         """
-        strict_h = strict_d = variance_h = variance_d = 0.0
-        lam = self.params.choppiness
+        strict = variance = 0.0
         for c in self.cascades:
-            amplitude = np.abs(c.h0) + np.abs(c.h0_mirror)
-            power = np.abs(c.h0) ** 2 + np.abs(c.h0_mirror) ** 2
-            strict_h += float(amplitude.sum())
-            variance_h += float(power.sum())
-        strict_d, variance_d = lam * strict_h, lam * lam * variance_h
-        vertical = min(strict_h, STATISTICAL_REACH * math.sqrt(variance_h))
-        horizontal = min(strict_d, STATISTICAL_REACH * math.sqrt(variance_d))
-        return vertical, horizontal
+            strict += float(np.sum(np.abs(c.h0) + np.abs(c.h0_mirror)))
+            variance += float(np.sum(np.abs(c.h0) ** 2 + np.abs(c.h0_mirror) ** 2))
+        vertical = min(strict, STATISTICAL_REACH * math.sqrt(variance))
+        return vertical, self.params.choppiness * vertical
 
 
 def surface_normals(fields: np.ndarray) -> np.ndarray:
