@@ -30,14 +30,14 @@ import dataclasses
 import json
 import os
 import sys
-import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 
 from ..bench import FRAME_DT, percentiles
-from ..cli import EXIT_USAGE, OneLineParser, UsageError, add_scene_arguments, output_path, positive_size, scene_from_args
+from ..cli import EXIT_USAGE, OneLineParser, UsageError, add_scene_arguments, positive_size, scene_from_args
+from ..io import OutputError, check_output, write_text
 from ..gpu import AdapterError, create_context
 from ..params import ParamError
 from ..passes.spectrum_fft import SpectrumFFT
@@ -148,15 +148,6 @@ def sweep(ctx, params, resolutions=SWEEP_RESOLUTIONS, cascade_counts=SWEEP_CASCA
     return rows
 
 
-def write_json(path: Path, report: dict) -> None:
-    """Atomically: an interrupted write leaves no half-written file."""
-    fd, tmp = tempfile.mkstemp(suffix=".json", dir=path.parent)
-    with os.fdopen(fd, "w") as f:
-        json.dump(report, f, indent=2)
-        f.write("\n")
-    os.replace(tmp, path)
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(prog="python -m wgpu_ocean.spectrum.bench",
                            description="time the spectrum sea's FFT update; sweep N and the cascade count")
@@ -173,7 +164,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         params = copy.deepcopy(scene_from_args(args).spectrum)
-        out = output_path(args.json, "--json", ".json") if args.json else None
+        out = check_output(args.json, "--json", ".json") if args.json else None
         ctx = create_context(args.adapter)
         print(f"adapter: {ctx.description}", file=sys.stderr)
         report = {"adapter": ctx.description, "update": time_updates(ctx, params, args.updates, args.warmup)}
@@ -186,9 +177,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.sweep:
             report["sweep"] = sweep(ctx, params, updates=args.sweep_updates)
         if out:
-            write_json(out, report)
-            print(f"wrote {out}")
-    except (ParamError, AdapterError, UsageError, ValueError) as error:
+            print(f"wrote {write_text(out, json.dumps(report, indent=2) + chr(10), '--json', '.json')}")
+    except (ParamError, AdapterError, UsageError, OutputError, ValueError) as error:
         print(f"wgpu-ocean: error: {error}", file=sys.stderr)
         return EXIT_USAGE
     return 0
