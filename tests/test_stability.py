@@ -22,7 +22,7 @@ from wgpu_ocean import waves as wavemath
 from wgpu_ocean.camera import Camera
 from wgpu_ocean.frame import frame_uniforms, water_uniforms
 from wgpu_ocean.params import WaveParams, apply_overrides, default_scene, param_specs
-from wgpu_ocean.projected_grid import grid_corners, grid_far
+from wgpu_ocean.projected_grid import grid_corners, grid_far, plane_uv
 from wgpu_ocean.readback import SurfaceReadback
 from wgpu_ocean.reference import pixel_rays
 from wgpu_ocean.renderer import Renderer
@@ -64,16 +64,9 @@ def render_float(renderer, scene) -> np.ndarray:
 
 
 def uv_of(corners: np.ndarray, xz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Grid coordinates (N, 2) of camera-relative plane points and the homogeneous w there.
-
-    The corners are the projector's image of a rectangle, so the vertex shader's bilinear map is a
-    homography (corner 3 = corners 1 + 2 - 0); invert it.
-    """
     c = corners[:, [0, 2, 3]]
-    assert np.allclose(c[3], c[1] + c[2] - c[0], rtol=1e-9, atol=1e-9 * np.abs(c).max())
-    h = np.stack([c[1] - c[0], c[2] - c[0], c[0]], axis=1)  # columns: du, dv, origin
-    q = np.linalg.solve(h, np.c_[xz, np.ones(len(xz))].T).T  # (u, v, 1) * s
-    return q[:, :2] / q[:, 2:3], 1.0 / q[:, 2]
+    assert np.allclose(c[3], c[1] + c[2] - c[0], rtol=1e-9, atol=1e-9 * np.abs(c).max()), "not a homography"
+    return plane_uv(corners, xz)
 
 
 def check_finite_uniforms(scene, camera, corners, width, height) -> None:

@@ -125,3 +125,15 @@ def grid_corners(camera: Camera, bound: float, viewport_height: int, horizontal:
     if corners[0, 3] < 0.0:
         corners = -corners
     return corners
+
+
+def plane_uv(corners: np.ndarray, xz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Grid coordinates (N, 2) of camera-relative plane points (N, 2), and the homogeneous w there.
+
+    The corners are the projector's image of a rectangle, so the vertex shader's bilinear map of them
+    is a homography (corner 3 = corners 1 + 2 - 0); this inverts it.
+    """
+    c = corners[:, [0, 2, 3]]
+    h = np.stack([c[1] - c[0], c[2] - c[0], c[0]], axis=1)  # columns: du, dv, origin
+    q = np.linalg.solve(h, np.c_[xz, np.ones(len(xz))].T).T  # (u, v, 1) * s
+    return q[:, :2] / q[:, 2:3], 1.0 / q[:, 2]

@@ -106,7 +106,8 @@ class SkyCubemapPass:
         if self.cube_texture is None or self.cube_texture.size[0] != size:
             self.cube_texture = self.device.create_texture(
                 label="sky cube", size=(size, size, 6), format=CUBE_FORMAT,
-                usage=wgpu.TextureUsage.RENDER_ATTACHMENT | wgpu.TextureUsage.TEXTURE_BINDING,
+                # COPY_SRC: the tests read the faces back.
+                usage=wgpu.TextureUsage.RENDER_ATTACHMENT | wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_SRC,
             )
             self.cube = self.cube_texture.create_view(dimension="cube")
             self.face_views = [self.cube_texture.create_view(dimension="2d", base_array_layer=f, array_layer_count=1) for f in range(6)]

@@ -1,0 +1,246 @@
+"""One oracle per layer: each checks what a layer must do against a value computed independently of
+the shaders (the camera math, the spec's formulas), so a one-line bug in that layer fails here even
+where the reference images (test_reference_images.py) would only say "something changed".
+"""
+
+from __future__ import annotations
+
+import math
+
+import imageio.v3 as iio
+import numpy as np
+import pytest
+
+from wgpu_ocean import cli, frame
+from wgpu_ocean import waves as wavemath
+from wgpu_ocean.colour import linear_to_srgb, srgb_to_linear
+from wgpu_ocean.params import ObjectParams, apply_overrides, default_scene
+from wgpu_ocean.projected_grid import grid_corners, plane_uv
+from wgpu_ocean.reference import pixel_rays
+from wgpu_ocean.renderer import Renderer
+
+SIZE = 128
+# No waves, bumps or bounce: the water is the plane y = 0, so its normal is +Y everywhere.
+FLAT = ["water.bump_height=0", "water.bounce_amplitude=0", "waves.0.amplitude=0", "waves.1.amplitude=0"]
+OPEN_SEA = ["terrain.enabled=false", "sky.cubemap_size=64"]
+# 8-bit levels: the half-step dither moves a byte by one, and the Fresnel view is an 8-bit grey.
+LEVEL = 1.5
+
+
+@pytest.fixture(scope="module")
+def renderer(gpu):
+    return Renderer(SIZE, SIZE, ctx=gpu)
+
+
+def render_view(renderer, scene, view="final") -> np.ndarray:
+    renderer.view_mode = view
+    try:
+        return renderer.render(scene)[..., :3].astype(np.float64)
+    finally:
+        renderer.view_mode = "final"
+
+
+def column_rays(renderer, scene, column: int) -> np.ndarray:
+    camera = renderer.camera(scene)
+    rows = np.arange(SIZE) + 0.5
+    return pixel_rays(camera, SIZE, SIZE, np.full(SIZE, column + 0.5), rows)
+
+
+# -- Fresnel --------------------------------------------------------------------------------------
+
+
+def schlick(cos_theta):
+    return 0.02 + 0.98 * (1.0 - cos_theta) ** 5
+
+
+@pytest.mark.parametrize("pitch", [-89.0, -20.0, 0.0])
+def test_fresnel_view_follows_schlick_with_f0_002(renderer, pitch):
+    """Over flat water N = +Y, so the factor at each pixel is Schlick's of the view ray's angle:
+    F0 = 0.02 looking straight down, tending to 1 at the horizon."""
+    scene = apply_overrides(default_scene(), [*FLAT, *OPEN_SEA, f"camera.pitch={pitch}", "camera.position=0,5,70"])
+    image = render_view(renderer, scene, "fresnel")
+    column = SIZE // 2
+    dirs = column_rays(renderer, scene, column)
+    water = dirs[:, 1] < -1e-3
+    expected = 255.0 * schlick(-dirs[water, 1])
+    got = image[water, column, 0]
+    assert np.abs(got - expected).max() <= LEVEL, np.c_[got, expected][np.abs(got - expected) > LEVEL][:5]
+    if pitch == -89.0:
+        assert abs(got[SIZE // 2] - 255 * 0.02) <= LEVEL, "F0 at normal incidence"
+    if pitch == 0.0:
+        assert got[0] > 0.9 * 255, "close to 1 just below the horizon"
+
+
+# -- fog ------------------------------------------------------------------------------------------
+
+
+def test_full_density_fog_is_the_fog_colour_everywhere(renderer):
+    """Density 1 from distance 0 at noon (no fade): sky, water and terrain alike are the fog colour."""
+    fog = (0.8, 0.6, 0.4)
+    scene = apply_overrides(default_scene(), ["sky.time_of_day=12", f"fog.color=[{fog[0]}, {fog[1]}, {fog[2]}, 1.0]",
+                                              "fog.near=0", "fog.far=0", "sky.cubemap_size=64"])
+    image = render_view(renderer, scene)
+    assert np.abs(image - 255.0 * np.array(fog)).max() <= LEVEL
+
+
+def test_fog_grows_linearly_between_near_and_far(renderer):
+    """Density 1 reached at the far plane: the water halfway there is half way to the fog colour.
+    The clear frame has the same fog (so the same fogged sky to reflect) starting only at the far plane."""
+    base = [*FLAT, *OPEN_SEA, "sky.time_of_day=12", "camera.position=0,5,70", "camera.pitch=-10",
+            "fog.color=[1, 1, 1, 1]", "fog.far=1"]
+    clear = render_view(renderer, apply_overrides(default_scene(), [*base, "fog.near=1"]))
+    fogged = render_view(renderer, apply_overrides(default_scene(), [*base, "fog.near=0"]))
+    scene = apply_overrides(default_scene(), base)
+    dirs = column_rays(renderer, scene, SIZE // 2)
+    camera = renderer.camera(scene)
+    distance = -camera.position[1] / np.minimum(dirs[:, 1], -1e-9)
+    amount = np.clip(distance / camera.far, 0.0, 1.0)
+    rows = np.nonzero((dirs[:, 1] < -0.02) & (amount < 0.9))[0]
+    assert len(rows) > SIZE // 4
+    # The shader mixes in linear light on an sRGB target, or in display values: either passes.
+    c = clear[rows, SIZE // 2] / 255.0
+    display = 255.0 * (c + (1.0 - c) * amount[rows, None])
+    linear = 255.0 * linear_to_srgb(srgb_to_linear(c) + (1.0 - srgb_to_linear(c)) * amount[rows, None])
+    got = fogged[rows, SIZE // 2]
+    assert min(np.abs(got - display).max(), np.abs(got - linear).max()) <= 2.0
+
+
+# -- local reflection and refraction --------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def box_obj(tmp_path_factory):
+    trimesh = pytest.importorskip("trimesh")
+    path = tmp_path_factory.mktemp("obj") / "box.obj"
+    trimesh.creation.box(extents=(1.0, 1.0, 1.0)).export(str(path))
+    return str(path)
+
+
+def with_box(path, y_centre, *overrides):
+    scene = apply_overrides(default_scene(), [*FLAT, *OPEN_SEA, *overrides])
+    scene.objects = [ObjectParams(path=path, position=(0.0, y_centre, 60.0), scale=(2.0, 6.0, 2.0),
+                                  color=(0.9, 0.1, 0.1))]
+    return scene
+
+
+def redness(image):
+    return image[..., 0] - image[..., 2]
+
+
+def test_reflection_lands_in_the_water_below_an_object_above_it(renderer, box_obj):
+    """Clarity 0: the only way the red box can colour the water is as a reflection, mirrored below it."""
+    eye = ["camera.position=0,0.6,70", "camera.pitch=-2", "water.clarity=0"]  # grazing: strong Fresnel
+    scene = with_box(box_obj, 3.5, *eye)  # y 0.5 .. 6.5, above the water only
+    mirrored = render_view(renderer, scene, "reflection")
+    shown = render_view(renderer, scene)
+    no_box = render_view(renderer, apply_overrides(default_scene(), [*FLAT, *OPEN_SEA, *eye]))
+    below_horizon = np.arange(SIZE)[:, None] > SIZE // 2
+    target = (mirrored.max(axis=2) > 10) & below_horizon
+    assert target.sum() > 30
+    gain = redness(shown)[target] - redness(no_box)[target]
+    assert np.median(gain) > 10, np.percentile(gain, [10, 50, 90])
+    water = below_horizon & ~target
+    assert np.abs(shown - no_box).max(axis=2)[water].mean() < 1.0, "the rest of the water is untouched"
+
+
+def test_refraction_lands_in_the_water_over_an_object_below_it(renderer, box_obj):
+    """Soft edges off and a steep view (little reflection): a red box under the water shows through
+    it only by the refraction layer, and only where the refraction target holds it."""
+    eye = ["camera.position=0,6,70", "camera.pitch=-30", "water.clarity=1", "water.soft_edge_depth=0"]
+    scene = with_box(box_obj, -3.6, *eye)  # y -6.6 .. -0.6, under the water only
+    squashed = render_view(renderer, scene, "refraction")
+    shown = render_view(renderer, scene)
+    no_box = render_view(renderer, apply_overrides(default_scene(), [*FLAT, *OPEN_SEA, *eye]))
+    target = squashed.max(axis=2) > 10
+    assert target.sum() > 30
+    gain = redness(shown)[target] - redness(no_box)[target]
+    assert np.median(gain) > 10, np.percentile(gain, [10, 50, 90])
+    assert np.abs(shown[~target] - no_box[~target]).max(axis=1).mean() < 1.0, "the rest of the water is untouched"
+
+
+# -- the sky cube ---------------------------------------------------------------------------------
+
+
+def read_cube(renderer) -> np.ndarray:
+    """The sky cube's six faces (6, size, size, 4) float32, linear light."""
+    texture = renderer.sky_cubemap.cube_texture
+    size = texture.size[0]
+    data = renderer.device.queue.read_texture({"texture": texture, "origin": (0, 0, 0)},
+                                              {"bytes_per_row": size * 8, "rows_per_image": size}, (size, size, 6))
+    return np.frombuffer(data, dtype=np.float16).reshape(6, size, size, 4).astype(np.float32)
+
+
+def test_every_texel_of_all_six_sky_faces_is_written(renderer):
+    renderer.render(apply_overrides(default_scene(), ["sky.cubemap_size=64", "sky.time_of_day=10.5"]))
+    cube = read_cube(renderer)
+    # A texture starts zeroed; the sky writes alpha 1 and some light into every texel by day.
+    assert np.all(cube[..., 3] == 1.0)
+    assert np.all(np.isfinite(cube))
+    assert np.all(cube[..., :3].max(axis=-1) > 0.0)
+
+
+@pytest.mark.parametrize("hours, direction", [(6.0, (1.0, 0.0, 0.0)), (12.0, (0.0, 1.0, 0.0)), (18.0, (-1.0, 0.0, 0.0))])
+def test_the_sun_is_east_at_six_overhead_at_noon_west_at_eighteen(renderer, hours, direction):
+    """East is +X, west -X (params doc): the sun disc, the brightest part of a cloudless sky, lies there."""
+    from wgpu_ocean.assets import cube_face_directions
+
+    scene = apply_overrides(default_scene(), ["sky.cubemap_size=64", f"sky.time_of_day={hours}",
+                                              "sky.cloud_proportion=0", "fog.color=[1, 1, 1, 0]",
+                                              "sky.sun_shininess=200"])
+    renderer.render(scene)
+    cube = read_cube(renderer)
+    luma = cube[..., :3] @ np.array([0.2126, 0.7152, 0.0722])
+    dirs = cube_face_directions(cube.shape[1])
+    brightest = luma >= luma.max() - 1e-3
+    centre = dirs[brightest].sum(axis=0)
+    centre /= np.linalg.norm(centre)
+    angle = math.degrees(math.acos(np.clip(centre @ np.array(direction), -1.0, 1.0)))
+    assert angle < 6.0, (centre, angle)
+    assert np.allclose(frame.sun_direction(hours), direction, atol=1e-9)
+
+
+# -- the projected grid ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("pitch, yaw", [(-40.0, -90.0), (-60.0, 10.0), (-89.0, -90.0)])
+def test_the_grid_is_tight_to_the_frustum(renderer, pitch, yaw):
+    """With nothing displacing the water the grid must just hold the frustum's footprint on the plane:
+    the rays through the screen's corners meet the plane on the grid's edge (a wider grid spends its
+    vertices off screen)."""
+    scene = apply_overrides(default_scene(), [*FLAT, *OPEN_SEA, f"camera.pitch={pitch}", f"camera.yaw={yaw}"])
+    camera = renderer.camera(scene)
+    assert wavemath.displacement_bound(scene) == 0.0
+    corners = grid_corners(camera, 0.0, SIZE, 0.0)
+    rays = camera.ray_directions(np.array([[-1.0, -1.0], [1.0, -1.0], [-1.0, 1.0], [1.0, 1.0]]))
+    assert np.all(rays[:, 1] < 0.0), "every corner ray meets the water"
+    eye = camera.local_position
+    hits = eye[None] + rays * (-eye[1] / rays[:, 1])[:, None]
+    uv, w = plane_uv(corners, hits[:, [0, 2]])
+    assert np.all(w > 0.0) and np.all((uv > -1e-9) & (uv < 1.0 + 1e-9)), uv
+    to_edge = np.minimum(uv, 1.0 - uv).min(axis=1)
+    assert to_edge.max() < 1e-3, uv
+
+
+# -- dither and the written image -----------------------------------------------------------------
+
+
+def test_dither_moves_neighbouring_bytes_but_not_the_mean(renderer, monkeypatch):
+    scene = apply_overrides(default_scene(), OPEN_SEA)
+    dithered = render_view(renderer, scene)
+    monkeypatch.setattr(frame, "DITHER_STEPS", 0.0)
+    plain = render_view(renderer, scene)
+    difference = dithered - plain
+    assert np.abs(difference).max() <= 2
+    assert np.mean(difference != 0) > 0.2, "the dither changes many pixels"
+    for region in (difference[: SIZE // 3], difference[-SIZE // 3:]):
+        assert abs(region.mean()) < 0.1, "and keeps the mean"
+
+
+def test_the_written_png_is_the_rendered_image_row_for_row(renderer, tmp_path):
+    out = tmp_path / "frame.png"
+    assert cli.main(["render", "--width", "48", "--height", "40", "--out", str(out),
+                     "--set", "sky.cubemap_size=64"]) == 0
+    expected = Renderer(48, 40, ctx=renderer.ctx).render(apply_overrides(default_scene(), ["sky.cubemap_size=64"]))
+    written = iio.imread(out)
+    assert written.shape == (40, 48, 3)
+    assert np.array_equal(written, expected[..., :3])
