@@ -199,6 +199,90 @@ def test_the_sun_is_east_at_six_overhead_at_noon_west_at_eighteen(renderer, hour
     assert np.allclose(frame.sun_direction(hours), direction, atol=1e-9)
 
 
+def spec_sun(hours: float) -> np.ndarray:
+    """REFERENCE.md: theta = hours / 24 * 2 pi - pi / 2, sun = (cos theta, sin theta, 0)."""
+    theta = hours / 24.0 * 2.0 * math.pi - math.pi / 2.0
+    return np.array([math.cos(theta), math.sin(theta), 0.0])
+
+
+def face_bilinear(faces: np.ndarray, size: int) -> np.ndarray:
+    """(6, size, size, 3) display values of a layer cube sampled at the centres of a size^2 cube's
+    texels, with linear filtering on each face (exact away from the face borders)."""
+    n = faces.shape[1]
+    x = (np.arange(size) + 0.5) / size * n - 0.5
+    i0 = np.clip(np.floor(x).astype(int), 0, n - 1)
+    i1 = np.clip(i0 + 1, 0, n - 1)
+    w = (x - np.floor(x))[None, :, None, None]
+    f = faces[..., :3].astype(np.float64) / 255.0
+    rows = f[:, i0] * (1 - w) + f[:, i1] * w
+    w = w.reshape(1, 1, size, 1)
+    return rows[:, :, i0] * (1 - w) + rows[:, :, i1] * w
+
+
+def sky_layers(scene, size: int) -> tuple[np.ndarray, np.ndarray]:
+    """The original's four sky layers (REFERENCE.md, "The frame", 1.1-1.4) in float64 for every texel
+    of a size^2 cube: (display colour (6, size, size, 3), cloud intensity C)."""
+    from wgpu_ocean import assets
+    from wgpu_ocean.passes.sky_cubemap import NEBULA_SIZE, star_size
+
+    sky = scene.sky
+    n = assets.cube_face_directions(size)
+    light = spec_sun(sky.time_of_day)
+    gradient = assets.asset("sky_gradient")[:, :3].astype(np.float64) / 255.0
+
+    def ramp(u):
+        x = np.clip(u * len(gradient) - 0.5, 0.0, len(gradient) - 1.0)
+        k = np.minimum(np.floor(x).astype(int), len(gradient) - 2)
+        return gradient[k] + (gradient[k + 1] - gradient[k]) * (x - k)[..., None]
+
+    a1 = 0.25 * (light[1] + 1.0)
+    peak, horizon = ramp(np.array(a1)), ramp(np.array(1.0 - a1)) * (1.0 - sky.sun_horizon_darkness)
+    d = (n @ light)[..., None]
+    atmosphere = np.where(d >= 0.0, horizon + (peak - horizon) * d, horizon * (1.0 - np.abs(d) * (1.0 - abs(light[1]))))
+    atmosphere = atmosphere + np.where(d > 0.0, sky.sun_strength * np.maximum(d, 0.0) ** sky.sun_shininess, 0.0)
+    alpha = np.maximum((light[1] + 1.0) / 1.1 if light[1] < 0.1 else 1.0, (d + 1.0) / 2.0)
+    stars = face_bilinear(assets.asset("stars", size=star_size(size), seed=sky.seed), size)
+    color = stars + (atmosphere - stars) * np.clip(alpha, 0.0, 1.0)
+
+    nebula = face_bilinear(assets.asset("nebula", size=NEBULA_SIZE, seed=sky.seed), size)
+    c = linear_to_srgb(nebula @ np.array([0.2126, 0.7152, 0.0722]))[..., None]
+    p, overcast = sky.cloud_proportion, np.clip(light[1], 0.0, 1.0) * sky.overcast
+    cloudy = (p > 0.0) & (c > 1.0 - p)
+    grey = np.clip(light[1], 0.2, 1.0)
+    cloud_rgb = np.where(cloudy, grey + (c - grey) * overcast, 0.5)
+    cloud_alpha = np.where(cloudy, (c - (1.0 - p)) / max(p, 1e-12), overcast)
+    color = color + (cloud_rgb - color) * np.clip(cloud_alpha, 0.0, 1.0)
+    r, g, b, density = scene.fog.color
+    fog = np.array([r, g, b]) * np.clip(light[1], 0.0, 1.0)
+    color = color + (fog - color) * density
+    return np.clip(color, 0.0, 1.0), c[..., 0]
+
+
+@pytest.mark.parametrize("overrides", [
+    ["sky.time_of_day=9"],
+    ["sky.time_of_day=6.3", "sky.sun_horizon_darkness=0.6"],
+    ["sky.time_of_day=12", "sky.overcast=0.5", "sky.cloud_proportion=0.8"],
+    ["sky.time_of_day=17.5", "sky.sun_shininess=20", "fog.color=[0.9, 0.7, 0.5, 0.3]"],
+    ["sky.time_of_day=0.5"],
+], ids=["9h", "6.3h dark horizon", "noon overcast", "17.5h fog", "night"])
+def test_sky_cube_is_the_four_layers_of_the_spec(renderer, overrides):
+    """Every sky texel against the spec's stars, atmosphere and sun, clouds and fog, evaluated in
+    float64 from the same assets (face interiors: the GPU filters across face borders)."""
+    size = 64
+    scene = apply_overrides(default_scene(), [f"sky.cubemap_size={size}", *overrides])
+    renderer.render(scene)
+    gpu = read_cube(renderer)[..., :3]
+    expected, c = sky_layers(scene, size)
+    interior = np.zeros((6, size, size), bool)
+    interior[:, 1:-1, 1:-1] = True
+    # The cloud layer switches at its threshold; texels right at it may fall either side.
+    clear_of_threshold = np.abs(c - (1.0 - scene.sky.cloud_proportion)) > 2e-3
+    keep = interior & clear_of_threshold
+    error = np.abs(gpu - expected).max(axis=-1)[keep]
+    assert keep.mean() > 0.8
+    assert error.max() < 1.0 / 255, (error.max() * 255, np.argwhere(np.abs(gpu - expected).max(axis=-1) * keep > 1 / 255)[:5])
+
+
 # -- the projected grid ---------------------------------------------------------------------------
 
 
