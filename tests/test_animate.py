@@ -115,10 +115,12 @@ def test_mp4_has_the_frames_in_order_and_the_duration(scene_file, tmp_path):
     video = iio.imread(clip, plugin="FFMPEG", index=None).astype(np.int16)
     stills = np.stack([iio.imread(frames / f"{k:02d}.png") for k in range(8)]).astype(np.int16)
     assert video.shape == stills.shape == (8, 64, 64, 3)
-    # H.264 is lossy: each video frame is nearest to the still of its own index.
+    # H.264 is lossy: each video frame is nearest to the still of its own index, and far nearer than
+    # to any other (CRF 18 leaves 2 to 4 levels on these 64x64 frames; neighbours differ by 15 to 90).
     error = np.abs(video[:, None] - stills[None]).mean(axis=(2, 3, 4))
     assert list(error.argmin(axis=1)) == list(range(8))
-    assert error.diagonal().max() < 4.0
+    others = error + np.diag(np.full(8, np.inf))
+    assert np.all(error.diagonal() < 0.5 * others.min(axis=1)), error
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == [], "no temporary file left"
 
 

@@ -113,8 +113,11 @@ def locate(mutation: Mutation, tree: Path, files: list[str]) -> tuple[list[str],
 
 def run_suite(tree: Path, env: dict, timeout: float) -> tuple[str, str, float]:
     """("passed" | "failed" | "timeout", first failing test or "", seconds) of the suite in ``tree``."""
+    # Every test file named, the picture tests first (given a folder too, pytest collects the folder
+    # in its own order and the files named before it are not run first).
     first = [f for f in FIRST if (tree / f).exists()]
-    command = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *first, "tests"]
+    rest = sorted(str(p.relative_to(tree)) for p in (tree / "tests").rglob("test_*.py") if str(p.relative_to(tree)) not in first)
+    command = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *first, *rest]
     start = time.perf_counter()
     try:
         result = subprocess.run(command, cwd=tree, env=env, capture_output=True, text=True, timeout=timeout)
