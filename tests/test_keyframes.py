@@ -10,6 +10,7 @@ import pytest
 
 from wgpu_ocean import params as P
 from wgpu_ocean.keyframes import Animation, Track
+from wgpu_ocean.params.fields import leaves
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -80,7 +81,7 @@ def test_bad_keyframes_name_what_and_where(toml, names):
 
 
 def test_every_parameter_moves_in_a_known_way():
-    for key, owner, f in P._leaves(P.default_scene()):
+    for key, owner, f in leaves(P.default_scene()):
         assert f.metadata["motion"] in P.MOTIONS, key
 
 

@@ -8,7 +8,8 @@ from pathlib import Path
 import pytest
 
 from wgpu_ocean import params as P
-from wgpu_ocean.params import ParamError, tomllib  # tomllib, or tomli on Python 3.10
+from wgpu_ocean.io import tomllib  # tomllib, or tomli on Python 3.10
+from wgpu_ocean.params import ParamError
 
 REPO = Path(__file__).resolve().parent.parent
 DEFAULT_TOML = REPO / "scenes" / "default.toml"

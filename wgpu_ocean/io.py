@@ -2,7 +2,8 @@
 
 Inputs (scene files, viewer scripts) are read by :func:`read_text`: a regular file (not a device
 such as ``/dev/zero``, which would be read until memory runs out), at most MAX_INPUT_BYTES, UTF-8
-with or without a byte-order mark.
+with or without a byte-order mark. TOML goes through :func:`parse_toml` (text: a ``--set`` value)
+or :func:`read_toml` (a file), the one place TOML is parsed.
 
 Every file the CLI, the viewer and the bench write goes through here:
 
@@ -23,8 +24,14 @@ from __future__ import annotations
 
 import os
 import stat
+import sys
 import tempfile
 from pathlib import Path
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:
+    import tomli as tomllib
 
 NEW_FILE_MODE = 0o666  # before the umask, as open(..., "w") creates files
 MAX_INPUT_BYTES = 16 * 2**20  # a scene or script file; the default scene is 3 KB
@@ -56,6 +63,25 @@ def read_text(path: str | os.PathLike, limit: int = MAX_INPUT_BYTES) -> str:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as error:
         raise InputError(f"not UTF-8 text (byte 0x{data[error.start]:02x} at offset {error.start})") from None
+
+
+def parse_toml(text: str) -> dict:
+    """``tomllib.loads``, its failures (a syntax error, arrays nested thousands deep) as InputError."""
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise InputError(f"invalid TOML: {e}") from e
+    except RecursionError:
+        raise InputError("invalid TOML: nested too deeply") from None
+
+
+def read_toml(path: str | os.PathLike, what: str) -> dict:
+    """The parsed TOML file ``path`` (a ``what``: "scene file", "script"), as :func:`read_text` reads it."""
+    try:
+        text = read_text(path)
+    except InputError as e:
+        raise InputError(f"cannot read {what}: {e}") from e
+    return parse_toml(text)
 
 
 def check_output(path: str | os.PathLike, option: str, suffix: str) -> Path:

@@ -90,8 +90,8 @@ import numpy as np
 import wgpu
 
 from .camera import WORLD_UP, forward_vector
-from .io import InputError, OutputError, check_output, read_text, write_png, write_text
-from .params import (MAX_CAMERA_COORDINATE, MAX_WAVES, CameraParams, ParamError, WaveParams, default_scene, param_specs, parse_toml,
+from .io import InputError, OutputError, check_output, read_toml, write_png, write_text
+from .params import (MAX_CAMERA_COORDINATE, MAX_WAVES, CameraParams, ParamError, WaveParams, default_scene, param_specs,
                      scene_to_toml, set_param, shown, validate)
 
 VIEWER_MODULES = ("rendercanvas", "imgui_bundle")
@@ -211,10 +211,8 @@ def load_script(path: str | os.PathLike) -> Script:
     """A checked Script from a TOML file (format in the module docstring); ScriptError otherwise."""
     path = Path(path)
     try:
-        data = parse_toml(read_text(path))
+        data = read_toml(path, "script")
     except InputError as e:
-        raise ScriptError(f"{path}: cannot read script: {e}") from e
-    except ParamError as e:
         raise ScriptError(f"{path}: {e}") from e
     unknown = set(data) - {"dt", "events"}
     if unknown:
