@@ -8,7 +8,6 @@ import os
 import numpy as np
 import pytest
 
-from wgpu_ocean import assets
 from wgpu_ocean.params import default_scene
 from wgpu_ocean.assets import (
     asset,
@@ -22,6 +21,8 @@ from wgpu_ocean.assets import (
     star_cubemap,
     terrain_heightfield,
 )
+from wgpu_ocean.assets import cache as asset_cache
+from wgpu_ocean.assets import sky
 
 PX, NX, PY, NY, PZ, NZ = range(6)
 
@@ -161,12 +162,12 @@ STAR_LIT_FRACTION, STAR_LIT_TOLERANCE = 0.025, 0.003  # texels with C > 0.05
 
 @pytest.fixture(scope="module")
 def stars():
-    return assets.star_catalogue(seed=1)
+    return sky.star_catalogue(seed=1)
 
 
 @pytest.mark.parametrize("face", [PX, NZ])
 def test_stars_at_2048_have_the_originals_statistics(stars, face):
-    c = sky_intensity(assets.star_face(stars, face, 2048))
+    c = sky_intensity(sky.star_face(stars, face, 2048))
     for threshold, count in STAR_COUNTS.items():
         assert abs(local_maxima(c, threshold) / count - 1.0) < STAR_COUNT_TOLERANCE, (threshold, local_maxima(c, threshold))
     assert abs(np.mean(c > 0.05) - STAR_LIT_FRACTION) < STAR_LIT_TOLERANCE, np.mean(c > 0.05)
@@ -174,8 +175,8 @@ def test_stars_at_2048_have_the_originals_statistics(stars, face):
 
 def _face_light(catalogue, face, size):
     """A face's total linear light, in units of one 2048 texel (a texel of size S covers (2048/S)^2)."""
-    _, linear = assets._star_light(catalogue, face, size)
-    return assets._luma(linear).sum() * (assets.STAR_RESOLUTION / size) ** 2
+    _, linear = sky._star_light(catalogue, face, size)
+    return sky._luma(linear).sum() * (sky.STAR_RESOLUTION / size) ** 2
 
 
 @pytest.mark.parametrize("size", [64, 256])
@@ -255,7 +256,7 @@ def test_nebula_colour_carries_the_designed_intensity():
     n = nebula_cubemap(48, seed=1)
     assert n.shape == (6, 48, 48, 4) and n.dtype == np.uint8 and np.all(n[..., 3] == 255)
     # 8-bit colour quantisation moves C by well under 1/100.
-    assert np.max(np.abs(sky_intensity(n) - assets.nebula_intensity(48, seed=1))) < 0.01
+    assert np.max(np.abs(sky_intensity(n) - sky.nebula_intensity(48, seed=1))) < 0.01
     # Tinted, not grey: blue/violet/pink means blue at least as strong as green on average.
     rgb = n[..., :3].astype(float)
     assert np.mean(np.abs(rgb[..., 2] - rgb[..., 1])) > 3
@@ -287,7 +288,7 @@ def sample_gradient(texture: np.ndarray, u: float) -> np.ndarray:
 
 
 def test_sky_gradient_holds_the_originals_stops():
-    u, colours = assets.gradient_stops()
+    u, colours = sky.gradient_stops()
     assert list(u) == [stop[0] for stop in ORIGINAL_STOPS]
     hexes = ["".join(f"{round(v * 255):02x}" for v in c) for c in colours]
     assert hexes == [stop[1] for stop in ORIGINAL_STOPS]
@@ -296,7 +297,7 @@ def test_sky_gradient_holds_the_originals_stops():
 def test_sky_gradient_is_the_originals_texture():
     g = sky_gradient()
     assert g.shape == (4096, 4) and g.dtype == np.uint8 and np.all(g[:, 3] == 255)
-    u, colours = assets.gradient_stops()
+    u, colours = sky.gradient_stops()
     centres = (np.arange(4096) + 0.5) / 4096
     expected = np.stack([np.interp(centres, u, colours[:, ch]) for ch in range(3)], axis=-1)
     assert np.max(np.abs(g[:, :3] / 255.0 - expected)) <= 0.5 / 255 + 1e-12  # piecewise linear, rounded
@@ -313,7 +314,7 @@ def test_sky_gradient_is_the_originals_texture():
 def test_sky_gradient_reads_its_stops_from_the_toml(tmp_path, monkeypatch):
     toml = tmp_path / "sky_gradient.toml"
     toml.write_text('[[stop]]\nu = 0.0\ncolor = "000000"\n[[stop]]\nu = 1.0\ncolor = "ff0080"\n')
-    monkeypatch.setattr(assets, "data_file", lambda *_: toml)
+    monkeypatch.setattr(sky, "data_file", lambda *_: toml)
     g = sky_gradient(8).astype(int)
     # Texel centres u = 1/16 .. 15/16: red ramps linearly to 255, blue to 128, green stays 0.
     np.testing.assert_array_equal(g[:, 0], np.floor(255 * (np.arange(8) + 0.5) / 8 + 0.5))
@@ -400,7 +401,7 @@ def test_cached_round_trip(cache):
 
 def test_cache_key_includes_asset_version(cache, monkeypatch):
     before = cache_path("thing", {"n": 3})
-    monkeypatch.setattr(assets, "ASSET_VERSION", assets.ASSET_VERSION + 1)
+    monkeypatch.setattr(asset_cache, "ASSET_VERSION", asset_cache.ASSET_VERSION + 1)
     assert cache_path("thing", {"n": 3}) != before
 
 
@@ -416,7 +417,7 @@ def test_cached_writes_atomically(cache, monkeypatch):
         seen.append(dst)
         real_replace(src, dst)
 
-    monkeypatch.setattr(assets.os, "replace", spy)
+    monkeypatch.setattr(asset_cache.os, "replace", spy)
     cached("atom", {}, lambda: np.ones(5))
     assert len(seen) == 1
 
@@ -424,7 +425,7 @@ def test_cached_writes_atomically(cache, monkeypatch):
     def broken(src, dst):
         raise OSError("disk full")
 
-    monkeypatch.setattr(assets.os, "replace", broken)
+    monkeypatch.setattr(asset_cache.os, "replace", broken)
     out = cached("atom2", {}, lambda: np.zeros(3))
     assert np.array_equal(out, np.zeros(3))
     assert not cache_path("atom2", {}).exists()
@@ -478,7 +479,7 @@ def test_asset_dispatch_fills_defaults_and_caches(cache):
 
 
 def test_the_disk_cache_keeps_its_most_recently_used_files_under_the_limit(cache, monkeypatch):
-    monkeypatch.setattr(assets, "CACHE_LIMIT_BYTES", 3 * 8000 + 400)  # three 1000-float64 files and their headers
+    monkeypatch.setattr(asset_cache, "CACHE_LIMIT_BYTES", 3 * 8000 + 400)  # three 1000-float64 files and their headers
     for seed in range(3):
         cached("seeded", {"seed": seed}, lambda: np.zeros(1000))
     for i, seed in enumerate(range(3)):  # seed 0 oldest
@@ -490,7 +491,7 @@ def test_the_disk_cache_keeps_its_most_recently_used_files_under_the_limit(cache
 
 
 def test_a_file_larger_than_the_limit_is_still_kept(cache, monkeypatch):
-    monkeypatch.setattr(assets, "CACHE_LIMIT_BYTES", 100)
+    monkeypatch.setattr(asset_cache, "CACHE_LIMIT_BYTES", 100)
     cached("big", {}, lambda: np.zeros(1000))
     cached("bigger", {}, lambda: np.zeros(2000))
     assert not cache_path("big", {}).exists() and cache_path("bigger", {}).exists()
