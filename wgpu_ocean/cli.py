@@ -176,7 +176,7 @@ def build_parser() -> argparse.ArgumentParser:
     view.add_argument("--screenshot", type=Path, metavar="PATH.png",
                       help="with --frames: save the last frame's 3-D image (no panel) as PNG")
     view.add_argument("--script", type=Path, metavar="FILE",
-                      help="replay timed input events from a TOML file (format: wgpu_ocean/viewer.py)")
+                      help="replay timed input events from a TOML file (format: wgpu_ocean/viewer/script.py)")
     view.add_argument("--no-panel", action="store_true", help="hide the ImGui parameter panel")
     view.set_defaults(run=cmd_view)
     bench_parser = sub.add_parser("bench", help="frame and per-pass times, the flat-pass floor, speed-versus-error sweeps")
