@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from wgpu_ocean import bench, cli
-from wgpu_ocean.bench import CreationCounter
+from wgpu_ocean.bench import CreationCounter, harness, memory
 from wgpu_ocean.params import apply_overrides, default_scene
 from wgpu_ocean.renderer import Renderer
 
@@ -83,7 +83,8 @@ def test_bench_soak_reports_rss_per_interval(tmp_path, capsys):
 def test_bad_bench_arguments_are_one_line_before_any_frame(tmp_path, capsys, monkeypatch, argv, named):
     folder = tmp_path / "out.json"
     folder.mkdir()
-    monkeypatch.setattr(bench, "render_frame", lambda *a: pytest.fail("a frame ran first"))
+    for module in (harness, memory):  # every frame the bench renders goes through render_frame
+        monkeypatch.setattr(module, "render_frame", lambda *a: pytest.fail("a frame ran first"))
     try:
         code = cli.main(["bench", "--size", "16x16", *(a.format(folder=folder) for a in argv)])
     except SystemExit as exit:

@@ -28,14 +28,14 @@ import argparse
 import copy
 import dataclasses
 import json
-import os
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
-from ..bench import FRAME_DT, percentiles
+from ..bench.harness import FRAME_DT, percentiles
+from ..bench.memory import resident_mb
 from ..cli import EXIT_USAGE, OneLineParser, UsageError, add_scene_arguments, positive_size, scene_from_args
 from ..io import OutputError, check_output, write_text
 from ..gpu import AdapterError, create_context
@@ -49,15 +49,6 @@ SWEEP_CASCADES = (1, 2, 3, 4)
 SWEEP_POINTS = 4096  # rest positions the sweep compares heights at
 EXACT_POINTS = 512  # of those, the first ones also summed exactly (points x modes complex exponentials)
 SWEEP_SEED = 3
-
-
-def resident_mb() -> float | None:
-    """This process's resident memory in MB (Linux), else None."""
-    try:
-        pages = int(Path("/proc/self/statm").read_text().split()[1])
-    except (OSError, ValueError, IndexError):
-        return None
-    return pages * os.sysconf("SC_PAGE_SIZE") / 2**20
 
 
 def wait_for_gpu(fft: SpectrumFFT) -> None:

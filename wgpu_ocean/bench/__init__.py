@@ -1,0 +1,142 @@
+"""``wgpu-ocean bench``: frame time per pass, the flat-pass floor, savings on/off, speed-versus-error
+sweeps, and the soak.
+
+The rooms: ``harness.py`` (timing animated frames, the floor, the creation counter), ``memory.py``
+(resident memory over many frames), ``savings.py`` (each saving on and off), ``sweeps.py`` (settings
+against image and geometric error, their Markdown tables), ``plots.py``. This module checks the
+command line before the first frame and runs what it asks for.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from ..cli import at_least, window_size
+from ..io import check_output, write_text
+from ..params import apply_overrides
+from .harness import CreationCounter, FlatFloor, print_times, time_frames
+from .plots import plot_sweeps
+from .savings import SAVINGS, saving_off
+from .memory import print_soak, soak
+from .sweeps import SWEEPS, run_sweep, sweep_markdown
+
+# The original's cost choices; its sky was also re-rendered every frame (see run()).
+FAITHFUL = ["sky.cubemap_size=2048", "water.grid=513", "water.vertex_normals=true"]
+FAITHFUL_LABEL = "sky every frame at 2048, 513 grid, finite-difference vertex normals"
+
+
+def check_arguments(args) -> None:
+    """Everything about the command line that can fail, checked before the first frame."""
+    if args.plot and not args.sweep:
+        raise ValueError("--plot needs --sweep: it plots the sweeps run")
+    if args.soak and (args.sweep or args.savings or args.compare_faithful):
+        raise ValueError("--soak runs alone: leave out --sweep, --savings and --compare-faithful")
+    if args.sweep or args.plot:
+        try:
+            import matplotlib  # noqa: F401  (the sweep plots; checked before minutes of sweeping)
+        except ImportError:
+            raise ValueError("--sweep and --plot need matplotlib: pip install 'wgpu-ocean[bench]'") from None
+    if args.json:
+        check_output(args.json, "--json", ".json")
+    if args.plot:
+        check_output(args.plot, "--plot", ".png")
+    if args.sweep:
+        try:
+            Path(args.results).mkdir(parents=True, exist_ok=True)
+        except OSError as error:
+            raise ValueError(f"--results {args.results}: cannot make the folder: {error.strerror or error}") from None
+
+
+def run(args, scene) -> int:
+    from ..renderer import Renderer
+
+    check_arguments(args)
+    width, height = args.size
+    renderer = Renderer(width, height, adapter=args.adapter)
+    counter = CreationCounter(renderer.device)
+    timing = renderer.stats.timing
+    if args.soak:
+        print(f"adapter: {renderer.ctx.description}; {width}x{height}; soak: {args.soak} frames after {args.warmup} warm-up")
+        result = soak(renderer, scene, args.soak, args.warmup, counter)
+        print_soak(result)
+        if args.json:
+            report = {"adapter": renderer.ctx.description, "size": [width, height], "soak": result}
+            print(f"wrote {write_text(args.json, json.dumps(report, indent=2) + chr(10), '--json', '.json')}")
+        return 0
+    print(f"adapter: {renderer.ctx.description}; {width}x{height}; {args.frames} frames after {args.warmup} warm-up")
+    if timing != "gpu-timestamps":
+        print("per-pass GPU times: not available (no timestamp queries); frame times are CPU submit-to-done")
+    if args.preset == "faithful":
+        scene = apply_overrides(scene, FAITHFUL)
+    floor = FlatFloor(renderer.device, width, height)
+    for _ in range(3):
+        floor.frame_ms()
+    cube = renderer.sky_cubemap
+    # The original re-rendered the sky every frame.
+    every_frame_sky = (lambda r: cube.invalidate()) if args.preset == "faithful" else None
+    main = time_frames(renderer, scene, args.frames, args.warmup, "frame", per_frame=every_frame_sky, floor=floor,
+                       counter=counter)
+    ratio = main["frame_ms"]["median"] / main["floor_ms"]["median"]
+    report = {"adapter": renderer.ctx.description, "size": [width, height], "frames": args.frames, "timing": timing,
+              "frame_ms": main["frame_ms"], "passes": main["passes"], "floor_ms": main["floor_ms"],
+              "floor_ratio": ratio, "created_per_frame": main["created_per_frame"], "preset": args.preset}
+    print_times("frame", main["frame_ms"])
+    for name, stats in main["passes"].items():
+        print_times(f"  pass {name}", stats)
+    print_times("flat full-screen floor", main["floor_ms"])
+    print(f"frame / floor: {ratio:.2f}x; objects created per steady frame: {main['created_per_frame']:.0f}")
+
+    if args.savings:
+        report["savings"] = {}
+        for name in SAVINGS:
+            with saving_off(renderer, name, scene) as (on_scene, off_scene, hook):
+                off = time_frames(renderer, off_scene, args.frames, args.warmup, f"off: {name}", per_frame=hook,
+                                  counter=counter)
+            on = time_frames(renderer, on_scene, args.frames, args.warmup, f"on: {name}", counter=counter)
+            report["savings"][name] = {"on_ms": on["frame_ms"]["median"], "off_ms": off["frame_ms"]["median"],
+                                       "created_on": on["created_per_frame"], "created_off": off["created_per_frame"]}
+        print("| saving | on: frame ms | off: frame ms | objects/frame on | off |")
+        print("| --- | --- | --- | --- | --- |")
+        for name, s in report["savings"].items():
+            print(f"| {name} | {s['on_ms']:.1f} | {s['off_ms']:.1f} | {s['created_on']:.0f} | {s['created_off']:.0f} |")
+    if args.compare_faithful and args.preset != "faithful":
+        faithful = apply_overrides(scene, FAITHFUL)
+        f = time_frames(renderer, faithful, args.frames, args.warmup, "preset faithful",
+                        per_frame=lambda r: cube.invalidate())
+        report["faithful_frame_ms"] = f["frame_ms"]
+        print_times(f"preset faithful ({FAITHFUL_LABEL})", f["frame_ms"])
+
+    if args.sweep:
+        results_dir = Path(args.results)
+        sweeps = {}
+        context = f"{renderer.ctx.description}, {width}x{height}, {args.frames} frames, CPU frame times"
+        for name in args.sweep:
+            rows = run_sweep(renderer, scene, name, args.frames, args.warmup)
+            sweeps[name] = rows
+            table = sweep_markdown(name, rows, context)
+            print(table)
+            write_text(results_dir / f"sweep_{name}.md", table, "--results", ".md")
+            plot_sweeps({name: rows}, results_dir / f"sweep_{name}.png", "--results")
+        report["sweeps"] = sweeps
+        if args.plot:
+            plot_sweeps(sweeps, Path(args.plot), "--plot")
+    if args.json:
+        print(f"wrote {write_text(args.json, json.dumps(report, indent=2, default=float), '--json', '.json')}")
+    return 0
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("--size", type=window_size, default=(1024, 1024), help="WxH (default 1024x1024)")
+    parser.add_argument("--frames", type=at_least(1), default=30, help="timed frames per measurement (default 30)")
+    parser.add_argument("--warmup", type=at_least(0), default=5, help="untimed frames first (default 5)")
+    parser.add_argument("--soak", type=at_least(2), metavar="N",
+                        help="instead of timing: N frames, reporting the resident memory every 1000 and its growth")
+    parser.add_argument("--json", help="write the results as JSON here (a .json file)")
+    parser.add_argument("--sweep", nargs="+", choices=list(SWEEPS), default=[], help="speed-versus-error sweeps")
+    parser.add_argument("--plot", help="PNG of all the sweeps run")
+    parser.add_argument("--results", default="bench/results", help="folder for sweep tables and plots")
+    parser.add_argument("--preset", choices=["default", "faithful"], default="default",
+                        help=f"faithful: the original's costs ({FAITHFUL_LABEL})")
+    parser.add_argument("--savings", action="store_true", help="time each saving on and off")
+    parser.add_argument("--compare-faithful", action="store_true", help="also time the faithful preset")

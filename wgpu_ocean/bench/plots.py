@@ -1,0 +1,36 @@
+"""Plots of the sweeps: frame time against image (and geometric) error, one panel a sweep."""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+from ..io import write_bytes
+from .sweeps import SWEEPS
+
+
+def plot_sweeps(results: dict[str, list[dict]], path: Path, option: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(results), figsize=(5 * len(results), 4), squeeze=False)
+    for ax, (name, rows) in zip(axes[0], results.items()):
+        ms = [r["frame_ms"] for r in rows]
+        err = [max(r["rmse"] * 255, 1e-3) for r in rows]
+        ax.plot(ms, err, "o-", label="image RMSE x 255 (linear)")
+        if name == "grid":
+            ax.plot(ms, [max(r["geo_px_p90"], 1e-3) for r in rows], "s--", label="geometric error p90 (px)")
+        for r, x, y in zip(rows, ms, err):
+            ax.annotate(str(r["value"]), (x, y), textcoords="offset points", xytext=(4, 4), fontsize=8)
+        ax.axhline(1.0, color="grey", lw=0.8, ls=":")
+        ax.set_yscale("log")
+        ax.set_xlabel("frame time, median (ms)")
+        ax.set_title(f"{SWEEPS[name][0]}")
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    png = io.BytesIO()
+    fig.savefig(png, format="png", dpi=110)
+    plt.close(fig)
+    write_bytes(path, png.getvalue(), option, ".png")

@@ -1,0 +1,44 @@
+"""Savings (``--savings``): each of the frame's savings timed on and off, with the objects it creates."""
+
+from __future__ import annotations
+
+import contextlib
+
+from ..params import apply_overrides
+
+SAVINGS = ("sky cache", "zero-amplitude waves skipped", "no per-frame object creation", "pass skipping")
+
+
+@contextlib.contextmanager
+def saving_off(renderer, name: str, scene):
+    """Yield (scene with the saving on, the same with it off, per-frame hook for off); restores the renderer."""
+    if name == "sky cache":
+        cube = renderer.sky_cubemap
+        yield scene, scene, lambda r: cube.invalidate()
+    elif name == "zero-amplitude waves skipped":
+        # Tiny but non-zero amplitudes keep the idle waves in the shader's loop.
+        idle = [f"waves.{i}.amplitude=1e-12" for i, w in enumerate(scene.waves) if w.amplitude == 0.0]
+        idle += [f"waves.{i}.frequency=1" for i, w in enumerate(scene.waves) if w.amplitude == 0.0]
+        yield scene, apply_overrides(scene, idle), None
+    elif name == "no per-frame object creation":
+        yield scene, scene, _rebind_every_frame
+    elif name == "pass skipping":
+        from ..passes import depth_prepass, reflection, refraction
+
+        saved = [(m, m.needed) for m in (reflection, refraction, depth_prepass)]
+        for m, _ in saved:
+            m.needed = lambda objects: True
+        # Measured without scene objects: with them every pass is needed anyway.
+        bare = apply_overrides(scene, ["terrain.enabled=false"])
+        try:
+            yield bare, bare, None
+        finally:
+            for m, needed in saved:
+                m.needed = needed
+    else:
+        raise ValueError(name)
+
+
+def _rebind_every_frame(renderer) -> None:
+    """What a naive frame does: build its bind groups again."""
+    renderer.composite.forget_targets()

@@ -1,0 +1,124 @@
+"""Sweeps (``--sweep grid cubemap local_scale waves``): each setting rendered, timed and compared
+with the highest setting.
+
+The image error is the RMSE in linear RGB and the PSNR; the grid sweep also measures the
+geometric error: the rendered depth along sampled view rays against a ray-march of the exact
+float64 surface (reference.py), in world units and in pixels.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import waves as wavemath
+from ..colour import srgb_to_linear
+from ..params import apply_overrides
+from ..reference import SurfaceReference, pixel_rays, ray_surface_distance
+from .harness import read_image, render_frame, time_frames
+
+SWEEPS = {
+    "grid": ("water.grid", [65, 129, 257, 513, 1025]),
+    "cubemap": ("sky.cubemap_size", [64, 128, 256, 512, 1024, 2048]),
+    "local_scale": ("water.local_scale", [0.25, 0.5, 0.75, 1.0]),
+    "waves": ("active waves", [0, 1, 2, 3, 4]),
+}
+# A scene for the wave-count sweep: four waves, all active; fewer drops the smallest first.
+FOUR_WAVES = [
+    "waves.2.amplitude=0.04", "waves.2.frequency=0.8", "waves.2.speed=1.1", "waves.2.steepness=0.5",
+    "waves.2.direction=-0.3,1", "waves.3.amplitude=0.02", "waves.3.frequency=1.0", "waves.3.speed=3.0",
+    "waves.3.steepness=0.5", "waves.3.direction=0.6,-0.8",
+]
+GEOMETRY_SAMPLES = 24  # sampled pixels per side for the geometric error
+
+
+def image_error(image: np.ndarray, reference: np.ndarray) -> dict:
+    """RMSE of linear RGB (0..1) and PSNR in dB of two 8-bit sRGB images."""
+    a, b = srgb_to_linear(image / 255.0), srgb_to_linear(reference / 255.0)
+    rmse = float(np.sqrt(np.mean((a - b) ** 2)))
+    return {"rmse": rmse, "psnr": float(20 * math.log10(1.0 / rmse)) if rmse > 0 else math.inf}
+
+
+def geometric_error(renderer, scene, samples: int = GEOMETRY_SAMPLES) -> dict:
+    """Rendered surface against the exact float64 surface along view rays, over a pixel lattice.
+
+    World error: |rendered distance - exact distance| along the ray. Pixel error: that error
+    turned into the surface's normal offset (times |d.n|) and projected on screen (times the
+    sine of the ray-surface angle over the pixel footprint at that distance).
+    """
+    depth = renderer.read_depth()
+    camera = renderer.camera(scene)
+    h, w = depth.shape
+    xs = np.linspace(0, w - 1, samples).astype(int)
+    ys = np.linspace(0, h - 1, samples).astype(int)
+    gx, gy = np.meshgrid(xs, ys)
+    gx, gy = gx.ravel(), gy.ravel()
+    z = depth[gy, gx].astype(np.float64)
+    keep = z > 0.0
+    gx, gy, z = gx[keep], gy[keep], z[keep]
+    dirs = pixel_rays(camera, w, h, gx + 0.5, gy + 0.5)
+    rendered = camera.near / z / (dirs @ camera.forward)
+    reference = SurfaceReference(scene, camera)
+    exact = ray_surface_distance(reference, camera.local_position, dirs, wavemath.displacement_bound(scene))
+    ok = np.isfinite(exact)
+    err = np.abs(rendered - exact)[ok]
+    points = camera.local_position[None] + exact[ok, None] * dirs[ok]
+    # Surface normal at the exact hit, by central differences of the reference heights.
+    eps = 1e-3
+    xz = points[:, [0, 2]]
+    hx = (reference.height_above(xz + [eps, 0]) - reference.height_above(xz - [eps, 0])) / (2 * eps)
+    hz = (reference.height_above(xz + [0, eps]) - reference.height_above(xz - [0, eps])) / (2 * eps)
+    n = np.stack([-hx, np.ones_like(hx), -hz], axis=1)
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    cos = np.abs(np.sum(n * dirs[ok], axis=1))
+    px = err * cos * np.sqrt(np.maximum(1.0 - cos ** 2, 0.0)) / (exact[ok] * math.radians(camera.fov) / h)
+    stat = lambda v: {"median": float(np.median(v)), "p90": float(np.percentile(v, 90)), "max": float(np.max(v))}  # noqa: E731
+    return {"world": stat(err), "pixels": stat(px), "rays": int(ok.sum())}
+
+
+def sweep_scene(name: str, scene, value):
+    key, _ = SWEEPS[name]
+    if name == "waves":
+        scene = apply_overrides(scene, FOUR_WAVES)
+        order = np.argsort([-w.amplitude for w in scene.waves])
+        return apply_overrides(scene, [f"waves.{i}.amplitude=0" for i in order[value:]])
+    return apply_overrides(scene, [f"{key}={value}"])
+
+
+def run_sweep(renderer, scene, name: str, frames: int, warmup: int) -> list[dict]:
+    key, values = SWEEPS[name]
+    rows = []
+    best = sweep_scene(name, scene, values[-1])
+    render_frame(renderer, best)
+    reference_image = read_image(renderer)
+    for value in values:
+        s = sweep_scene(name, scene, value)
+        timing = time_frames(renderer, s, frames, warmup, f"{name} = {value}")
+        # Error on one still frame at the scene's own time (time_frames advanced a copy).
+        render_frame(renderer, s)
+        row = {"value": value, "frame_ms": timing["frame_ms"]["median"], **image_error(read_image(renderer), reference_image)}
+        if name == "grid":
+            # Water only: terrain pixels hold the terrain's depth, not the surface's.
+            water_only = apply_overrides(s, ["terrain.enabled=false"])
+            render_frame(renderer, water_only)
+            geo = geometric_error(renderer, water_only)
+            row.update(geo_world_median=geo["world"]["median"], geo_world_p90=geo["world"]["p90"],
+                       geo_px_median=geo["pixels"]["median"], geo_px_p90=geo["pixels"]["p90"], geo_px_max=geo["pixels"]["max"])
+        rows.append(row)
+    return rows
+
+
+def sweep_markdown(name: str, rows: list[dict], context: str) -> str:
+    key, _ = SWEEPS[name]
+    geo = name == "grid"
+    head = f"| {key} | frame ms (median) | RMSE linear | RMSE x 255 | PSNR dB |"
+    head += " geo err world median / p90 | geo err px median / p90 / max |" if geo else ""
+    lines = [f"### sweep: {name} ({context})", "", head, "|" + " --- |" * (head.count("|") - 1)]
+    for r in rows:
+        line = f"| {r['value']} | {r['frame_ms']:.1f} | {r['rmse']:.5f} | {r['rmse'] * 255:.2f} | {r['psnr']:.1f} |"
+        if geo:
+            line += (f" {r['geo_world_median']:.4f} / {r['geo_world_p90']:.4f} |"
+                     f" {r['geo_px_median']:.3f} / {r['geo_px_p90']:.3f} / {r['geo_px_max']:.2f} |")
+        lines.append(line)
+    return "\n".join(lines) + "\n"
