@@ -19,8 +19,9 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from .arguments import UsageError, positive_size
 from .farm import Farm, in_order
-from .io import png_image
+from .io import check_output, png_image
 from .outputs import Mp4Writer, PngSequence, check_video_size
 
 EXIT_INTERRUPTED = 130
@@ -55,8 +56,6 @@ def positive_count(text: str) -> int:
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from .cli import positive_size
-
     length = parser.add_mutually_exclusive_group(required=True)
     length.add_argument("--duration", type=positive_number, metavar="SECONDS", help="clip length in seconds")
     length.add_argument("--frames", type=positive_count, metavar="N", help="number of frames")
@@ -69,8 +68,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def frame_count(args) -> int:
-    from .cli import UsageError
-
     count = args.frames if args.frames is not None else round(args.duration * args.fps)
     if count < 1:
         raise UsageError(f"--duration {args.duration:g} at --fps {args.fps:g} is no frame: allowed at least 1 / fps")
@@ -102,9 +99,6 @@ class FrameScenes(Sequence):
 
 def open_output(text: str, width: int, height: int):
     """A PngSequence, or the checked mp4 path; before anything renders."""
-    from .cli import UsageError
-    from .io import check_output
-
     if Path(text).suffix.lower() == MP4:
         check_video_size("--out", width, height)
         return check_output(text, "--out", MP4)

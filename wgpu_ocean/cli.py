@@ -14,47 +14,14 @@ import tempfile
 import time
 from pathlib import Path
 
-from .gpu import ADAPTER_CHOICES, AdapterError
+from .arguments import (EXIT_USAGE, OneLineParser, UsageError, add_scene_arguments, at_least, positive_size,
+                        scene_from_args, window_size)
+from .gpu import AdapterError
 from .io import check_output, write_png, write_text
 from .keyframes import Animation
-from .params import ParamError, apply_overrides, default_scene, load_scene, override_keys
+from .params import ParamError, override_keys
 
-EXIT_USAGE = 2
 MAX_ERROR_CHARS = 400  # an error is one readable line, whatever value it quotes
-
-
-class UsageError(Exception):
-    """Bad input found after argument parsing; printed as one line, exit status 2."""
-
-
-def at_least(least: int, unit: str = ""):
-    """An argparse type: an integer >= ``least`` (of ``unit``, named in the error)."""
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not an integer{unit and ' number of ' + unit}") from None
-        if value < least:
-            raise argparse.ArgumentTypeError(f"{value} is not allowed: at least {least}{unit and ' ' + unit}")
-        return value
-
-    return parse
-
-
-positive_size = at_least(1, "pixels")
-
-
-def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--scene", type=Path, help="TOML scene file (default: the original's scene)")
-    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-                        help="override one parameter, e.g. sky.time_of_day=18 or waves.0.amplitude=0.2")
-    parser.add_argument("--adapter", choices=ADAPTER_CHOICES, default=None,
-                        help="force a GPU or the CPU (lavapipe) adapter; also WGPU_OCEAN_ADAPTER")
-
-
-def scene_from_args(args):
-    scene = load_scene(args.scene) if args.scene else default_scene()
-    return apply_overrides(scene, args.overrides)
 
 
 def animation_from_args(args) -> Animation:
@@ -94,13 +61,6 @@ def cmd_render(args) -> int:
         write_text(args.stats, json.dumps(report, indent=2) + "\n", "--stats", ".json")
         print(f"wrote {args.stats}")
     return 0
-
-
-def window_size(text: str) -> tuple[int, int]:
-    width, sep, height = text.lower().partition("x")
-    if not sep:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a size: allowed WxH, e.g. 1024x1024")
-    return positive_size(width), positive_size(height)
 
 
 def cmd_view(args) -> int:
@@ -143,13 +103,6 @@ def cmd_sweep(args) -> int:
     from . import sweep
 
     return sweep.run(args, animation_from_args(args))
-
-
-class OneLineParser(argparse.ArgumentParser):
-    """argparse, but a usage error is one line (and still exit status 2)."""
-
-    def error(self, message: str):
-        self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -17,7 +17,8 @@ import os
 from pathlib import Path
 
 from .animate import add_farm_arguments, open_output, render_sequence, run_farm, sequence_state
-from .io import write_atomic
+from .arguments import positive_size
+from .io import check_output, write_atomic
 from .outputs import PngSequence
 from .params import ParamError, parse_value_list
 
@@ -25,8 +26,6 @@ INDEX_NAME = "index.json"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from .cli import positive_size
-
     parser.add_argument("--vary", action="append", required=True, metavar="KEY=V1,V2,...",
                         help="values of one parameter, e.g. sky.time_of_day=6,9,12 or camera.position=[0,4,70],[0,10,50]")
     parser.add_argument("--width", type=positive_size, default=1024)
@@ -68,8 +67,6 @@ def run(args, animation) -> int:
     sequence = open_output(args.out, args.width, args.height)
     if not isinstance(sequence, PngSequence):
         raise ParamError(f"--out {args.out} is not allowed: sweep writes PNG images, e.g. sweep/%03d.png")
-    from .io import check_output
-
     index_path = check_output(args.index or sequence.path(0).parent / INDEX_NAME, "--index", ".json")
     combinations = [dict(zip(varied, values)) for values in itertools.product(*varied.values())]
     scenes = []

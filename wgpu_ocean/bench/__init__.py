@@ -12,7 +12,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from ..cli import at_least, window_size
+from ..arguments import at_least, window_size
 from ..io import check_output, write_text
 from ..params import apply_overrides
 from .harness import CreationCounter, FlatFloor, print_times, time_frames

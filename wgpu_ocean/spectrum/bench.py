@@ -36,7 +36,7 @@ import numpy as np
 
 from ..bench.harness import FRAME_DT, percentiles
 from ..bench.memory import resident_mb
-from ..cli import EXIT_USAGE, OneLineParser, UsageError, add_scene_arguments, positive_size, scene_from_args
+from ..arguments import EXIT_USAGE, OneLineParser, UsageError, add_scene_arguments, positive_size, scene_from_args
 from ..io import OutputError, check_output, write_text
 from ..gpu import AdapterError, create_context
 from ..params import ParamError

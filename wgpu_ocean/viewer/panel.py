@@ -3,24 +3,20 @@ doc and default, the render mode and wireframe, frame-time plots, and the save b
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
 from ..params import MAX_WAVES, param_specs
-
-if TYPE_CHECKING:
-    from .window import Viewer
 
 PLOT_SECONDS = 5.0
 
 
 class Panel:
-    """The ImGui panel: every parameter of ``param_specs`` plus the viewer's own controls."""
+    """The ImGui panel: every parameter of ``param_specs`` plus the viewer's own controls, drawn
+    into the window of ``viewer`` (a window.Viewer, which makes its panel)."""
 
     WIDTH = 420
 
-    def __init__(self, viewer: Viewer):
+    def __init__(self, viewer):
         from imgui_bundle import imgui
         from wgpu.utils.imgui import ImguiRenderer
 
