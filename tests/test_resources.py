@@ -1,6 +1,9 @@
 """Shipped data is found both in a checkout (beside the package) and in an installed wheel (inside it)."""
 
+from pathlib import Path
+
 from wgpu_ocean import resources
+from wgpu_ocean.io import tomllib
 
 
 def test_installed_layout(tmp_path, monkeypatch):
@@ -24,3 +27,15 @@ def test_this_checkout_has_every_shader():
     assert resources.data_file("wgsl", "common.wgsl").is_file()
     assert resources.data_file("scenes", "default.toml").is_file()
     assert resources.data_file("assets", "sky_gradient.toml").is_file()
+
+
+def test_the_wheel_lists_every_package():
+    """setuptools installs only the packages pyproject.toml names: a subpackage left out would be
+    missing from a wheel install while every test of the checkout still passed."""
+    root = Path(__file__).resolve().parent.parent
+    listed = set(tomllib.loads((root / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    found = {".".join(init.parent.relative_to(root).parts) for init in (root / "wgpu_ocean").rglob("__init__.py")}
+    assert found and found <= listed, sorted(found - listed)
+    # The data folders install as packages of their own beside the code: wgpu_ocean.assets is
+    # code, wgpu_ocean.assets_data the repository's assets/ folder.
+    assert {"wgpu_ocean.wgsl", "wgpu_ocean.assets_data", "wgpu_ocean.scenes"} <= listed
