@@ -75,13 +75,17 @@ def parse_toml(text: str) -> dict:
         raise InputError("invalid TOML: nested too deeply") from None
 
 
-def read_toml(path: str | os.PathLike, what: str) -> dict:
-    """The parsed TOML file ``path`` (a ``what``: "scene file", "script"), as :func:`read_text` reads it."""
+def read_toml(path: str | os.PathLike, what: str, error: type[Exception] = InputError) -> dict:
+    """The parsed TOML file ``path`` (a ``what``: "scene file", "script"), as :func:`read_text` reads
+    it. A failure is ``error``, the one-line error type of the caller: the file's name, then why."""
     try:
         text = read_text(path)
     except InputError as e:
-        raise InputError(f"cannot read {what}: {e}") from e
-    return parse_toml(text)
+        raise error(f"{path}: cannot read {what}: {e}") from e
+    try:
+        return parse_toml(text)
+    except InputError as e:
+        raise error(f"{path}: {e}") from e
 
 
 def check_output(path: str | os.PathLike, option: str, suffix: str) -> Path:

@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from ..colour import linear_to_srgb, srgb_to_linear
-from ..io import InputError, read_toml
+from ..io import read_toml
 from ..resources import data_file
 from .cube import FACES, cube_face_directions
 from .noise import GradientNoise, fbm, random_unit_vectors
@@ -248,10 +248,7 @@ def _hex_colour(text) -> list[float]:
 
 def gradient_stops() -> tuple[np.ndarray, np.ndarray]:
     """The gradient's stops from ``assets/sky_gradient.toml``: u (n,) increasing, display colours (n, 3)."""
-    try:
-        table = read_toml(data_file("assets", "sky_gradient.toml"), "the gradient's stops").get("stop", [])
-    except InputError as e:
-        raise ValueError(f"sky_gradient.toml: {e}") from e
+    table = read_toml(data_file("assets", "sky_gradient.toml"), "the sky gradient's stops", ValueError).get("stop", [])
     u = np.array([float(stop["u"]) for stop in table])
     colours = np.array([_hex_colour(stop["color"]) for stop in table]).reshape(-1, 3)
     if len(u) < 2 or np.any(np.diff(u) <= 0) or u[0] < 0.0 or u[-1] > 1.0:

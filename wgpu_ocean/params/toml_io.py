@@ -8,7 +8,7 @@ from typing import Any
 
 import tomli_w
 
-from ..io import InputError, read_toml
+from ..io import read_toml
 from .fields import ParamError, is_param, list_item_class, named_field, shown, type_hints
 from .schema import KEYFRAMES, Keyframe, Scene
 from .values import coerce, keyframe_time, keyframe_values, validate
@@ -95,10 +95,7 @@ def scene_from_dict(data: dict, base_dir: Path | None = None) -> Scene:
 def load_scene(path: str | os.PathLike) -> Scene:
     """A validated Scene from a TOML file; every failure is a ParamError naming the file."""
     path = Path(path)
-    try:
-        data = read_toml(path, "scene file")
-    except InputError as e:
-        raise ParamError(f"{path}: {e}") from e
+    data = read_toml(path, "scene file", ParamError)
     try:
         return scene_from_dict(data, base_dir=path.resolve().parent)
     except ParamError as e:

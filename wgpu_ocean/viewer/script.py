@@ -67,7 +67,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..io import InputError, OutputError, check_output, read_toml
+from ..io import OutputError, check_output, read_toml
 from ..params import shown
 from .controls import DEFAULT_STEP, MAX_STEP
 
@@ -109,10 +109,7 @@ class Script:
 def load_script(path: str | os.PathLike) -> Script:
     """A checked Script from a TOML file (format in the module docstring); ScriptError otherwise."""
     path = Path(path)
-    try:
-        data = read_toml(path, "script")
-    except InputError as e:
-        raise ScriptError(f"{path}: {e}") from e
+    data = read_toml(path, "script", ScriptError)
     unknown = set(data) - {"dt", "events"}
     if unknown:
         raise ScriptError(f"{path}: unknown top-level key(s) {shown(sorted(unknown))}: allowed dt, events")
