@@ -38,7 +38,8 @@ MAX_INPUT_BYTES = 16 * 2**20  # a scene or script file; the default scene is 3 K
 
 
 class InputError(ValueError):
-    """An input file that cannot be read as text; its str is one line (without the file's name)."""
+    """An input file that cannot be read; its str is one line (read_text's without the file's name,
+    read_toml's with it)."""
 
 
 class OutputError(ValueError):
