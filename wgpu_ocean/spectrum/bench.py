@@ -34,9 +34,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..arguments import EXIT_USAGE, OneLineParser, UsageError, add_scene_arguments, positive_size, scene_from_args
 from ..bench.harness import FRAME_DT, percentiles
 from ..bench.memory import resident_mb
-from ..arguments import EXIT_USAGE, OneLineParser, UsageError, add_scene_arguments, positive_size, scene_from_args
 from ..io import OutputError, check_output, write_text
 from ..gpu import AdapterError, create_context
 from ..params import ParamError
