@@ -48,7 +48,8 @@ class CameraParams:
 
 @dataclass
 class SkyParams:
-    time_of_day: float = param(9.0, "hours; the sun rises in the east (+X) at 6, stands overhead at 12 and sets in the west (-X) at 18", 0.0, 24.0)
+    time_of_day: float = param(9.0, "hours; the sun rises in the east (+X) at 6, stands overhead at 12 and sets "
+                               "in the west (-X) at 18", 0.0, 24.0)
     cloud_proportion: float = param(0.6, "share of the sky that is cloud", 0.0, 1.0)
     overcast: float = param(0.0, "overcast strength: greys the sky towards the cloud intensity", 0.0, 1.0)
     sun_horizon_darkness: float = param(0.25, "how far the horizon colour is darkened towards black", 0.0, 1.0)
