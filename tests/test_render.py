@@ -10,14 +10,14 @@ import pytest
 
 from wgpu_ocean import cli
 from wgpu_ocean.camera import Camera
-from wgpu_ocean.frame import frame_uniforms, water_uniforms
+from wgpu_ocean.frame import frame_uniforms
 from wgpu_ocean.params import WaveParams, apply_overrides, default_scene
-from wgpu_ocean.passes.sky_cubemap import star_size
-from wgpu_ocean.projected_grid import grid_corners
+from wgpu_ocean.passes.composite import shading_uniforms
+from wgpu_ocean.passes.sky_cube import star_size
+from wgpu_ocean.passes.water_grid import grid_uniforms
 from wgpu_ocean.readback import SurfaceReadback
-from wgpu_ocean.reference import SurfaceReference
 from wgpu_ocean.renderer import Renderer
-from wgpu_ocean.waves import displace, displacement_bound
+from wgpu_ocean.waves import displace
 
 SIZE = 192
 
@@ -70,11 +70,12 @@ def test_gpu_surface_with_bumps_matches_float64_reference(renderer, position):
     origin = camera.origin[[0, 2]]
     xz = origin + np.random.default_rng(5).uniform(-150.0, 150.0, size=(800, 2))
     gpu_points = SurfaceReadback(renderer).positions(scene, xz)
-    reference = SurfaceReference(scene, camera, renderer.bump_heights).positions(xz - origin)
+    twin = renderer.surface.prepare(scene, camera)
+    reference = twin.positions(xz - origin)
     reference[:, [0, 2]] += origin
     assert np.max(np.abs(gpu_points - reference)) < POSITION_TOLERANCE
     # The bumps moved the points, and far more than the tolerance.
-    bump = SurfaceReference(scene, camera, renderer.bump_heights).bump(xz - origin)
+    bump = twin.bump(xz - origin)
     assert np.std(bump) > 100 * POSITION_TOLERANCE
 
 
@@ -113,9 +114,9 @@ def test_render_is_deterministic_and_finite(renderer, gpu):
     c = Renderer(SIZE, SIZE, ctx=gpu).render(scene)
     assert a.shape == (SIZE, SIZE, 4) and a.dtype == np.uint8
     assert a.tobytes() == b.tobytes() == c.tobytes()
-    camera = renderer.camera(scene)
-    corners = grid_corners(camera, displacement_bound(scene), SIZE)
-    for block in (frame_uniforms(scene, camera, SIZE, SIZE), water_uniforms(scene, camera, corners, scene.water.grid)):
+    frame = renderer.frame(scene)
+    assert frame.corners is not None
+    for block in (frame_uniforms(frame), frame.surface.uniforms(), shading_uniforms(frame), grid_uniforms(frame, 520)):
         for name in block.dtype.names:
             assert np.all(np.isfinite(block[name])), name
 
@@ -175,9 +176,10 @@ def test_star_cube_follows_the_sky_cube_size(renderer):
     """Each sky texel samples the stars once: their cube is the sky cube's size (a power of two, up to 2048)."""
     assert [star_size(n) for n in (64, 200, 256, 257, 2048)] == [64, 256, 256, 512, 2048]
     renderer.render(apply_overrides(default_scene(), ["sky.cubemap_size=128"]))
-    assert renderer.sky_cubemap.layers == (default_scene().sky.seed, 128)
+    sky = renderer.pass_named("sky_cubemap")
+    assert sky.layers == (default_scene().sky.seed, 128)
     renderer.render(default_scene())
-    assert renderer.sky_cubemap.layers == (default_scene().sky.seed, 256)
+    assert sky.layers == (default_scene().sky.seed, 256)
 
 
 def test_no_water_when_the_frustum_misses_it(renderer):
@@ -270,7 +272,8 @@ def test_changing_the_local_scale_renders_the_next_frame_right(renderer):
 
 def test_under_water_the_view_is_through_water(renderer):
     """Below the surface, 'nothing' is deep water lit by the sun, not the sky cube's lower half."""
-    from wgpu_ocean.frame import DEEP_TINT, sun_direction
+    from wgpu_ocean.frame import sun_direction
+    from wgpu_ocean.passes.composite import DEEP_TINT
 
     scene = apply_overrides(default_scene(), ["terrain.enabled=false", "camera.position=0,-3,70", "camera.pitch=-30"])
     camera = renderer.camera(scene)
@@ -368,18 +371,19 @@ def fake_context(adapter_type: str, max_buffer: int = 2**31 - 1):
 def test_size_budget_counts_every_target(monkeypatch):
     """Per texture: the padded bytes against max-buffer-size; on a CPU adapter, all targets against host memory."""
     from wgpu_ocean import renderer as module
+    from wgpu_ocean import targets
 
     module.check_size(fake_context("CPU"), 11584, 11584)  # rgba32float: 2,147,024,896 bytes, just under 2 GiB
-    with pytest.raises(ValueError, match="water G-buffer"):
+    with pytest.raises(ValueError, match="water_surface"):
         module.check_size(fake_context("CPU"), 11585, 11584)  # padded to 11648 columns: over
     with pytest.raises(ValueError, match="at most about 2048x2048"):
         module.check_size(fake_context("DiscreteGPU", max_buffer=2**26), 4096, 4096)
     # 1024x1024 at local scale 1: 40 bytes a pixel in targets, 8 more for the read-back.
-    monkeypatch.setattr(module, "available_host_memory", lambda: 48 * 2**20 - 1)
+    monkeypatch.setattr(targets, "available_host_memory", lambda: 48 * 2**20 - 1)
     with pytest.raises(ValueError, match="GiB of memory"):
         module.check_size(fake_context("CPU"), 1024, 1024)
     module.check_size(fake_context("DiscreteGPU"), 1024, 1024)  # GPU memory is not host memory: not counted
-    monkeypatch.setattr(module, "available_host_memory", lambda: 48 * 2**20)
+    monkeypatch.setattr(targets, "available_host_memory", lambda: 48 * 2**20)
     module.check_size(fake_context("CPU"), 1024, 1024)
 
 

@@ -20,9 +20,12 @@ import pytest
 
 from wgpu_ocean import waves as wavemath
 from wgpu_ocean.camera import Camera
-from wgpu_ocean.frame import frame_uniforms, water_uniforms
+from wgpu_ocean.frame import frame_uniforms
 from wgpu_ocean.params import WaveParams, apply_overrides, default_scene, param_specs
-from wgpu_ocean.projected_grid import grid_corners, grid_far, plane_uv
+from wgpu_ocean.passes.composite import shading_uniforms
+from wgpu_ocean.passes.water_grid import grid_uniforms
+from wgpu_ocean.projected_grid import grid_far, plane_uv
+from wgpu_ocean.surface import twin
 from wgpu_ocean.readback import SurfaceReadback
 from wgpu_ocean.reference import pixel_rays
 from wgpu_ocean.renderer import Renderer
@@ -69,8 +72,9 @@ def uv_of(corners: np.ndarray, xz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return plane_uv(corners, xz)
 
 
-def check_finite_uniforms(scene, camera, corners, width, height) -> None:
-    for block in (frame_uniforms(scene, camera, width, height), water_uniforms(scene, camera, corners, scene.water.grid)):
+def check_finite_uniforms(frame) -> None:
+    corners = frame.corners
+    for block in (frame_uniforms(frame), frame.surface.uniforms(), shading_uniforms(frame), grid_uniforms(frame, 80)):
         for name in block.dtype.names:
             value = np.asarray(block[name], dtype=np.float64)
             assert np.all(np.isfinite(value)), f"uniform {name} = {value}"
@@ -90,10 +94,11 @@ def sample_pixels(width: int, height: int, n: int = 24) -> tuple[np.ndarray, np.
     return px, py
 
 
-def check_grid_coverage(scene, camera, corners, width, height) -> int:
+def check_grid_coverage(frame) -> int:
     """Rays meeting the slab well below the horizon meet it inside the grid, and so does every rest
     point the waves can move there (a disc of the horizontal reach); returns how many rays were checked."""
-    bound, reach = wavemath.displacement_bound(scene), wavemath.horizontal_bound(scene)
+    camera, corners, width, height = frame.camera, frame.corners, frame.width, frame.height
+    bound, reach = frame.surface.vertical, frame.surface.horizontal
     around = reach * np.array([[math.cos(a), math.sin(a)] for a in np.linspace(0, 2 * math.pi, 12, endpoint=False)])
     limit = grid_far(camera, bound, height) / BELOW_HORIZON
     px, py = sample_pixels(width, height)
@@ -117,9 +122,9 @@ def check_grid_coverage(scene, camera, corners, width, height) -> int:
     return checked
 
 
-def check_depth_coverage(renderer, scene, camera, depth) -> int:
+def check_depth_coverage(frame, depth) -> int:
     """Pixels whose ray crosses the whole slab (from outside it) before the grid ends show water."""
-    bound = wavemath.displacement_bound(scene)
+    camera, bound = frame.camera, frame.surface.vertical
     eye = camera.local_position
     if abs(eye[1]) <= bound + camera.near:
         return 0  # inside the band the surface may be nearer than the near plane
@@ -138,16 +143,14 @@ def check_depth_coverage(renderer, scene, camera, depth) -> int:
 
 def check_case(renderer, scene, width=SIZE, height=SIZE) -> dict:
     renderer.resize(width, height)
-    camera = renderer.camera(scene)
-    corners = grid_corners(camera, wavemath.displacement_bound(scene), height, wavemath.horizontal_bound(scene))
-    check_finite_uniforms(scene, camera, corners, width, height)
+    frame = renderer.frame(scene)
+    check_finite_uniforms(frame)
     image = render_float(renderer, scene)
     assert np.all(np.isfinite(image)), f"{np.sum(~np.isfinite(image))} non-finite colour values"
     depth = renderer.read_depth()
     assert np.all(np.isfinite(depth)) and np.all(depth >= 0.0)
-    return {"corners": corners, "image": image, "depth": depth,
-            "rays": check_grid_coverage(scene, camera, corners, width, height),
-            "pixels": check_depth_coverage(renderer, scene, camera, depth)}
+    return {"corners": frame.corners, "image": image, "depth": depth, "rays": check_grid_coverage(frame),
+            "pixels": check_depth_coverage(frame, depth)}
 
 
 # -- huge animation times --------------------------------------------------------------------
@@ -162,7 +165,7 @@ def test_phases_uploaded_reduced(t):
     """The shader never sees a large argument: phases are in [0, 2 pi) whatever the time."""
     scene = apply_overrides(default_scene(), [f"time={t}", "camera.position=1000000,4,-300000"])
     camera = Camera.from_params(scene.camera, 1.0)
-    phases = water_uniforms(scene, camera, None, 65)["wave_b"][:, 1]
+    phases = twin(scene, camera).uniforms()["wave_b"][:, 1]
     assert np.all((phases >= 0.0) & (phases < 2 * math.pi + 1e-6))
 
 

@@ -1,7 +1,7 @@
-"""GPU read-back of the water surface: the shader's own surface_position() for chosen points.
+"""GPU read-back of the water surface: the surface model's own surface_position() for chosen points.
 
-The tests compare it with the float64 reference (waves.displace), so they check the very WGSL
-that the water geometry and the composite use (surface.wgsl), fed by the same uniform packing (frame.py).
+The tests compare it with the model's float64 twin, so they check the very WGSL chunk that the water
+geometry and the composite include, fed by the same uniform packing.
 """
 
 from __future__ import annotations
@@ -9,47 +9,46 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
-from .frame import water_uniforms, wave_count
+from .bindings import COMPUTE, Bindings, storage
 from .shaders import load_wgsl
 
 
 class SurfaceReadback:
     def __init__(self, renderer):
         self.renderer = renderer
+        surface = renderer.surface
         device = self.device = renderer.device
-        self.module = device.create_shader_module(code=load_wgsl("displace.wgsl"))
+        self.bindings = Bindings(surface.bindings, storage("rest", "array<vec2<f32>>"),
+                                 storage("displaced", "array<vec4<f32>>", writable=True), visibility=COMPUTE)
+        self.module = device.create_shader_module(code=load_wgsl(
+            "displace.wgsl", {"BINDINGS": self.bindings.wgsl(), "SURFACE_CHUNK": surface.chunk}))
+        self.layout = self.bindings.layout(device)
+        self.pipeline_layout = device.create_pipeline_layout(bind_group_layouts=[self.layout])
         self.pipelines = {}
-        self.uniforms = device.create_buffer(size=renderer.water.uniforms.size,
-                                             usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
 
-    def pipeline(self, waves: int):
-        """The read-back for ``waves`` active waves (a pipeline constant of surface.wgsl)."""
-        if waves not in self.pipelines:
-            self.pipelines[waves] = self.device.create_compute_pipeline(
-                layout="auto", compute={"module": self.module, "entry_point": "cs_main", "constants": {"wave_count": waves}})
-        return self.pipelines[waves]
+    def pipeline(self, constants: dict):
+        """The read-back for the surface's pipeline constants (its wave count, say)."""
+        key = tuple(sorted(constants.items()))
+        if key not in self.pipelines:
+            self.pipelines[key] = self.device.create_compute_pipeline(
+                layout=self.pipeline_layout,
+                compute={"module": self.module, "entry_point": "cs_main", "constants": constants})
+        return self.pipelines[key]
 
     def positions(self, scene, xz_world) -> np.ndarray:
         """World-space surface points (N, 3) for world rest positions ``xz_world`` (N, 2), as the GPU computes them."""
         camera = self.renderer.camera(scene)
         origin = camera.origin[[0, 2]]
         local = np.ascontiguousarray(np.asarray(xz_world, dtype=np.float64) - origin, dtype=np.float32)
-        device = self.device
-        device.queue.write_buffer(self.uniforms, 0, water_uniforms(scene, camera, None, scene.water.grid).tobytes())
+        surface, device = self.renderer.surface, self.device
+        state = surface.prepare(scene, camera)
+        surface.upload(state)
         rest = device.create_buffer_with_data(data=local, usage=wgpu.BufferUsage.STORAGE)
         out = device.create_buffer(size=len(local) * 16, usage=wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.COPY_SRC)
-        water = self.renderer.water
-        pipeline = self.pipeline(wave_count(scene))
-        group = device.create_bind_group(layout=pipeline.get_bind_group_layout(0), entries=[
-            {"binding": 0, "resource": {"buffer": self.uniforms}},
-            {"binding": 1, "resource": water.bump_sampler},
-            {"binding": 2, "resource": water.heightmap},
-            {"binding": 3, "resource": {"buffer": rest}},
-            {"binding": 4, "resource": {"buffer": out}},
-        ])
+        group = self.bindings.group(device, self.layout, {**surface.resources(), "rest": rest, "displaced": out})
         encoder = device.create_command_encoder()
         cpass = encoder.begin_compute_pass()
-        cpass.set_pipeline(pipeline)
+        cpass.set_pipeline(self.pipeline(surface.constants(state)))
         cpass.set_bind_group(0, group)
         cpass.dispatch_workgroups(-(-len(local) // 64))
         cpass.end()

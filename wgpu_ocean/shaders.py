@@ -1,7 +1,8 @@
 """WGSL loading: files from wgsl/, a light include step, and uniform layouts read from the WGSL.
 
 A line ``#include "name.wgsl"`` is replaced by that file (once per module, recursively), so the
-shared structs and helpers live in common.wgsl only. The uniform structs are declared once, in
+shared structs and helpers live in common.wgsl only; ``{{KEY}}`` placeholders are filled from a
+dict (generated binding blocks, layer lists, the constants of constants.py). The uniform structs are declared once, in
 WGSL; :func:`struct_dtype` computes their host layout from the WGSL alignment rules, so the Python
 side fills fields by name and cannot drift out of step with the shader.
 """
@@ -13,26 +14,35 @@ import re
 
 import numpy as np
 
+from . import constants
 from .resources import data_file
 
 _INCLUDE = re.compile(r'^\s*#include\s+"([\w./-]+)"\s*$', re.M)
+_PLACEHOLDER = re.compile(r"\{\{(\w+)\}\}")
 
 
 def load_wgsl(name: str, defines: dict[str, str] | None = None) -> str:
-    """The source of wgsl/``name`` with its includes expanded and ``{{KEY}}`` placeholders filled."""
+    """The source of wgsl/``name`` with ``{{KEY}}`` placeholders filled and includes expanded.
+
+    Placeholders are filled in each file before its includes are read, so an include may name a
+    placeholder (``#include "{{SURFACE_CHUNK}}"``: the surface model's chunk). ``SHARED_CONSTANTS``
+    (in common.wgsl) is always filled, from constants.py.
+    """
+    values = {"SHARED_CONSTANTS": constants.wgsl(), **(defines or {})}
     seen: set[str] = set()
+
+    def fill(text: str) -> str:
+        return _PLACEHOLDER.sub(lambda m: values.get(m.group(1), m.group(0)), text)
 
     def expand(filename: str) -> str:
         if filename in seen:
             return ""
         seen.add(filename)
-        text = data_file("wgsl", filename).read_text()
+        text = fill(data_file("wgsl", filename).read_text())
         return _INCLUDE.sub(lambda m: expand(m.group(1)), text)
 
     source = expand(name)
-    for key, value in (defines or {}).items():
-        source = source.replace("{{" + key + "}}", value)
-    leftover = re.search(r"\{\{(\w+)\}\}", source)
+    leftover = _PLACEHOLDER.search(source)
     if leftover:
         raise KeyError(f"{name}: placeholder {leftover.group(1)} has no value")
     return source
@@ -49,7 +59,7 @@ _TYPE_LAYOUT = {
     "vec4<u32>": (16, 16, np.uint32, (4,)),
     "mat4x4<f32>": (64, 16, np.float32, (4, 4)),
 }
-_ARRAY = re.compile(r"array<(vec4<f32>|mat4x4<f32>),\s*(\d+)>")
+_ARRAY = re.compile(r"array<(vec4<f32>|mat4x4<f32>),\s*(\w+)>")
 
 
 @functools.lru_cache(maxsize=None)
@@ -69,7 +79,7 @@ def struct_dtype(struct_name: str, filename: str = "common.wgsl") -> np.dtype:
         array = _ARRAY.fullmatch(wgsl_type)
         if array:
             size, align, base, shape = _TYPE_LAYOUT[array.group(1)]
-            count = int(array.group(2))
+            count = int(array.group(2)) if array.group(2).isdigit() else constants.WGSL[array.group(2)][1]
             size, shape = size * count, (count, *shape)
         else:
             size, align, base, shape = _TYPE_LAYOUT[wgsl_type]

@@ -1,6 +1,8 @@
 """Per-pass GPU times from timestamp queries, or the CPU time of the whole frame without them.
 
-Each render pass asks ``writes(name)`` for its ``timestamp_writes``: a begin and an end stamp.
+Each render (or compute) pass asks ``writes(name)`` for its ``timestamp_writes``: a begin and an
+end stamp. The timer is sized for the frame's passes (the renderer sums what each declares), and a
+frame that asks for more is an error, never a silently untimed pass.
 After the frame is submitted, ``read()`` waits for the GPU (a small buffer read-back) and sums
 end - begin per name (the sky cube's six faces add up to one entry). The stamps are nanoseconds
 (WebGPU's unit; on lavapipe the tick period is 1 ns, checked against a CPU clock by
@@ -12,19 +14,20 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
-MAX_PASSES = 16
 TICK_NS = 1.0
 
 
 class PassTimer:
-    def __init__(self, ctx):
+    def __init__(self, ctx, capacity: int):
+        """``capacity``: the most GPU passes one frame begins."""
         self.enabled = ctx.has("timestamp-query")
         self.device = ctx.device
+        self.capacity = capacity
         self.names: list[str] = []
         if self.enabled:
-            self.query_set = self.device.create_query_set(type=wgpu.QueryType.timestamp, count=2 * MAX_PASSES)
+            self.query_set = self.device.create_query_set(type=wgpu.QueryType.timestamp, count=2 * capacity)
             self.resolve_buffer = self.device.create_buffer(
-                size=16 * MAX_PASSES, usage=wgpu.BufferUsage.QUERY_RESOLVE | wgpu.BufferUsage.COPY_SRC)
+                size=16 * capacity, usage=wgpu.BufferUsage.QUERY_RESOLVE | wgpu.BufferUsage.COPY_SRC)
 
     @property
     def kind(self) -> str:
@@ -35,8 +38,11 @@ class PassTimer:
 
     def writes(self, name: str) -> dict | None:
         """``timestamp_writes`` for one render pass; passes of the same name add up."""
-        if not self.enabled or len(self.names) == MAX_PASSES:
+        if not self.enabled:
             return None
+        if len(self.names) == self.capacity:
+            raise RuntimeError(f"pass {name!r} is past the {self.capacity} GPU passes the timer was sized for "
+                               "(a pass's render_passes is too small)")
         i = len(self.names)
         self.names.append(name)
         return {"query_set": self.query_set, "beginning_of_pass_write_index": 2 * i,

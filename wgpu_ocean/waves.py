@@ -13,7 +13,6 @@ from dataclasses import dataclass
 import numpy as np
 
 TWO_PI = 2.0 * math.pi
-MAX_WAVES = 4
 
 
 @dataclass(frozen=True)
@@ -85,14 +84,3 @@ def common_period(waves, tolerance: float = 1e-9, limit: float = 1e7) -> float |
         if all(abs(s * period / TWO_PI - round(s * period / TWO_PI)) < tolerance for s in speeds):
             return period
     return None
-
-
-def displacement_bound(scene) -> float:
-    """The largest |y| the surface can reach: the slab the projected grid must cover."""
-    amplitudes = sum(w.amplitude for w in scene.waves)
-    return amplitudes + scene.water.bump_height + scene.water.bounce_amplitude
-
-
-def horizontal_bound(scene) -> float:
-    """The farthest the waves move a rest point sideways: sum of Q_i A_i with the uploaded Q_i."""
-    return sum(w.q * w.amplitude for w in prepare(scene.waves))

@@ -1,9 +1,13 @@
-// Shared by every pass: the uniform structs (the host reads their layout from this file, see
-// shaders.py), the sRGB encode, dithering, fog and the full-screen triangle.
+// Shared by every pass: the constants shared with Python, the Frame uniform struct (the host reads
+// its layout from here, see shaders.py), the sRGB encode, dithering, fog, depth to distance and the
+// full-screen triangle. Each other struct lives in the file of the pass (or chunk) that uses it.
 // Positions are camera-relative: the render origin is the camera's (x, 0, z), see camera.py.
 // Colours are display (sRGB-encoded) values everywhere, in uniforms, textures and targets, and
 // every layer mixes them as they are: the original drew into a plain 8-bit framebuffer and its
 // colours (tints, fog, the sky gradient) were chosen for that.
+
+// Numbers shared with Python (wgpu_ocean/constants.py).
+{{SHARED_CONSTANTS}}
 
 struct Frame {
     view_proj: mat4x4<f32>,
@@ -22,67 +26,6 @@ struct Frame {
     dither: f32,                // amplitude in 8-bit steps (0 turns it off)
     pixel_angle: f32,           // world size of a pixel at unit distance: 2 tan(fov / 2) / height
 }
-
-struct SkyLayers {
-    sun_dir: vec4<f32>,
-    fog_color: vec4<f32>,       // a = density
-    cloud_proportion: f32,
-    overcast: f32,
-    horizon_darkness: f32,
-    sun_shininess: f32,
-    sun_strength: f32,
-    face: u32,                  // cube face 0..5 in the order +X, -X, +Y, -Y, +Z, -Z
-    face_size: f32,
-    pad0: f32,
-}
-
-struct Water {
-    corners: array<vec4<f32>, 4>,   // homogeneous grid corners (x, 0, z, w) for uv (0,0) (1,0) (0,1) (1,1)
-    wave_a: array<vec4<f32>, 4>,    // direction x, direction z, amplitude, frequency
-    wave_b: array<vec4<f32>, 4>,    // uploaded steepness Q / (w A N), phase at the origin (rad), 0, 0
-    bump: vec4<f32>,                // uv offset of the origin (2), sample scale, displacement scale
-    deep_color: vec4<f32>,
-    shallow_color: vec4<f32>,
-    bounce: f32,                    // vertical offset this frame
-    clarity: f32,
-    tint_depth: f32,                // fractions of Frame.far
-    soft_edge_depth: f32,
-    grid_n: u32,                    // vertices per side
-    view: u32,                      // what the composite writes for water: VIEW_* below
-    vertex_normals: u32,            // 1: the original's per-vertex finite-difference normals (the
-                                    // composite's copy; water.wgsl has it as a pipeline constant)
-    underwater: u32,                // 1: the eye is below the surface
-    visibility: f32,                // under water: distance (fractions of Frame.far) light falls to 1/e
-    grid_stride: u32,               // vertex ids per grid row, >= grid_n (see passes/water.py)
-}
-
-// Water.view: the shaded water, or one of its inputs shown opaque (the debug views).
-const VIEW_SHADED: u32 = 0u;
-const VIEW_NORMALS: u32 = 1u;   // world normal as colour, n * 0.5 + 0.5
-const VIEW_FRESNEL: u32 = 2u;   // the Fresnel factor as grey
-const VIEW_ALPHA: u32 = 3u;     // the soft-edge alpha as grey
-
-// One scene mesh (terrain or OBJ): world = anchor + scale * local, made camera-relative on the CPU.
-struct Model {
-    offset: vec4<f32>,          // anchor - camera origin (float64 on the CPU), w unused
-    scale: vec4<f32>,           // per-axis scale of the local vertices, w unused
-    color: vec4<f32>,           // a = 1: flat colour rgb, a = 0: terrain bands by height and slope
-    terrain_height: f32,        // world height the bands are fractions of
-    pad0: f32,
-    pad1: f32,
-    pad2: f32,
-}
-
-// One variant of the scene-object draw: main, local reflection, local refraction, depth pre-pass.
-struct ObjectPass {
-    scale: vec4<f32>,           // applied to world positions: (1, -1, 1) mirror, (1, 0.75, 1) refraction
-    clip_side: f32,             // keep side * world y >= 0 (before the scale); 0 keeps everything
-    pad0: f32,
-    pad1: f32,
-    pad2: f32,
-}
-
-const PI: f32 = 3.14159265358979;
 
 // The sRGB encode, for the cloud layer's intensity (the original's cloud shader applies it to a luma).
 fn linear_to_srgb(c: vec3<f32>) -> vec3<f32> {
@@ -114,10 +57,17 @@ fn fog_amount(frame: Frame, distance: f32) -> f32 {
     return t * frame.fog_color.a;
 }
 
-// One triangle that covers the whole viewport: vertex ids 0, 1, 2.
-fn fullscreen_position(vertex_index: u32) -> vec4<f32> {
+// One triangle that covers the whole viewport (vertex ids 0, 1, 2), at depth 0: the vertex entry
+// of every full-screen pass.
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) vertex_index: u32) -> @builtin(position) vec4<f32> {
     let uv = vec2<f32>(f32((vertex_index << 1u) & 2u), f32(vertex_index & 2u));
     return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+}
+
+// View distance of a depth-buffer value: reversed-Z with an infinite far plane stores near / distance.
+fn view_distance(frame: Frame, depth: f32) -> f32 {
+    return frame.near / max(depth, 1e-30);
 }
 
 // World direction of a cube-face texel (the Vulkan/WebGPU face convention, as assets.py).
@@ -138,8 +88,6 @@ fn cube_direction(face: u32, uv: vec2<f32>) -> vec3<f32> {
 
 // The water G-buffer (rgba32float): rest position xz, the water's depth, and (vertex_normals)
 // the normal's xz packed in 12 bits each. A cleared texel (x = NO_WATER): no water there.
-const NO_WATER: f32 = 3.0e38;
-
 fn pack_normal_xz(n: vec2<f32>) -> f32 {
     let q = round(clamp(n * 0.5 + 0.5, vec2<f32>(0.0), vec2<f32>(1.0)) * 4095.0);
     return q.x * 4096.0 + q.y;  // an integer below 2^24: exact in float32

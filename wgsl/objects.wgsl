@@ -6,9 +6,27 @@
 // of the water plane to keep, by a hardware clip distance or, without that feature, a discard.
 #include "common.wgsl"
 
-@group(0) @binding(0) var<uniform> frame: Frame;
-@group(0) @binding(1) var<uniform> pass_info: ObjectPass;
-@group(1) @binding(0) var<uniform> model: Model;
+// One scene mesh (terrain or OBJ): world = anchor + scale * local, made camera-relative on the CPU.
+struct Model {
+    offset: vec4<f32>,          // anchor - camera origin (float64 on the CPU), w unused
+    scale: vec4<f32>,           // per-axis scale of the local vertices, w unused
+    color: vec4<f32>,           // a = 1: flat colour rgb, a = 0: terrain bands by height and slope
+    terrain_height: f32,        // world height the bands are fractions of
+    pad0: f32,
+    pad1: f32,
+    pad2: f32,
+}
+
+// One variant of the scene-object draw: main, local reflection, local refraction, depth pre-pass.
+struct ObjectPass {
+    scale: vec4<f32>,           // applied to world positions: (1, -1, 1) mirror, (1, 0.75, 1) refraction
+    clip_side: f32,             // keep side * world y >= 0 (before the scale); 0 keeps everything
+    pad0: f32,
+    pad1: f32,
+    pad2: f32,
+}
+
+{{BINDINGS}}
 
 // True where the adapter lacks clip-distances: the fragment discards instead.
 override discard_clip: bool = false;

@@ -5,14 +5,27 @@
 // shading here would run several times per pixel.
 #include "common.wgsl"
 
-@group(0) @binding(0) var<uniform> frame: Frame;
-@group(0) @binding(1) var<uniform> water: Water;
-@group(0) @binding(2) var bump_sampler: sampler;
-@group(0) @binding(3) var heightmap: texture_2d<f32>;
+// The projected grid (projected_grid.py): homogeneous rest-plane corners for uv (0,0) (1,0) (0,1) (1,1).
+struct Grid {
+    corners: array<vec4<f32>, 4>,
+    grid_n: u32,                    // vertices per side
+    grid_stride: u32,               // vertex ids per grid row, >= grid_n (see vertex_order.py)
+    pad0: u32,
+    pad1: u32,
+}
 
-#include "surface.wgsl"
+{{BINDINGS}}
 
-// The original's finite-difference vertex normals: a pipeline constant, as wave_count (surface.wgsl),
+#include "{{SURFACE_CHUNK}}"
+
+// Rest position of grid vertex (u, v): the homogeneous corners interpolated, then divided.
+fn grid_rest_position(uv: vec2<f32>) -> vec2<f32> {
+    let c = grid.corners;
+    let h = mix(mix(c[0], c[1], uv.x), mix(c[2], c[3], uv.x), uv.y);
+    return h.xz / h.w;
+}
+
+// The original's finite-difference vertex normals: a pipeline constant, as the surface's wave_count,
 // since a branch on a uniform here would make lavapipe recompile the vertex shader at every draw.
 override vertex_normals: bool;
 
@@ -23,7 +36,7 @@ struct VertexOut {
 }
 
 fn grid_uv(column: f32, row: f32) -> vec2<f32> {
-    return vec2<f32>(column, row) / f32(water.grid_n - 1u);
+    return vec2<f32>(column, row) / f32(grid.grid_n - 1u);
 }
 
 // The original's normal: central differences of the displaced neighbours one grid step away.
@@ -38,8 +51,8 @@ fn vertex_normal(column: f32, row: f32) -> vec3<f32> {
 
 @vertex
 fn vs_main(@builtin(vertex_index) vertex_index: u32) -> VertexOut {
-    let column = f32(vertex_index % water.grid_stride);
-    let row = f32(vertex_index / water.grid_stride);
+    let column = f32(vertex_index % grid.grid_stride);
+    let row = f32(vertex_index / grid.grid_stride);
     let xz = grid_rest_position(grid_uv(column, row));
     var out: VertexOut;
     out.clip = frame.view_proj * vec4<f32>(surface_position(xz), 1.0);

@@ -17,12 +17,13 @@ from ..io import check_output, write_text
 from ..params import apply_overrides
 from .harness import CreationCounter, FlatFloor, print_times, time_frames
 from .plots import plot_sweeps
-from .savings import SAVINGS, saving_off
+from .savings import SAVINGS, always_running, saving_off
 from .memory import print_soak, soak
 from .sweeps import SWEEPS, run_sweep, sweep_markdown
 
 # The original's cost choices; its sky was also re-rendered every frame (see run()).
 FAITHFUL = ["sky.cubemap_size=2048", "water.grid=513", "water.vertex_normals=true"]
+EVERY_FRAME_SKY = {"sky_cubemap"}  # the original re-rendered its sky every frame
 FAITHFUL_LABEL = "sky every frame at 2048, 513 grid, finite-difference vertex normals"
 
 
@@ -72,11 +73,9 @@ def run(args, scene) -> int:
     floor = FlatFloor(renderer.device, width, height)
     for _ in range(3):
         floor.frame_ms()
-    cube = renderer.sky_cubemap
     # The original re-rendered the sky every frame.
-    every_frame_sky = (lambda r: cube.invalidate()) if args.preset == "faithful" else None
-    main = time_frames(renderer, scene, args.frames, args.warmup, "frame", per_frame=every_frame_sky, floor=floor,
-                       counter=counter)
+    with always_running(renderer, EVERY_FRAME_SKY if args.preset == "faithful" else set()):
+        main = time_frames(renderer, scene, args.frames, args.warmup, "frame", floor=floor, counter=counter)
     ratio = main["frame_ms"]["median"] / main["floor_ms"]["median"]
     report = {"adapter": renderer.ctx.description, "size": [width, height], "frames": args.frames, "timing": timing,
               "frame_ms": main["frame_ms"], "passes": main["passes"], "floor_ms": main["floor_ms"],
@@ -102,8 +101,8 @@ def run(args, scene) -> int:
             print(f"| {name} | {s['on_ms']:.1f} | {s['off_ms']:.1f} | {s['created_on']:.0f} | {s['created_off']:.0f} |")
     if args.compare_faithful and args.preset != "faithful":
         faithful = apply_overrides(scene, FAITHFUL)
-        f = time_frames(renderer, faithful, args.frames, args.warmup, "preset faithful",
-                        per_frame=lambda r: cube.invalidate())
+        with always_running(renderer, EVERY_FRAME_SKY):
+            f = time_frames(renderer, faithful, args.frames, args.warmup, "preset faithful")
         report["faithful_frame_ms"] = f["frame_ms"]
         print_times(f"preset faithful ({FAITHFUL_LABEL})", f["frame_ms"])
 

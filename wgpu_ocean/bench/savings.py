@@ -10,11 +10,21 @@ SAVINGS = ("sky cache", "zero-amplitude waves skipped", "no per-frame object cre
 
 
 @contextlib.contextmanager
+def always_running(renderer, names):
+    """The named passes run every frame, needed or not (their saving off); restored afterwards."""
+    saved, renderer.always_run = renderer.always_run, set(names)
+    try:
+        yield
+    finally:
+        renderer.always_run = saved
+
+
+@contextlib.contextmanager
 def saving_off(renderer, name: str, scene):
     """Yield (scene with the saving on, the same with it off, per-frame hook for off); restores the renderer."""
     if name == "sky cache":
-        cube = renderer.sky_cubemap
-        yield scene, scene, lambda r: cube.invalidate()
+        with always_running(renderer, {"sky_cubemap"}):
+            yield scene, scene, None
     elif name == "zero-amplitude waves skipped":
         # Tiny but non-zero amplitudes keep the idle waves in the shader's loop.
         idle = [f"waves.{i}.amplitude=1e-12" for i, w in enumerate(scene.waves) if w.amplitude == 0.0]
@@ -23,22 +33,14 @@ def saving_off(renderer, name: str, scene):
     elif name == "no per-frame object creation":
         yield scene, scene, _rebind_every_frame
     elif name == "pass skipping":
-        from ..passes import depth_prepass, reflection, refraction
-
-        saved = [(m, m.needed) for m in (reflection, refraction, depth_prepass)]
-        for m, _ in saved:
-            m.needed = lambda objects: True
         # Measured without scene objects: with them every pass is needed anyway.
         bare = apply_overrides(scene, ["terrain.enabled=false"])
-        try:
+        with always_running(renderer, {"reflection", "refraction", "depth_prepass"}):
             yield bare, bare, None
-        finally:
-            for m, needed in saved:
-                m.needed = needed
     else:
         raise ValueError(name)
 
 
 def _rebind_every_frame(renderer) -> None:
     """What a naive frame does: build its bind groups again."""
-    renderer.composite.forget_targets()
+    renderer.pass_named("composite").groups.clear()

@@ -12,10 +12,9 @@ import math
 
 import numpy as np
 
-from .. import waves as wavemath
 from ..colour import srgb_to_linear
 from ..params import apply_overrides
-from ..reference import SurfaceReference, pixel_rays, ray_surface_distance
+from ..reference import pixel_rays, ray_surface_distance
 from .harness import read_image, render_frame, time_frames
 
 SWEEPS = {
@@ -59,8 +58,8 @@ def geometric_error(renderer, scene, samples: int = GEOMETRY_SAMPLES) -> dict:
     gx, gy, z = gx[keep], gy[keep], z[keep]
     dirs = pixel_rays(camera, w, h, gx + 0.5, gy + 0.5)
     rendered = camera.near / z / (dirs @ camera.forward)
-    reference = SurfaceReference(scene, camera)
-    exact = ray_surface_distance(reference, camera.local_position, dirs, wavemath.displacement_bound(scene))
+    reference = renderer.surface.prepare(scene, camera)
+    exact = ray_surface_distance(reference, camera.local_position, dirs, reference.vertical)
     ok = np.isfinite(exact)
     err = np.abs(rendered - exact)[ok]
     points = camera.local_position[None] + exact[ok, None] * dirs[ok]

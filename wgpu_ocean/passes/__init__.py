@@ -1,0 +1,22 @@
+"""The frame, as the list of passes it runs, in order (each module says what its pass reads and
+writes, when it runs and why it is a pass of its own). The renderer builds one of each with the
+shared resources (base.Shared) and runs those the frame needs; adding a pass is a module, a WGSL
+file and a line here.
+"""
+
+from .composite import CompositePass
+from .debug import TargetViewPass
+from .depth_prepass import DepthPrepass
+from .local import LocalPass
+from .main import MainPass
+from .sky_cube import SkyCubePass
+
+PASSES = (
+    SkyCubePass,                              # sky_cube          when the sky or fog changed
+    LocalPass.variant("reflection"),          # local_reflection  when an object rises above the water
+    LocalPass.variant("refraction"),          # local_refraction  when an object reaches below it
+    DepthPrepass,                             # scene_depth       when there are objects
+    MainPass,                                 # colour, water_surface, depth: the objects and the water grid
+    CompositePass,                            # colour: the water's layers and the sky, once per pixel
+    TargetViewPass,                           # colour: a target instead of the frame (target views)
+)

@@ -1,95 +1,118 @@
-"""Composite pass: the water's nine shading layers and the sky, one full-screen triangle.
+"""Composite pass: the water's shading layers and the sky, once per pixel.
 
-Reads: the water G-buffer, the main depth (attached read-only: it selects the pixels), the depth pre-pass, the
-local reflection and refraction targets (1x1 "nothing" stand-ins when skipped), the sky cube,
-the heightmap. Writes: the colour target, blended over the objects the main pass drew.
-Runs: every frame, after the main pass. A pass of its own because shading once per pixel here
-costs a fraction of shading the grid's pixel-sized triangles (see wgsl/water.wgsl), and because
-it reads what the main pass wrote.
+Reads: ``water_surface`` (the G-buffer), ``depth`` (attached read-only: it selects the pixels),
+``scene_depth``, ``local_reflection`` and ``local_refraction`` (1x1 stand-ins when skipped),
+``sky_cube``, and the surface model's chunk and resources. Writes: ``colour``, blended over the
+objects the main pass drew. Runs: whenever the frame shows the scene. A pass of its own because
+shading once per pixel here costs a fraction of shading the grid's pixel-sized triangles (see
+wgsl/water.wgsl), and because it reads what the main pass wrote.
+
+The water's shading is :data:`LAYERS`, in order: each a WGSL chunk ``wgsl/layers/NAME.wgsl``
+defining ``layer_NAME(w: ptr<function, WaterPixel>)``, which reads what the layers before it
+wrote into the pixel's state and adds its own, plus the bindings it samples. A new layer (foam,
+say) is a file and a line here; a water debug view is a line in views.py.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
+import numpy as np
 import wgpu
 
-from ..shaders import load_wgsl
-from .main_pass import ALPHA_BLEND, DEPTH_FORMAT
+from .. import views
+from ..bindings import Bindings, sampler, texture, uniform
+from ..shaders import struct_dtype
+from .base import ALPHA_BLEND, SCENE_VIEWS, Pass, depth_state
 
-NAME = "composite"
-FRAGMENT = wgpu.ShaderStage.FRAGMENT
+# The original's tint colours (display values, as every colour the shaders see).
+DEEP_TINT = (0.0, 0.341, 0.482)
+SHALLOW_TINT = (0.3, 0.941, 0.903)
 
 
-class Composite:
-    def __init__(self, device, color_format, frame_buffer, water, sky_sampler):
-        self.device = device
-        self.frame_buffer, self.water, self.sky_sampler = frame_buffer, water, sky_sampler
-        module = device.create_shader_module(code=load_wgsl("composite.wgsl"))
+@dataclass(frozen=True)
+class Layer:
+    name: str
+    doc: str
+    bindings: tuple = ()
 
-        def texture(binding, sample_type="float", dimension="2d"):
-            return {"binding": binding, "visibility": FRAGMENT,
-                    "texture": {"sample_type": sample_type, "view_dimension": dimension}}
 
-        self.layout = device.create_bind_group_layout(entries=[
-            {"binding": 0, "visibility": FRAGMENT, "buffer": {"type": "uniform"}},
-            {"binding": 1, "visibility": FRAGMENT, "buffer": {"type": "uniform"}},
-            {"binding": 2, "visibility": FRAGMENT, "sampler": {"type": "filtering"}},
-            texture(3),
-            {"binding": 4, "visibility": FRAGMENT, "sampler": {"type": "filtering"}},
-            texture(5, dimension="cube"),
-            texture(6), texture(7), texture(8, "depth"),
-            texture(9, "unfilterable-float"),
-        ])
-        self.module, self.color_format = module, color_format
-        self.pipeline_layout = device.create_pipeline_layout(bind_group_layouts=[self.layout])
+LAYERS = (
+    Layer("tint", "shallow to deep by the depth behind the water, dimmed at night"),
+    Layer("refraction", "the local refraction target, bent by the normal", (texture("local_refraction"),)),
+    Layer("clarity", "the refracted scene through the tint, by clarity and depth"),
+    Layer("sky_reflection", "the sky cube in the reflected direction", (sampler("sky_sampler"), texture("sky_cube", "cube"))),
+    Layer("sun", "the sun's highlight around the reflected direction"),
+    Layer("local_reflection", "the local reflection target over the sky", (texture("local_reflection"),)),
+    Layer("fresnel", "Schlick Fresnel (F0 = 0.02) between transmission and reflection"),
+    Layer("soft_edges", "alpha fading out where the water meets geometry"),
+    Layer("fog", "towards the fog colour with distance"),
+)
+
+
+def shading_uniforms(frame) -> np.ndarray:
+    u = np.zeros((), dtype=struct_dtype("Shading", "composite.wgsl"))
+    water = frame.scene.water
+    u["deep_color"], u["shallow_color"] = (*DEEP_TINT, 1.0), (*SHALLOW_TINT, 1.0)
+    u["clarity"], u["tint_depth"], u["soft_edge_depth"] = water.clarity, water.tint_depth, water.soft_edge_depth
+    u["visibility"] = water.visibility
+    u["view"] = views.water_view_id(frame.view.name)
+    u["vertex_normals"] = int(water.vertex_normals)
+    u["underwater"] = int(frame.underwater)
+    return u
+
+
+class CompositePass(Pass):
+    name = "composite"
+    shows = SCENE_VIEWS
+
+    def __init__(self, shared, layers=LAYERS):
+        super().__init__(shared)
+        surface = shared.surface
+        self.bindings = Bindings(
+            uniform("frame", "Frame"), uniform("shading", "Shading"), surface.bindings,
+            sampler("sky_sampler"), texture("sky_cube", "cube"), texture("scene_depth", sample="depth"),
+            texture("water_surface", sample="unfilterable-float"), *(layer.bindings for layer in layers),
+        )
+        self.module = self.shader("composite.wgsl", {
+            "SURFACE_CHUNK": surface.chunk,
+            "LAYERS": "\n".join(f'#include "layers/{layer.name}.wgsl"' for layer in layers),
+            "LAYER_CALLS": "\n".join(f"    layer_{layer.name}(w);" for layer in layers),
+            "VIEW_SWITCH": views.wgsl_view_switch(),
+        })
+        self.groups = self.group_cache()
+        self.buffer = self.device.create_buffer(size=struct_dtype("Shading", "composite.wgsl").itemsize,
+                                                usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
         self.pipelines = {}
-        self.groups = {}
 
-    def pipelines_for(self, wave_count: int) -> list:
-        """The sky and water draws for ``wave_count`` waves (a pipeline constant, see surface.wgsl)."""
-        if wave_count not in self.pipelines:
+    def pipelines_for(self, constants: dict) -> list:
+        """The sky and water draws for the surface's pipeline constants, built on first use."""
+        key = tuple(sorted(constants.items()))
+        if key not in self.pipelines:
             # The full-screen triangle lies at depth 0: "greater-equal" keeps the cleared (empty) pixels,
             # "less" every pixel the main pass drew into.
-            self.pipelines[wave_count] = [
+            self.pipelines[key] = [
                 self.device.create_render_pipeline(
                     label=f"composite {entry}", layout=self.pipeline_layout,
-                    vertex={"module": self.module, "entry_point": "vs_main"},
-                    fragment={"module": self.module, "entry_point": entry, "constants": {"wave_count": wave_count},
-                              "targets": [{"format": self.color_format, "blend": ALPHA_BLEND}]},
+                    vertex={"module": self.module, "entry_point": "vs_fullscreen"},
+                    fragment={"module": self.module, "entry_point": entry, "constants": constants,
+                              "targets": [{"format": self.shared.color_format, "blend": ALPHA_BLEND}]},
                     primitive={"topology": "triangle-list"},
-                    depth_stencil={"format": DEPTH_FORMAT, "depth_write_enabled": False, "depth_compare": compare},
+                    depth_stencil=depth_state(False, compare),
                 )
                 for entry, compare in (("fs_sky", "greater-equal"), ("fs_water", "less"))
             ]
-        return self.pipelines[wave_count]
+        return self.pipelines[key]
 
-    def bind_group(self, sky_cube, reflection, refraction, scene_depth, surface):
-        """The bind group over these views, built once per combination (targets change only on resize)."""
-        views = (sky_cube, reflection, refraction, scene_depth, surface)
-        key = tuple(id(v) for v in views)
-        if key not in self.groups:
-            water = self.water
-            group = self.device.create_bind_group(layout=self.layout, entries=[
-                {"binding": 0, "resource": {"buffer": self.frame_buffer}},
-                {"binding": 1, "resource": {"buffer": water.uniforms}},
-                {"binding": 2, "resource": water.bump_sampler},
-                {"binding": 3, "resource": water.heightmap},
-                {"binding": 4, "resource": self.sky_sampler},
-                *({"binding": b, "resource": v} for b, v in zip(range(5, 10), views)),
-            ])
-            self.groups[key] = (group, views)  # the views stay alive while their id is a key
-        return self.groups[key][0]
-
-    def forget_targets(self) -> None:
-        self.groups = {}
-
-    def record(self, encoder, color_view, depth_view, group, wave_count: int, timer) -> None:
+    def record(self, encoder, frame, targets, timer) -> None:
+        self.device.queue.write_buffer(self.buffer, 0, shading_uniforms(frame).tobytes())
         rpass = encoder.begin_render_pass(
-            color_attachments=[{"view": color_view, "load_op": "load", "store_op": "store"}],
-            depth_stencil_attachment={"view": depth_view, "depth_read_only": True},
-            timestamp_writes=timer.writes(NAME),
+            color_attachments=[{"view": targets.write("colour"), "load_op": "load", "store_op": "store"}],
+            depth_stencil_attachment={"view": targets.write("depth"), "depth_read_only": True},
+            timestamp_writes=timer.writes(self.name),
         )
-        rpass.set_bind_group(0, group)
-        for pipeline in self.pipelines_for(wave_count):
+        rpass.set_bind_group(0, self.bind_group(targets, shading=self.buffer))
+        for pipeline in self.pipelines_for(self.shared.surface.constants(frame.surface)):
             rpass.set_pipeline(pipeline)
             rpass.draw(3)
         rpass.end()

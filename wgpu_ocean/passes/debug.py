@@ -1,72 +1,59 @@
-"""Debug views that replace the frame by one intermediate target, full screen.
+"""Target views: one intermediate target shown full screen instead of the frame.
 
-Reads: the local reflection target (``reflection``), the local refraction target
-(``refraction``) or the depth pre-pass (``depth``); the 1x1 stand-in when that pass was
-skipped, so the view then shows nothing (black). Writes: the colour target (for the two colour
-views its alpha is the target's coverage). Runs: instead of the main pass, when
-``Renderer.view_mode`` is one of these. A separate pass because it draws none of the scene.
+Reads: the target the view names (views.TARGET_VIEWS: the local reflection or refraction, the
+depth pre-pass), or its 1x1 stand-in when its writer was skipped, so the view shows nothing
+(black). Writes: ``colour`` (for a colour target its alpha is the target's coverage). Runs: when
+the frame's view is a target view, instead of the main pass and the composite. A pass of its own
+because it draws none of the scene.
 
-The other views (``normals``, ``fresnel``, ``alpha``) are the main pass with the water showing that
-quantity (Water.view in wgsl/common.wgsl), so they need no pass of their own.
+The water views (normals, fresnel, alpha) are the composite showing that quantity instead of the
+shaded water (views.py), so they need no pass of their own.
 """
 
 from __future__ import annotations
 
-from ..shaders import load_wgsl
+from .. import views
+from ..bindings import Bindings, texture, uniform
+from .base import TARGET_VIEWS, Pass
 
-NAME = "debug"
-VIEWS = ("reflection", "refraction", "depth")
 
+class TargetViewPass(Pass):
+    name = "debug"
+    shows = TARGET_VIEWS
+    bindings = Bindings(uniform("frame", "Frame"), texture("color_source", sample="unfilterable-float"),
+                        texture("depth_source", sample="depth"))
 
-class DebugView:
-    def __init__(self, device, color_format, frame_buffer, nothing_color, nothing_depth):
-        module = device.create_shader_module(code=load_wgsl("debug.wgsl"))
-        self.device = device
-        self.frame_buffer = frame_buffer
-        self.nothing = (nothing_color, nothing_depth)
-        self.layout = device.create_bind_group_layout(entries=[
-            {"binding": 0, "visibility": "FRAGMENT", "buffer": {"type": "uniform"}},
-            {"binding": 1, "visibility": "FRAGMENT", "texture": {"sample_type": "unfilterable-float"}},
-            {"binding": 2, "visibility": "FRAGMENT", "texture": {"sample_type": "depth"}},
-        ])
-        layout = device.create_pipeline_layout(bind_group_layouts=[self.layout])
+    def __init__(self, shared):
+        super().__init__(shared)
+        module = self.shader("debug.wgsl")
+        self.groups = self.group_cache()
         self.pipelines = {
-            entry: device.create_render_pipeline(
-                label=f"debug {entry}", layout=layout,
-                vertex={"module": module, "entry_point": "vs_main"},
-                fragment={"module": module, "entry_point": entry, "targets": [{"format": color_format}]},
+            entry: self.device.create_render_pipeline(
+                label=f"debug {entry}", layout=self.pipeline_layout,
+                vertex={"module": module, "entry_point": "vs_fullscreen"},
+                fragment={"module": module, "entry_point": entry, "targets": [{"format": shared.color_format}]},
                 primitive={"topology": "triangle-list"},
             )
             for entry in ("fs_color", "fs_depth")
         }
-        self.groups = {}
 
-    def forget_targets(self) -> None:
-        """Drop bind groups naming targets that Renderer.resize replaced."""
-        self.groups = {}
+    @property
+    def reads(self) -> tuple[str, ...]:
+        return tuple(v.target for v in views.TARGET_VIEWS)
 
-    def _group(self, color, depth):
-        key = (id(color), id(depth))
-        if key not in self.groups:
-            self.groups[key] = (self.device.create_bind_group(layout=self.layout, entries=[
-                {"binding": 0, "resource": {"buffer": self.frame_buffer}},
-                {"binding": 1, "resource": color},
-                {"binding": 2, "resource": depth},
-            ]), color, depth)
-        return self.groups[key][0]
-
-    def record(self, encoder, view: str, source, color_view, timer) -> None:
-        """Show ``source`` (the view of the target ``view`` names) in ``color_view``."""
-        color, depth = self.nothing
-        if view == "depth":
-            depth = source
-        else:
-            color = source
+    def record(self, encoder, frame, targets, timer) -> None:
+        name = frame.view.target
+        depth = targets.targets.specs[name].is_depth
+        shown = targets.read(name)
+        resources = {**self.shared.resources(),
+                     "color_source": targets.targets.stand_ins[False] if depth else shown,
+                     "depth_source": shown if depth else targets.targets.stand_ins[True]}
         rpass = encoder.begin_render_pass(
-            color_attachments=[{"view": color_view, "load_op": "clear", "store_op": "store", "clear_value": (0, 0, 0, 1)}],
-            timestamp_writes=timer.writes(NAME),
+            color_attachments=[{"view": targets.write("colour"), "load_op": "clear", "store_op": "store",
+                                "clear_value": (0, 0, 0, 1)}],
+            timestamp_writes=timer.writes(self.name),
         )
-        rpass.set_pipeline(self.pipelines["fs_depth" if view == "depth" else "fs_color"])
-        rpass.set_bind_group(0, self._group(color, depth))
+        rpass.set_pipeline(self.pipelines["fs_depth" if depth else "fs_color"])
+        rpass.set_bind_group(0, self.groups.get(self.device, resources, self.name))
         rpass.draw(3)
         rpass.end()

@@ -1,28 +1,32 @@
 """Depth pre-pass: the scene objects' depth alone, into a screen-sized depth texture.
 
-Reads: the scene objects (objects.py, variant "depth") and the frame uniforms. Writes: the
-scene depth (depth32float, reversed-Z infinite, cleared to 0 = nothing behind), which the water
-samples to get the depth delta behind each of its pixels (tint, clarity, soft edges).
-Runs: when the scene has any object; else the water binds the 1x1 stand-in (infinitely deep).
-A separate pass because the water cannot sample the depth attachment of the pass it draws in
+Reads: the scene objects (objects.py, variant "depth") and the frame uniforms. Writes:
+``scene_depth`` (depth32float, reversed-Z infinite, cleared to 0 = nothing behind), which the
+composite samples for the depth delta behind each water pixel (tint, clarity, soft edges).
+Runs: when the scene has any object; else the composite reads the 1x1 stand-in (infinitely deep).
+A pass of its own because the water cannot sample the depth attachment of the pass it draws in
 (a read/write hazard); a pre-pass target is the cheap, portable way round.
 """
 
 from __future__ import annotations
 
-NAME = "depth_prepass"
+from ..targets import DEPTH_FORMAT, TargetSpec
+from .base import Pass
 
 
-def needed(objects) -> bool:
-    return bool(objects.placements)
+class DepthPrepass(Pass):
+    name = "depth_prepass"
+    writes = (TargetSpec("scene_depth", DEPTH_FORMAT, "screen"),)
 
+    def needed(self, frame) -> bool:
+        return frame.has_objects
 
-def record(encoder, objects, depth_view, timer) -> None:
-    rpass = encoder.begin_render_pass(
-        color_attachments=[],
-        depth_stencil_attachment={"view": depth_view, "depth_load_op": "clear", "depth_store_op": "store",
-                                  "depth_clear_value": 0.0},
-        timestamp_writes=timer.writes(NAME),
-    )
-    objects.draw(rpass, "depth")
-    rpass.end()
+    def record(self, encoder, frame, targets, timer) -> None:
+        rpass = encoder.begin_render_pass(
+            color_attachments=[],
+            depth_stencil_attachment={"view": targets.write("scene_depth"), "depth_load_op": "clear",
+                                      "depth_store_op": "store", "depth_clear_value": 0.0},
+            timestamp_writes=timer.writes(self.name),
+        )
+        self.shared.objects.draw(rpass, "depth")
+        rpass.end()

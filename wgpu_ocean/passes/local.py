@@ -1,17 +1,49 @@
-"""What the two local passes (reflection.py, refraction.py) share: one render pass of the scene
-objects in a variant, into a colour target cleared to alpha 0 (alpha 0 = nothing there) with its
-own depth. The variants themselves (scale, clip side, winding) are in objects.py.
+"""Local reflection and refraction passes: the scene objects seen in and through the water.
+
+    reflection   the objects mirrored in the plane y = 0 (world scale (1, -1, 1), winding flipped,
+                 shaded with the unmirrored normal), clipped to the half-space above the water
+    refraction   the objects' part under the water squashed by (1, 0.75, 1) (the original's cheap
+                 stand-in for the bending of rays at the surface), clipped to below it
+
+Reads: the scene objects (objects.py, the variant of the same name), the frame uniforms. Writes:
+``local_reflection`` or ``local_refraction`` (``water.local_scale`` of the screen, display values,
+cleared to alpha 0 = nothing there) and a scratch depth, which the composite's layers sample with
+their distortion. Runs: when some object rises above (reflection) or reaches below (refraction) the
+water; else the composite reads the 1x1 stand-in. A pass of its own: it draws other geometry, from
+a mirrored or squashed world, into its own target, which the water reads while it draws into the
+frame's.
 """
 
 from __future__ import annotations
 
+from ..targets import ATTACH, DEPTH_FORMAT, TargetSpec
+from .base import Pass
 
-def record_local(encoder, name: str, objects, color_view, depth_view, timer) -> None:
-    rpass = encoder.begin_render_pass(
-        color_attachments=[{"view": color_view, "load_op": "clear", "store_op": "store", "clear_value": (0, 0, 0, 0)}],
-        depth_stencil_attachment={"view": depth_view, "depth_load_op": "clear", "depth_store_op": "discard",
-                                  "depth_clear_value": 0.0},
-        timestamp_writes=timer.writes(name),
-    )
-    objects.draw(rpass, name)
-    rpass.end()
+# Display values, which the water mixes as they are (see objects.py).
+LOCAL_COLOR_FORMAT = "rgba8unorm"
+LOCAL_DEPTH = TargetSpec("local_depth", DEPTH_FORMAT, "local", ATTACH)
+
+
+class LocalPass(Pass):
+    """The pass of one variant of the objects' draw (objects.VARIANTS), into ``local_<variant>``."""
+
+    @classmethod
+    def variant(cls, name: str) -> type:
+        target = f"local_{name}"
+        return type(f"{name.title()}Pass", (cls,), {
+            "name": name, "target": target,
+            "writes": (TargetSpec(target, LOCAL_COLOR_FORMAT, "local"), LOCAL_DEPTH)})
+
+    def needed(self, frame) -> bool:
+        return frame.objects_above_water if self.name == "reflection" else frame.objects_below_water
+
+    def record(self, encoder, frame, targets, timer) -> None:
+        rpass = encoder.begin_render_pass(
+            color_attachments=[{"view": targets.write(self.target), "load_op": "clear", "store_op": "store",
+                                "clear_value": (0, 0, 0, 0)}],
+            depth_stencil_attachment={"view": targets.write("local_depth"), "depth_load_op": "clear",
+                                      "depth_store_op": "discard", "depth_clear_value": 0.0},
+            timestamp_writes=timer.writes(self.name),
+        )
+        self.shared.objects.draw(rpass, self.name)
+        rpass.end()

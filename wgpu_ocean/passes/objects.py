@@ -1,8 +1,8 @@
 """Scene objects on the GPU: the terrain and OBJ meshes, and the four ways they are drawn.
 
 Reads: meshes.Placement list for this frame, the frame uniforms. Writes nothing by itself: its
-``draw(rpass, variant)`` records into a pass that reflection.py, refraction.py, depth_prepass.py
-or the main pass begins. One shader (wgsl/objects.wgsl), four pipelines:
+``draw(rpass, variant)`` records into a pass that local.py, depth_prepass.py or main.py begins.
+One shader (wgsl/objects.wgsl), four pipelines:
 
     main         lit and fogged, depth tested and written
     reflection   mirrored (1, -1, 1), keeps y >= 0, front faces clockwise (the mirror flips them)
@@ -19,9 +19,10 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
+from ..bindings import FRAGMENT, VERTEX, Bindings, uniform
 from ..meshes import SPARE_MESHES, GeometryCache, LruCache, scene_placements
 from ..shaders import load_wgsl, struct_dtype
-from .main_pass import depth_state, main_targets
+from .base import depth_state, main_targets
 
 # The local reflection/refraction targets hold display values, which the water mixes as they are.
 LOCAL_COLOR_FORMAT = wgpu.TextureFormat.rgba8unorm
@@ -39,11 +40,9 @@ VERTEX_LAYOUT = {
                    {"format": "float32x3", "offset": 12, "shader_location": 1}],
 }
 UNIFORM = wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST
-VISIBLE = wgpu.ShaderStage.VERTEX | wgpu.ShaderStage.FRAGMENT
-
-
-def _uniform_entry(binding: int) -> dict:
-    return {"binding": binding, "visibility": VISIBLE, "buffer": {"type": "uniform"}}
+# Group 0: what a draw variant shares; group 1: one mesh's placement.
+PASS_BINDINGS = Bindings(uniform("frame", "Frame"), uniform("pass_info", "ObjectPass"), visibility=VERTEX | FRAGMENT)
+MODEL_BINDINGS = Bindings(uniform("model", "Model"), group=1, visibility=VERTEX | FRAGMENT)
 
 
 def clip_defines(hardware: bool) -> dict[str, str]:
@@ -69,20 +68,20 @@ class SceneObjects:
         self.color_format = color_format
         self.hardware_clip = ctx.has("clip-distances")
         self.can_wireframe = ctx.has("polygon-mode-line")
-        self.module = device.create_shader_module(code=load_wgsl("objects.wgsl", clip_defines(self.hardware_clip)))
-        pass_layout = device.create_bind_group_layout(entries=[_uniform_entry(0), _uniform_entry(1)])
-        self.model_layout = device.create_bind_group_layout(entries=[_uniform_entry(0)])
+        bindings = PASS_BINDINGS.wgsl() + "\n" + MODEL_BINDINGS.wgsl()
+        self.module = device.create_shader_module(
+            label="objects", code=load_wgsl("objects.wgsl", {"BINDINGS": bindings, **clip_defines(self.hardware_clip)}))
+        pass_layout = PASS_BINDINGS.layout(device)
+        self.model_layout = MODEL_BINDINGS.layout(device)
         self.layout = device.create_pipeline_layout(bind_group_layouts=[pass_layout, self.model_layout])
         self.pass_groups = {}
         for name, (scale, side, _) in VARIANTS.items():
-            u = np.zeros((), dtype=struct_dtype("ObjectPass"))
+            u = np.zeros((), dtype=struct_dtype("ObjectPass", "objects.wgsl"))
             u["scale"] = (*scale, 0.0)
             u["clip_side"] = side
             buffer = device.create_buffer_with_data(data=u.tobytes(), usage=UNIFORM)
-            self.pass_groups[name] = device.create_bind_group(layout=pass_layout, entries=[
-                {"binding": 0, "resource": {"buffer": frame_buffer}},
-                {"binding": 1, "resource": {"buffer": buffer}},
-            ])
+            self.pass_groups[name] = PASS_BINDINGS.group(device, pass_layout, {"frame": frame_buffer, "pass_info": buffer},
+                                                         f"objects {name}")
         self.pipelines = {}
         self.cache = GeometryCache()
         self.gpu_meshes = LruCache(SPARE_MESHES)  # _GpuMesh by placement key
@@ -122,9 +121,8 @@ class SceneObjects:
             self.slots = []
             for p in placements:
                 mesh = self.gpu_meshes.get(p.key, lambda: _GpuMesh(self.device, self.cache.geometry(p.key)))
-                buffer = self.device.create_buffer(size=struct_dtype("Model").itemsize, usage=UNIFORM)
-                group = self.device.create_bind_group(layout=self.model_layout,
-                                                      entries=[{"binding": 0, "resource": {"buffer": buffer}}])
+                buffer = self.device.create_buffer(size=struct_dtype("Model", "objects.wgsl").itemsize, usage=UNIFORM)
+                group = MODEL_BINDINGS.group(self.device, self.model_layout, {"model": buffer}, "model")
                 self.slots.append((p, mesh, buffer, group))
             in_use = {p.key for p in placements}
             self.gpu_meshes.trim(in_use)
@@ -152,9 +150,8 @@ class SceneObjects:
             rpass.draw_indexed(mesh.index_count)
 
 
-
 def model_uniforms(placement, scene, origin: np.ndarray) -> np.ndarray:
-    u = np.zeros((), dtype=struct_dtype("Model"))
+    u = np.zeros((), dtype=struct_dtype("Model", "objects.wgsl"))
     u["offset"] = (*(np.asarray(placement.anchor, dtype=np.float64) - origin), 0.0)
     u["scale"] = (*placement.scale, 0.0)
     if placement.color is None:

@@ -77,7 +77,7 @@ def timed_update(fft: SpectrumFFT, timer: PassTimer, params, t: float) -> tuple[
 def time_updates(ctx, params, updates: int = 30, warmup: int = 3, fft: SpectrumFFT | None = None) -> dict:
     """The update's cost over ``updates`` animated frames, and a still frame's."""
     fft = fft or SpectrumFFT(ctx.device)
-    timer = PassTimer(ctx)
+    timer = PassTimer(ctx, capacity=1)  # the update is one compute pass
     fft.update(params)
     for i in range(warmup):
         timed_update(fft, timer, params, i * FRAME_DT)

@@ -1,18 +1,22 @@
-// Sky cubemap: the original's four blended layers, composed in one fragment per cube texel.
+// Sky cube: the original's four blended layers, composed in one fragment per cube texel.
 // The layers blend display values, as in the original's 8-bit framebuffer, and the face stores
 // them (rgba16float: finer steps than 8 bits, so the magnified cube does not band).
 #include "common.wgsl"
 
-@group(0) @binding(0) var<uniform> sky: SkyLayers;
-@group(0) @binding(1) var sky_sampler: sampler;
-@group(0) @binding(2) var stars: texture_cube<f32>;
-@group(0) @binding(3) var nebula: texture_cube<f32>;
-@group(0) @binding(4) var gradient: texture_2d<f32>;
-
-@vertex
-fn vs_main(@builtin(vertex_index) vertex_index: u32) -> @builtin(position) vec4<f32> {
-    return fullscreen_position(vertex_index);
+struct SkyLayers {
+    sun_dir: vec4<f32>,
+    fog_color: vec4<f32>,       // a = density
+    cloud_proportion: f32,
+    overcast: f32,
+    horizon_darkness: f32,
+    sun_shininess: f32,
+    sun_strength: f32,
+    face: u32,                  // cube face 0..5 in the order +X, -X, +Y, -Y, +Z, -Z
+    face_size: f32,
+    pad0: f32,
 }
+
+{{BINDINGS}}
 
 // One piecewise-linear gradient over u in [0, 1]; the clamp-to-edge sampler holds its end colours.
 fn gradient_at(u: f32) -> vec3<f32> {

@@ -1,0 +1,28 @@
+"""Numbers Python and WGSL must agree on, declared once: shaders.py writes them into common.wgsl
+(its ``{{SHARED_CONSTANTS}}``) and the uniform layouts read array lengths from here."""
+
+from __future__ import annotations
+
+import math
+
+from . import views
+
+# The water G-buffer's clear value: a texel the grid did not cover holds no water.
+NO_WATER = 3.0e38
+# Gerstner waves the shaders have room for, as in the original.
+MAX_WAVES = 4
+
+WGSL = {
+    "PI": ("f32", math.pi),
+    "NO_WATER": ("f32", NO_WATER),
+    "MAX_WAVES": ("u32", MAX_WAVES),
+    "VIEW_SHADED": ("u32", 0),
+    **{f"VIEW_{v.name.upper()}": ("u32", views.water_view_id(v.name)) for v in views.WATER_VIEWS},
+}
+
+
+def wgsl() -> str:
+    """The table as WGSL ``const`` declarations."""
+    def literal(kind, value):
+        return f"{value}u" if kind == "u32" else repr(float(value))
+    return "\n".join(f"const {name}: {kind} = {literal(kind, value)};" for name, (kind, value) in WGSL.items())

@@ -1,0 +1,110 @@
+"""The shape every pass has, and what the passes share.
+
+A pass is data plus one record function (see renderer.py for the loop over them):
+
+    name           its name in the stats and the timer
+    writes         the targets it writes (targets.TargetSpec): the registry builds them
+    reads          the targets it samples, found by name among its bindings' names
+    render_passes  how many GPU render passes it begins a frame (timestamp pairs)
+    shows          the kinds of view (views.View.shows) whose frames include it
+    needed(frame)  False when running it would add nothing to this frame (skipped, its targets
+                   stood in for); the renderer's ``always_run`` overrides it for named passes
+    record(encoder, frame, targets, timer)
+
+``Shared`` holds what several passes use: the device and its features, the colour format, the Frame
+uniform buffer, the surface model, the scene objects and the samplers, with their binding names.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import wgpu
+
+from ..bindings import BindGroupCache, Bindings
+from ..shaders import load_wgsl
+from ..targets import DEPTH_FORMAT
+
+# The frame's views (views.View.shows) that draw the scene, and those that show one target.
+SCENE_VIEWS = ("frame", "water")
+TARGET_VIEWS = ("target",)
+ALL_VIEWS = SCENE_VIEWS + TARGET_VIEWS
+# The water G-buffer: rest position xz (and a vertex normal's xz), float32 since positions reach
+# thousands of units.
+SURFACE_FORMAT = wgpu.TextureFormat.rgba32float
+ALPHA_BLEND = {
+    "color": {"src_factor": "src-alpha", "dst_factor": "one-minus-src-alpha", "operation": "add"},
+    "alpha": {"src_factor": "one", "dst_factor": "one-minus-src-alpha", "operation": "add"},
+}
+
+
+def depth_state(write: bool, compare: str = "greater") -> dict:
+    """Reversed-Z: nearer is greater, cleared to 0 (infinitely far)."""
+    return {"format": DEPTH_FORMAT, "depth_write_enabled": write, "depth_compare": compare}
+
+
+def main_targets(color_format, writes: str) -> list[dict]:
+    """The main pass's colour attachments (colour, G-buffer) for a pipeline that ``writes`` "color"
+    (the objects) or "surface" (the water grid); the other is masked."""
+    return [
+        {"format": color_format, "write_mask": wgpu.ColorWrite.ALL if writes == "color" else 0},
+        {"format": SURFACE_FORMAT, "write_mask": wgpu.ColorWrite.ALL if writes == "surface" else 0},
+    ]
+
+
+@dataclass
+class Shared:
+    ctx: object
+    color_format: str
+    frame_buffer: object
+    surface: object  # the surface model (surface/__init__.py)
+    objects: object  # passes/objects.SceneObjects
+    samplers: dict = field(default_factory=dict)
+
+    @property
+    def device(self):
+        return self.ctx.device
+
+    def resources(self) -> dict:
+        """Everything bindable that is not a target, by binding name."""
+        return {"frame": self.frame_buffer, **self.surface.resources(), **self.samplers}
+
+
+class Pass:
+    name = ""
+    writes: tuple = ()
+    render_passes = 1
+    shows = ALL_VIEWS
+    bindings = Bindings()
+
+    def __init__(self, shared: Shared):
+        self.shared, self.device = shared, shared.device
+
+    @property
+    def reads(self) -> tuple[str, ...]:
+        """Target names among the bindings (the registry resolves which names are targets)."""
+        return self.bindings.names
+
+    def needed(self, frame) -> bool:
+        return True
+
+    def record(self, encoder, frame, targets, timer) -> None:
+        raise NotImplementedError
+
+    # -- helpers for passes that bind one group of resources and targets -------------------------
+
+    def shader(self, filename: str, defines: dict | None = None):
+        """The pass's WGSL module, its ``{{BINDINGS}}`` written from ``self.bindings``."""
+        return self.device.create_shader_module(
+            label=self.name, code=load_wgsl(filename, {"BINDINGS": self.bindings.wgsl(), **(defines or {})}))
+
+    def group_cache(self) -> BindGroupCache:
+        layout = self.bindings.layout(self.device)
+        self.pipeline_layout = self.device.create_pipeline_layout(bind_group_layouts=[layout])
+        return BindGroupCache(self.bindings, layout)
+
+    def bind_group(self, targets, **own):
+        """This frame's bind group: the shared resources, the pass's ``own`` (its uniform buffers)
+        and the targets it reads (or their stand-ins)."""
+        resources = {**self.shared.resources(), **own, **targets.resources(self.bindings.names)}
+        return self.groups.get(self.device, resources, self.name)

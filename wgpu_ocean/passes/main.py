@@ -1,0 +1,47 @@
+"""Main pass: the scene objects, lit and fogged, then the water grid into the water G-buffer.
+
+Reads: the frame uniforms, the objects' placements, the surface model. Writes: ``colour`` (the
+objects), ``water_surface`` (the G-buffer: the water's rest position per pixel) and ``depth``
+(reversed-Z, cleared to 0 = infinitely far) of both. Runs: whenever the frame shows the scene (not
+a target view). One render pass because objects and water share the depth test; the sky and the
+water's shading come after, in the composite (composite.py).
+"""
+
+from __future__ import annotations
+
+import wgpu
+
+from ..constants import NO_WATER
+from ..targets import ATTACH, COLOR, DEPTH_FORMAT, SAMPLED, TargetSpec
+from .base import SCENE_VIEWS, SURFACE_FORMAT, Pass
+from .water_grid import WaterGrid
+
+
+class MainPass(Pass):
+    name = "main"
+    shows = SCENE_VIEWS
+    # COPY_SRC: Renderer.render and read_depth read them back.
+    writes = (
+        TargetSpec("colour", COLOR, "screen", SAMPLED | wgpu.TextureUsage.COPY_SRC),
+        TargetSpec("water_surface", SURFACE_FORMAT, "screen"),
+        TargetSpec("depth", DEPTH_FORMAT, "screen", ATTACH | wgpu.TextureUsage.COPY_SRC),
+    )
+
+    def __init__(self, shared):
+        super().__init__(shared)
+        self.water = WaterGrid(shared)
+
+    def record(self, encoder, frame, targets, timer) -> None:
+        rpass = encoder.begin_render_pass(
+            color_attachments=[
+                {"view": targets.write("colour"), "load_op": "clear", "store_op": "store", "clear_value": (0, 0, 0, 1)},
+                {"view": targets.write("water_surface"), "load_op": "clear", "store_op": "store",
+                 "clear_value": (NO_WATER, 0, 0, 0)},
+            ],
+            depth_stencil_attachment={"view": targets.write("depth"), "depth_load_op": "clear",
+                                      "depth_store_op": "store", "depth_clear_value": 0.0},
+            timestamp_writes=timer.writes(self.name),
+        )
+        self.shared.objects.draw(rpass, "main", frame.wireframe)
+        self.water.draw(rpass, frame, targets, "water" in frame.wireframe)
+        rpass.end()

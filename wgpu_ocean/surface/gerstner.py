@@ -1,0 +1,165 @@
+"""The original's water: up to four Gerstner waves, the heightmap bumps and the vertical bounce.
+
+GPU half: ``gerstner_surface.wgsl`` (the chunk), the bump heightmap texture and its sampler, the
+``GerstnerSurface`` uniform block. CPU half: :class:`GerstnerState`, the same surface in float64
+(waves.py's Gerstner sum, the bumps sampled bilinearly with mirrored repeat as the GPU samples them,
+the bounce), camera-relative as the renderer works.
+
+What the shader is given is prepared here so that float32 never sees a large argument: each wave's
+phase at the render origin is reduced modulo 2 pi in float64 (waves.phase_offsets), and so is the
+bump texture's uv at the origin.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import wgpu
+
+from .. import assets
+from .. import waves as wavemath
+from ..bindings import Bindings, sampler, texture, uniform
+from ..camera import Camera
+from ..shaders import struct_dtype
+
+CHUNK = "gerstner_surface.wgsl"
+# The original sampled its 2-D textures with mirrored repeat: the bump noise tiles as tile, mirror
+# image, tile..., so its uv period is 2 (the origin's uv and the float64 twin reduce uv modulo this).
+BUMP_ADDRESS_MODE = "mirror-repeat"
+BUMP_UV_PERIOD = 2.0
+BINDINGS = Bindings(uniform("surface", "GerstnerSurface"), sampler("bump_sampler"), texture("heightmap"))
+
+
+def bump_heightmap() -> np.ndarray:
+    return assets.asset("noise")
+
+
+def bounce_offset(water, t: float) -> float:
+    """Vertical bounce at time t: the phase advances by t / period from its set value."""
+    phase = water.bounce_phase + (t / water.bounce_period if water.bounce_period > 0 else 0.0)
+    return water.bounce_amplitude * math.sin(2.0 * math.pi * math.fmod(phase, 1.0))
+
+
+def _mirrored(index: np.ndarray, size: int) -> np.ndarray:
+    """Texel index under mirrored-repeat addressing (the Vulkan rule): 0 .. size-1, then back down."""
+    i = index % (2 * size)
+    return np.where(i < size, i, 2 * size - 1 - i)
+
+
+def _bilinear_mirrored(image: np.ndarray, uv: np.ndarray) -> np.ndarray:
+    """Bilinear sample with mirrored-repeat addressing, texel centres at (i + 0.5) / size, as the GPU's bump sampler."""
+    rows, columns = image.shape
+    x, y = uv[..., 0] * columns - 0.5, uv[..., 1] * rows - 0.5
+    x0, y0 = np.floor(x), np.floor(y)
+    fx, fy = x - x0, y - y0
+    i0, j0 = x0.astype(np.int64), y0.astype(np.int64)
+    i0, i1 = _mirrored(i0, columns), _mirrored(i0 + 1, columns)
+    j0, j1 = _mirrored(j0, rows), _mirrored(j0 + 1, rows)
+    return ((1 - fx) * (1 - fy) * image[j0, i0] + fx * (1 - fy) * image[j0, i1]
+            + (1 - fx) * fy * image[j1, i0] + fx * fy * image[j1, i1])
+
+
+class GerstnerState:
+    """The float64 surface of ``scene`` at its time, relative to the render origin of ``camera``."""
+
+    def __init__(self, scene, camera: Camera, heights: np.ndarray | None = None):
+        """``heights``: the bump heightmap in float64, if the caller holds it (else it is loaded)."""
+        self.scene, self.origin = scene, camera.origin
+        self.heights = np.asarray(bump_heightmap() if heights is None else heights, dtype=np.float64)
+        self.waves = wavemath.prepare(scene.waves)
+        self.bounce = bounce_offset(scene.water, scene.time)
+        self.horizontal_gain = sum(w.q * w.amplitude * w.frequency for w in self.waves)
+        water = scene.water
+        # The slab |y| <= vertical holds every displaced point; a rest point moves at most
+        # horizontal sideways (sum of Q_i A_i with the uploaded Q_i).
+        self.vertical = sum(w.amplitude for w in scene.waves) + water.bump_height + water.bounce_amplitude
+        self.horizontal = sum(w.q * w.amplitude for w in self.waves)
+
+    @property
+    def active_waves(self) -> int:
+        """The waves the shaders loop over: the active ones, packed first by uniforms()."""
+        return sum(w.active for w in self.waves)
+
+    def bump(self, xz: np.ndarray) -> np.ndarray:
+        water = self.scene.water
+        if water.bump_height == 0.0:
+            return np.zeros(len(xz))
+        world = xz + self.origin[[0, 2]]
+        # Reducing the uv by its period first keeps float64 exact far out.
+        uv = np.mod(water.bump_scale * np.stack([world[:, 0], -world[:, 1]], axis=1), BUMP_UV_PERIOD)
+        return water.bump_height * (_bilinear_mirrored(self.heights, uv) * 2.0 - 1.0)
+
+    def positions(self, rest_xz) -> np.ndarray:
+        """Camera-relative displaced points (N, 3) of camera-relative rest positions (N, 2)."""
+        rest_xz = np.asarray(rest_xz, dtype=np.float64)
+        p = wavemath.displace(self.scene.waves, rest_xz + self.origin[[0, 2]], self.scene.time)
+        p[:, 0] -= self.origin[0]
+        p[:, 2] -= self.origin[2]
+        p[:, 1] += self.bump(rest_xz) + self.bounce
+        return p
+
+    def height_above(self, xz: np.ndarray, iterations: int = 40) -> np.ndarray:
+        """Surface height over horizontal positions xz: invert the horizontal Gerstner shift by fixed point."""
+        rest = np.array(xz, dtype=np.float64)
+        for _ in range(iterations if self.horizontal_gain > 0.0 else 1):
+            p = self.positions(rest)
+            rest = rest + (xz - p[:, [0, 2]])
+        return self.positions(rest)[:, 1]
+
+    def uniforms(self) -> np.ndarray:
+        """The GerstnerSurface block: active waves first, phases and the bump uv at the origin reduced."""
+        u = np.zeros((), dtype=struct_dtype("GerstnerSurface", CHUNK))
+        phases = wavemath.phase_offsets(self.waves, self.scene.time, (self.origin[0], self.origin[2]))
+        # Inactive waves are left out of the shaders' loops: a zero-amplitude wave costs nothing.
+        active = [(w, p) for w, p in zip(self.waves, phases) if w.active]
+        for i, (w, phase) in enumerate(active):
+            u["wave_a"][i] = (w.direction[0], w.direction[1], w.amplitude, w.frequency)
+            u["wave_b"][i] = (w.q, phase, 0.0, 0.0)
+        water = self.scene.water
+        origin_uv = np.mod(water.bump_scale * np.array([self.origin[0], -self.origin[2]]), BUMP_UV_PERIOD)
+        u["bump"] = (origin_uv[0], origin_uv[1], water.bump_scale, water.bump_height)
+        u["bounce"] = self.bounce
+        return u
+
+
+class GerstnerSurface:
+    """The GPU half: the heightmap, its sampler and the uniform buffer the chunk reads."""
+
+    chunk = CHUNK
+    bindings = BINDINGS
+
+    def __init__(self, ctx):
+        device = self.device = ctx.device
+        self.heights = bump_heightmap().astype(np.float64)  # float64 once, for the twin
+        self.sampler = device.create_sampler(mag_filter="linear", min_filter="linear",
+                                             address_mode_u=BUMP_ADDRESS_MODE, address_mode_v=BUMP_ADDRESS_MODE)
+        self.heightmap = _upload_heightmap(ctx, self.heights)
+        self.buffer = device.create_buffer(size=struct_dtype("GerstnerSurface", CHUNK).itemsize,
+                                           usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
+
+    def prepare(self, scene, camera: Camera) -> GerstnerState:
+        return GerstnerState(scene, camera, self.heights)
+
+    def upload(self, state: GerstnerState) -> None:
+        self.device.queue.write_buffer(self.buffer, 0, state.uniforms().tobytes())
+
+    def resources(self) -> dict:
+        return {"surface": self.buffer, "bump_sampler": self.sampler, "heightmap": self.heightmap}
+
+    def constants(self, state: GerstnerState) -> dict:
+        return {"wave_count": state.active_waves}
+
+
+def _upload_heightmap(ctx, heights):
+    """The bump heightmap, float32 where the adapter can filter it, else float16."""
+    if ctx.has("float32-filterable"):
+        fmt, data = wgpu.TextureFormat.r32float, heights.astype(np.float32)
+    else:
+        fmt, data = wgpu.TextureFormat.r16float, heights.astype(np.float16)
+    rows, columns = heights.shape
+    texture_ = ctx.device.create_texture(label="bump heightmap", size=(columns, rows, 1), format=fmt,
+                                         usage=wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_DST)
+    ctx.device.queue.write_texture({"texture": texture_}, np.ascontiguousarray(data),
+                                   {"bytes_per_row": columns * data.itemsize}, (columns, rows, 1))
+    return texture_.create_view()

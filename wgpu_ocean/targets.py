@@ -1,0 +1,198 @@
+"""The frame's targets in one registry: declared by the passes that write them, built here, rebuilt
+here when their size changes, and stood in for when their writer is skipped.
+
+A :class:`TargetSpec` names a target, its format and usage, and its size class:
+
+    "screen"   the viewport
+    "local"    ``water.local_scale`` of the viewport (the local reflection and refraction)
+    a function of the frame returning (width, height, layers) (the sky cube: ``sky.cubemap_size``)
+
+A spec whose format is :data:`COLOR` takes the renderer's colour format (a window's, or the
+offscreen one). A reader of a target whose writer did not run this frame gets a 1x1 stand-in that means "nothing
+there" (colour with alpha 0; depth 0, infinitely far in reversed-Z), unless the spec says the
+target ``persists`` (a cache such as the sky cube, whose last content stays valid).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Callable
+
+import wgpu
+
+ATTACH = wgpu.TextureUsage.RENDER_ATTACHMENT
+SAMPLED = wgpu.TextureUsage.RENDER_ATTACHMENT | wgpu.TextureUsage.TEXTURE_BINDING
+DEPTH_FORMAT = wgpu.TextureFormat.depth32float
+TEXEL_BYTES = {"rgba8unorm": 4, "rgba8unorm-srgb": 4, "bgra8unorm": 4, "bgra8unorm-srgb": 4, "rgba16float": 8,
+               "rgba32float": 16, "depth32float": 4}
+# Software rasterisers lay textures out in tiles: llvmpipe pads the width of a render target to
+# 64 pixels and its height to a few; a texture's memory is estimated with both sides padded to 64.
+TILE = 64
+GIB = 2**30
+COLOR = "colour format"  # a spec's format: the renderer's colour format
+
+
+@dataclass(frozen=True)
+class TargetSpec:
+    name: str
+    format: str
+    size: str | Callable = "screen"  # "screen", "local", or frame -> (width, height, layers)
+    usage: int = SAMPLED
+    view_dimension: str = "2d"  # of the view readers bind ("cube" for the sky)
+    persists: bool = False  # True: readers keep the last content when the writer is skipped
+
+    @property
+    def is_depth(self) -> bool:
+        return self.format.startswith("depth")
+
+    def resolved(self, color_format: str) -> "TargetSpec":
+        return dataclasses.replace(self, format=color_format) if self.format == COLOR else self
+
+    def extent(self, width: int, height: int, local_scale: float, frame=None) -> tuple[int, int, int]:
+        if self.size == "screen":
+            return width, height, 1
+        if self.size == "local":
+            return max(1, round(width * local_scale)), max(1, round(height * local_scale)), 1
+        return self.size(frame)
+
+
+def _padded(n: int) -> int:
+    return -(-n // TILE) * TILE
+
+
+def available_host_memory() -> int | None:
+    """Bytes of memory the system can still give (Linux MemAvailable), or None where unknown."""
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    return None
+
+
+def check_budget(ctx, specs, width, height, local_scale: float) -> None:
+    """ValueError (one line) unless the screen and local targets of a width x height frame fit.
+
+    No WebGPU limit covers a texture's bytes; wgpu reports the device's largest allocation as
+    max-buffer-size (2 GiB - 1 on lavapipe, its maxMemoryAllocationSize), and a texture over it
+    fails with "Not enough memory left". On a CPU adapter the textures live in host memory, so
+    all of them (and the read-back of a frame) must also fit what the system has available.
+    Checked before any target is made, so a refused size leaves everything as it was.
+    """
+    limits = ctx.device.limits
+    side = limits["max-texture-dimension-2d"]
+    for name, value in (("width", width), ("height", height)):
+        if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= side:
+            raise ValueError(f"{name} = {value!r} is not allowed: an integer 1..{side} pixels")
+    sized = {s.name: s for s in specs if s.size in ("screen", "local")}
+    sizes = {}
+    for name, spec in sized.items():
+        w, h, layers = spec.extent(width, height, local_scale)
+        sizes[name] = _padded(w) * _padded(h) * layers * TEXEL_BYTES[spec.format]
+    per_texture = limits["max-buffer-size"]
+    name, largest = max(sizes.items(), key=lambda item: item[1])
+    if largest > per_texture:
+        fits = (int((per_texture / TEXEL_BYTES[sized[name].format]) ** 0.5) // TILE) * TILE
+        raise ValueError(f"size {width}x{height} is too large for this adapter: its {name} target "
+                         f"({sized[name].format}) would take {largest:,} bytes, over the {per_texture:,} "
+                         f"a texture may have (at most about {fits}x{fits} fits)")
+    available = available_host_memory() if ctx.adapter.info["adapter_type"] == "CPU" else None
+    colour = TEXEL_BYTES[sized["colour"].format] if "colour" in sized else 4
+    needed = sum(sizes.values()) + 2 * width * height * colour  # + the read-back and its copy
+    if available is not None and needed > available:
+        raise ValueError(f"size {width}x{height} is too large for this adapter: its targets need "
+                         f"{needed / GIB:.2f} GiB of memory, and {available / GIB:.2f} GiB is available")
+
+
+class Targets:
+    """Every target the passes declare, by name; the one place that builds and rebuilds them."""
+
+    def __init__(self, ctx, specs, color_format: str):
+        self.ctx, self.device = ctx, ctx.device
+        self.specs: dict[str, TargetSpec] = {}
+        for spec in (s.resolved(color_format) for s in specs):
+            if self.specs.setdefault(spec.name, spec) != spec:
+                raise ValueError(f"target {spec.name!r} declared twice, differently")
+        self.textures: dict[str, wgpu.GPUTexture] = {}
+        self.views: dict[str, wgpu.GPUTextureView] = {}
+        self.layer_views: dict[str, list] = {}
+        self.extents: dict[str, tuple] = {}
+        self.stand_ins = self._stand_ins()
+
+    def _stand_ins(self) -> dict[bool, wgpu.GPUTextureView]:
+        """1x1 "nothing there" for skipped writers, by depth-ness: colour alpha 0, depth 0 (far)."""
+        usage = wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.RENDER_ATTACHMENT
+        color = self.device.create_texture(label="nothing (colour)", size=(1, 1, 1),
+                                           format=wgpu.TextureFormat.rgba8unorm, usage=usage)
+        depth = self.device.create_texture(label="nothing (depth)", size=(1, 1, 1), format=DEPTH_FORMAT, usage=usage)
+        encoder = self.device.create_command_encoder()
+        encoder.begin_render_pass(
+            color_attachments=[{"view": color.create_view(), "load_op": "clear", "store_op": "store",
+                                "clear_value": (0, 0, 0, 0)}],
+            depth_stencil_attachment={"view": depth.create_view(), "depth_load_op": "clear", "depth_store_op": "store",
+                                      "depth_clear_value": 0.0},
+        ).end()
+        self.device.queue.submit([encoder.finish()])
+        return {False: color.create_view(), True: depth.create_view()}
+
+    def check(self, width, height, local_scale: float) -> None:
+        check_budget(self.ctx, self.specs.values(), width, height, local_scale)
+
+    def update(self, width: int, height: int, local_scale: float, frame=None) -> frozenset[str]:
+        """(Re)build the targets whose extent changed; returns the names rebuilt. Screen and local
+        ones are checked first (:meth:`check`), so a refused size builds nothing."""
+        wanted = {name: spec.extent(width, height, local_scale, frame) for name, spec in self.specs.items()
+                  if frame is not None or spec.size in ("screen", "local")}
+        changed = {name for name, extent in wanted.items() if self.extents.get(name) != extent}
+        if changed & {n for n, s in self.specs.items() if s.size in ("screen", "local")}:
+            self.check(width, height, local_scale)
+        built = {}
+        try:
+            for name in changed:
+                spec, (w, h, layers) = self.specs[name], wanted[name]
+                built[name] = self.device.create_texture(label=name, size=(w, h, layers), format=spec.format,
+                                                         usage=spec.usage)
+        except wgpu.GPUError as error:  # a driver that refuses what check() let through
+            reason = " ".join(str(error).split())
+            raise ValueError(f"size {width}x{height} is too large for this adapter: {reason}") from None
+        for name, texture in built.items():
+            spec = self.specs[name]
+            self.textures[name], self.extents[name] = texture, wanted[name]
+            self.views[name] = texture.create_view(dimension=spec.view_dimension)
+            layers = wanted[name][2]
+            self.layer_views[name] = [texture.create_view(dimension="2d", base_array_layer=i, array_layer_count=1)
+                                      for i in range(layers)] if layers > 1 else [self.views[name]]
+        return frozenset(built)
+
+    def stand_in(self, name: str) -> wgpu.GPUTextureView:
+        return self.stand_ins[self.specs[name].is_depth]
+
+
+class FrameTargets:
+    """The targets as one frame sees them: a reader of a skipped writer's target gets the stand-in,
+    and the colour target may be the caller's (a window's swap-chain texture)."""
+
+    def __init__(self, targets: Targets, writers: dict[str, set[str]], color_view=None):
+        self.targets, self.writers, self.color_view = targets, writers, color_view
+        self.ran: set[str] = set()
+
+    def write(self, name: str) -> wgpu.GPUTextureView:
+        if name == "colour" and self.color_view is not None:
+            return self.color_view
+        return self.targets.views[name]
+
+    def read(self, name: str) -> wgpu.GPUTextureView:
+        spec = self.targets.specs[name]
+        if spec.persists or self.writers.get(name, set()) & self.ran:
+            return self.write(name)
+        return self.targets.stand_in(name)
+
+    def layers(self, name: str) -> list:
+        return self.targets.layer_views[name]
+
+    def resources(self, names) -> dict:
+        """The targets among ``names`` as a binding resource mapping (reads)."""
+        return {name: self.read(name) for name in names if name in self.targets.specs}
