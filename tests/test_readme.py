@@ -1,17 +1,23 @@
-"""The README's parameter table is generated from the parameter model; keep it current."""
+"""The README's tables and lists generated from the code (parameters, passes, layers, views): keep them current."""
 
 import re
 from pathlib import Path
 
-from wgpu_ocean.params import params_markdown
+import pytest
+
+from wgpu_ocean.docs import SECTIONS
 
 README = Path(__file__).resolve().parent.parent / "README.md"
 
 
-def test_readme_parameter_table_is_current():
-    text = README.read_text()
-    table = re.search(r"<!-- params:begin -->\n(.*?)\n<!-- params:end -->", text, re.S)
-    assert table, "README lacks the params:begin/params:end markers"
-    assert table.group(1).strip() == params_markdown().strip(), (
-        "README's parameter table is stale: paste the output of python -m wgpu_ocean.params between the markers"
-    )
+def section(name: str) -> str | None:
+    found = re.search(rf"<!-- {name}:begin -->\n(.*?)<!-- {name}:end -->", README.read_text(), re.S)
+    return found.group(1) if found else None
+
+
+@pytest.mark.parametrize("name", SECTIONS)
+def test_readme_generated_section_is_current(name):
+    text = section(name)
+    assert text is not None, f"README lacks the {name}:begin/{name}:end markers"
+    assert text.strip() == SECTIONS[name]().strip(), (
+        f"README's {name} section is stale: run python -m wgpu_ocean.docs to rewrite the generated sections")

@@ -1,6 +1,6 @@
 // Water geometry: the projected grid displaced by the surface, written to the water G-buffer.
 // Only the rest position (and, in the original's mode, a vertex normal) is stored here; the
-// nine shading layers run once per pixel in composite.wgsl. The grid's triangles are a pixel or
+// shading layers run once per pixel in composite.wgsl. The grid's triangles are a pixel or
 // two across, and a rasteriser shades whole 2x2 quads (lavapipe: larger blocks) of each, so heavy
 // shading here would run several times per pixel.
 #include "common.wgsl"

@@ -20,3 +20,18 @@ PASSES = (
     CompositePass,                            # colour: the water's layers and the sky, once per pixel
     TargetViewPass,                           # colour: a target instead of the frame (target views)
 )
+
+
+def passes_markdown(passes=PASSES) -> str:
+    """The README's table of the frame: each pass, what it writes, when it runs."""
+    rows = ["| pass | writes | runs |", "| --- | --- | --- |"]
+    for p in passes:
+        rows.append(f"| `{p.name}` | {', '.join(f'`{t.name}`' for t in p.writes) or '-'} | {p.runs} |")
+    return "\n".join(rows) + "\n"
+
+
+def layers_markdown() -> str:
+    """The README's list of the composite's layers, in order."""
+    from .composite import LAYERS
+
+    return "\n".join(f"{i}. `{layer.name}`: {layer.doc}" for i, layer in enumerate(LAYERS, 1)) + "\n"

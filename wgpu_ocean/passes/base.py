@@ -23,7 +23,7 @@ import wgpu
 
 from ..bindings import BindGroupCache, Bindings
 from ..shaders import load_wgsl
-from ..targets import DEPTH_FORMAT
+from ..targets import COLOR, DEPTH_FORMAT, SAMPLED, TargetSpec
 
 # The frame's views (views.View.shows) that draw the scene, and those that show one target.
 SCENE_VIEWS = ("frame", "water")
@@ -32,6 +32,9 @@ ALL_VIEWS = SCENE_VIEWS + TARGET_VIEWS
 # The water G-buffer: rest position xz (and a vertex normal's xz), float32 since positions reach
 # thousands of units.
 SURFACE_FORMAT = wgpu.TextureFormat.rgba32float
+# The frame's colour target (or the caller's view, a window's swap-chain texture): the main pass
+# clears it, the composite and the target views draw into it. COPY_SRC: Renderer.render reads it back.
+COLOUR = TargetSpec("colour", COLOR, "screen", SAMPLED | wgpu.TextureUsage.COPY_SRC)
 ALPHA_BLEND = {
     "color": {"src_factor": "src-alpha", "dst_factor": "one-minus-src-alpha", "operation": "add"},
     "alpha": {"src_factor": "one", "dst_factor": "one-minus-src-alpha", "operation": "add"},
@@ -72,6 +75,7 @@ class Shared:
 
 class Pass:
     name = ""
+    runs = "every frame"  # when it runs, in words (the README's table)
     writes: tuple = ()
     render_passes = 1
     shows = ALL_VIEWS

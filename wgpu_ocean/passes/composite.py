@@ -23,7 +23,7 @@ import wgpu
 from .. import views
 from ..bindings import Bindings, sampler, texture, uniform
 from ..shaders import struct_dtype
-from .base import ALPHA_BLEND, SCENE_VIEWS, Pass, depth_state
+from .base import ALPHA_BLEND, COLOUR, SCENE_VIEWS, Pass, depth_state
 
 # The original's tint colours (display values, as every colour the shaders see).
 DEEP_TINT = (0.0, 0.341, 0.482)
@@ -64,7 +64,9 @@ def shading_uniforms(frame) -> np.ndarray:
 
 class CompositePass(Pass):
     name = "composite"
+    runs = "when the view shows the scene: the water's layers, and the sky where nothing is"
     shows = SCENE_VIEWS
+    writes = (COLOUR,)
 
     def __init__(self, shared, layers=LAYERS):
         super().__init__(shared)

@@ -14,12 +14,14 @@ from __future__ import annotations
 
 from .. import views
 from ..bindings import Bindings, texture, uniform
-from .base import TARGET_VIEWS, Pass
+from .base import COLOUR, TARGET_VIEWS, Pass
 
 
 class TargetViewPass(Pass):
     name = "debug"
+    runs = "for a target view, instead of main and composite"
     shows = TARGET_VIEWS
+    writes = (COLOUR,)
     bindings = Bindings(uniform("frame", "Frame"), texture("color_source", sample="unfilterable-float"),
                         texture("depth_source", sample="depth"))
 

@@ -16,6 +16,7 @@ from .base import Pass
 
 class DepthPrepass(Pass):
     name = "depth_prepass"
+    runs = "when there are objects"
     writes = (TargetSpec("scene_depth", DEPTH_FORMAT, "screen"),)
 
     def needed(self, frame) -> bool:

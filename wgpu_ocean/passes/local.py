@@ -30,8 +30,9 @@ class LocalPass(Pass):
     @classmethod
     def variant(cls, name: str) -> type:
         target = f"local_{name}"
+        side = "rises above" if name == "reflection" else "reaches below"
         return type(f"{name.title()}Pass", (cls,), {
-            "name": name, "target": target,
+            "name": name, "target": target, "runs": f"when an object {side} the water",
             "writes": (TargetSpec(target, LOCAL_COLOR_FORMAT, "local"), LOCAL_DEPTH)})
 
     def needed(self, frame) -> bool:

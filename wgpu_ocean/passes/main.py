@@ -12,17 +12,18 @@ from __future__ import annotations
 import wgpu
 
 from ..constants import NO_WATER
-from ..targets import ATTACH, COLOR, DEPTH_FORMAT, SAMPLED, TargetSpec
-from .base import SCENE_VIEWS, SURFACE_FORMAT, Pass
+from ..targets import ATTACH, DEPTH_FORMAT, TargetSpec
+from .base import COLOUR, SCENE_VIEWS, SURFACE_FORMAT, Pass
 from .water_grid import WaterGrid
 
 
 class MainPass(Pass):
     name = "main"
+    runs = "when the view shows the scene: the objects, then the water grid's rest positions"
     shows = SCENE_VIEWS
-    # COPY_SRC: Renderer.render and read_depth read them back.
+    # COPY_SRC: Renderer.read_depth reads the depth back.
     writes = (
-        TargetSpec("colour", COLOR, "screen", SAMPLED | wgpu.TextureUsage.COPY_SRC),
+        COLOUR,
         TargetSpec("water_surface", SURFACE_FORMAT, "screen"),
         TargetSpec("depth", DEPTH_FORMAT, "screen", ATTACH | wgpu.TextureUsage.COPY_SRC),
     )

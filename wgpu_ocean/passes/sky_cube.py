@@ -57,6 +57,7 @@ def _cube_extent(frame) -> tuple[int, int, int]:
 
 class SkyCubePass(Pass):
     name = "sky_cubemap"
+    runs = "when the sky or fog changed (the cube persists)"
     # COPY_SRC: the tests read the faces back.
     writes = (TargetSpec("sky_cube", CUBE_FORMAT, _cube_extent, SAMPLED | wgpu.TextureUsage.COPY_SRC, "cube",
                          persists=True),)

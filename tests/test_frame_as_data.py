@@ -1,0 +1,152 @@
+"""The frame as data: a pass registered by a line runs, is timed and is skipped when not needed;
+bindings generate their WGSL and layouts from one declaration; the target registry stands in for
+skipped writers; the timer refuses to drop a pass; the views table drives the composite."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import wgpu
+
+from wgpu_ocean import views
+from wgpu_ocean.bindings import BindGroupCache, Bindings, sampler, storage, texture, uniform
+from wgpu_ocean.params import apply_overrides, default_scene
+from wgpu_ocean.passes import PASSES
+from wgpu_ocean.passes.base import Pass
+from wgpu_ocean.renderer import Renderer
+from wgpu_ocean.targets import TargetSpec
+from wgpu_ocean.timing import PassTimer
+
+SIZE = 48
+
+
+class HorizonMask(Pass):
+    """A pass a newcomer might add: where the sky is, into a target nothing else reads; needed only
+    when the camera looks up."""
+
+    name = "horizon_mask"
+    writes = (TargetSpec("horizon_mask", "rgba8unorm", "screen"),)
+    bindings = Bindings(uniform("frame", "Frame"))
+    runs = 0
+
+    def __init__(self, shared):
+        super().__init__(shared)
+        module = self.device.create_shader_module(code="""
+            @vertex fn vs(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
+                let uv = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
+                return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+            }
+            @fragment fn fs() -> @location(0) vec4<f32> { return vec4<f32>(1.0); }""")
+        self.pipeline = self.device.create_render_pipeline(
+            layout="auto", vertex={"module": module, "entry_point": "vs"},
+            fragment={"module": module, "entry_point": "fs", "targets": [{"format": "rgba8unorm"}]},
+            primitive={"topology": "triangle-list"})
+
+    def needed(self, frame) -> bool:
+        return frame.camera.pitch > 0
+
+    def record(self, encoder, frame, targets, timer) -> None:
+        HorizonMask.runs += 1
+        rpass = encoder.begin_render_pass(
+            color_attachments=[{"view": targets.write("horizon_mask"), "load_op": "clear", "store_op": "store",
+                                "clear_value": (0, 0, 0, 0)}],
+            timestamp_writes=timer.writes(self.name))
+        rpass.set_pipeline(self.pipeline)
+        rpass.draw(3)
+        rpass.end()
+
+
+def test_an_extra_pass_runs_is_timed_and_is_skipped_when_not_needed(gpu):
+    renderer = Renderer(SIZE, SIZE, ctx=gpu, passes=(*PASSES, HorizonMask))
+    plain = Renderer(SIZE, SIZE, ctx=gpu)
+    up = apply_overrides(default_scene(), ["camera.pitch=20", "sky.cubemap_size=64"])
+    image = renderer.render(up)
+    assert "horizon_mask" in renderer.stats.passes and HorizonMask.runs == 1
+    if renderer.timer.enabled:
+        assert renderer.stats.pass_ms["horizon_mask"] > 0
+    assert renderer.targets.textures["horizon_mask"].size[:2] == (SIZE, SIZE)
+    assert image.tobytes() == plain.render(up).tobytes(), "a target nobody reads changes nothing"
+    renderer.render(apply_overrides(up, ["camera.pitch=-20"]))
+    assert "horizon_mask" not in renderer.stats.passes and HorizonMask.runs == 1
+    renderer.always_run = {"horizon_mask"}
+    renderer.render(apply_overrides(up, ["camera.pitch=-20"]))
+    assert HorizonMask.runs == 2
+    renderer.resize(SIZE * 2, SIZE)
+    assert renderer.targets.textures["horizon_mask"].size[:2] == (SIZE * 2, SIZE), "rebuilt on resize"
+
+
+def test_bindings_write_wgsl_and_layouts_from_one_declaration():
+    chunk = Bindings(uniform("surface", "GerstnerSurface"), sampler("bump_sampler"), texture("heightmap"))
+    b = Bindings(uniform("frame", "Frame"), chunk, texture("sky_cube", "cube"), texture("depth", sample="depth"),
+                 storage("out", "array<vec4<f32>>", writable=True), group=1)
+    assert b.names == ("frame", "surface", "bump_sampler", "heightmap", "sky_cube", "depth", "out")
+    lines = b.wgsl().splitlines()
+    assert lines[0] == "@group(1) @binding(0) var<uniform> frame: Frame;"
+    assert lines[4] == "@group(1) @binding(4) var sky_cube: texture_cube<f32>;"
+    assert lines[5] == "@group(1) @binding(5) var depth: texture_depth_2d;"
+    assert lines[6] == "@group(1) @binding(6) var<storage, read_write> out: array<vec4<f32>>;"
+    entries = b.layout_entries()
+    assert [e["binding"] for e in entries] == list(range(7))
+    assert entries[4]["texture"] == {"sample_type": "float", "view_dimension": "cube"}
+    assert entries[6]["buffer"] == {"type": "storage"}
+    # A chunk's binding listed again by its user is one binding; a different one of the same name is an error.
+    assert Bindings(chunk, sampler("bump_sampler")).names == chunk.names
+    with pytest.raises(ValueError, match="heightmap"):
+        Bindings(chunk, texture("heightmap", "cube"))
+    with pytest.raises(KeyError, match="bump_sampler"):
+        chunk.entries({"surface": object(), "heightmap": object()})
+
+
+def test_a_skipped_writer_reads_as_a_stand_in_and_a_cache_persists(gpu):
+    renderer = Renderer(SIZE, SIZE, ctx=gpu)
+    composite = renderer.pass_named("composite")
+    renderer.render(default_scene())  # the terrain: every local pass runs
+    with_terrain = set(renderer.stats.passes)
+    renderer.render(apply_overrides(default_scene(), ["terrain.enabled=false"]))
+    skipped = with_terrain - set(renderer.stats.passes)
+    assert skipped == {"sky_cubemap", "reflection", "refraction", "depth_prepass"}, renderer.stats.passes
+    # What the composite bound last: stand-ins for the three skipped targets, the cached sky cube.
+    resources = dict(zip(composite.bindings.names, list(composite.groups._groups.values())[-1][1]))
+    stand_ins = set(map(id, renderer.targets.stand_ins.values()))
+    for name in ("local_reflection", "local_refraction", "scene_depth"):
+        assert id(resources[name]) in stand_ins, name
+    assert resources["sky_cube"] is renderer.targets.views["sky_cube"], "the cube persisted, not rendered again"
+
+
+def test_the_timer_refuses_more_passes_than_it_was_sized_for(gpu):
+    timer = PassTimer(gpu, capacity=2)
+    if not timer.enabled:
+        pytest.skip("no timestamp-query on this adapter")
+    timer.begin()
+    timer.writes("a")
+    timer.writes("b")
+    with pytest.raises(RuntimeError, match="sized for"):
+        timer.writes("c")
+
+
+def test_the_timer_is_sized_from_the_passes(gpu):
+    renderer = Renderer(SIZE, SIZE, ctx=gpu)
+    assert renderer.timer.capacity == sum(p.render_passes for p in renderer.passes) >= 6 + 5
+
+
+def test_the_views_table_is_the_cli_s_choices_and_the_composite_s_switch():
+    from wgpu_ocean.renderer import VIEWS
+
+    assert VIEWS == views.NAMES and VIEWS[0] == "final"
+    switch = views.wgsl_view_switch()
+    for i, view in enumerate(views.WATER_VIEWS):
+        assert f"case {i + 1}u: {{ return vec4<f32>({view.wgsl}, 1.0); }}" in switch
+    assert {v.target for v in views.TARGET_VIEWS} <= {"local_reflection", "local_refraction", "scene_depth"}
+
+
+def test_the_bind_group_cache_makes_nothing_for_a_known_combination(gpu):
+    b = Bindings(texture("t"))
+    cache = BindGroupCache(b, b.layout(gpu.device), size=2)
+    views_ = [gpu.device.create_texture(size=(1, 1, 1), format="rgba8unorm",
+                                        usage=wgpu.TextureUsage.TEXTURE_BINDING).create_view() for _ in range(3)]
+    first = cache.get(gpu.device, {"t": views_[0]})
+    assert cache.get(gpu.device, {"t": views_[0]}) is first
+    cache.get(gpu.device, {"t": views_[1]})
+    cache.get(gpu.device, {"t": views_[2]})  # past the size: the least recently used goes
+    assert len(cache._groups) == 2 and cache.get(gpu.device, {"t": views_[0]}) is not first
+    assert np.all([isinstance(g[0], wgpu.GPUBindGroup) for g in cache._groups.values()])
