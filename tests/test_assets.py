@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import tempfile
 
 import numpy as np
 import pytest
@@ -452,15 +453,17 @@ def test_cached_without_a_usable_folder(tmp_path, monkeypatch):
     assert len(calls) == 2
 
 
-@pytest.mark.skipif(os.name != "posix" or os.geteuid() == 0, reason="needs a non-root POSIX user")
-def test_cached_with_a_read_only_folder(cache):
+def test_cached_with_a_read_only_folder(cache, monkeypatch):
+    """A folder refusing new files (read-only, or not ours): built every time, nothing left behind.
+    Refused at file creation rather than by chmod, which does not stop root (as CI runs)."""
     cache.mkdir()
-    cache.chmod(0o555)
-    try:
-        out = cached("ro", {}, lambda: np.ones(2))
-        assert np.array_equal(out, np.ones(2)) and list(cache.iterdir()) == []
-    finally:
-        cache.chmod(0o755)
+
+    def refuse(*args, **kwargs):
+        raise PermissionError(13, "Permission denied")
+
+    monkeypatch.setattr(tempfile, "mkstemp", refuse)
+    out = cached("ro", {}, lambda: np.ones(2))
+    assert np.array_equal(out, np.ones(2)) and list(cache.iterdir()) == []
 
 
 def test_asset_dispatch_fills_defaults_and_caches(cache):

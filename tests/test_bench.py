@@ -32,7 +32,8 @@ def test_bench_sweep_rows_have_errors(tmp_path):
     assert [r["value"] for r in rows] == sorted(r["value"] for r in rows)
     reference = rows[-1]
     assert reference["rmse"] == 0.0, "the highest setting is the reference"
-    assert all(r["rmse"] >= 0 and r["frame_ms"] > 0 for r in rows)
+    assert all(r["rmse"] > 0 for r in rows[:-1]), "a coarser local target changes the image"
+    assert all(r["frame_ms"] > 0 for r in rows)
     assert (tmp_path / "sweep_local_scale.md").exists()
 
 

@@ -11,11 +11,14 @@ from . import views
 NO_WATER = 3.0e38
 # Gerstner waves the shaders have room for, as in the original.
 MAX_WAVES = 4
+# Invocations per workgroup of the one-point-per-invocation compute shaders (the read-back).
+WORKGROUP_SIZE = 64
 
 WGSL = {
     "PI": ("f32", math.pi),
     "NO_WATER": ("f32", NO_WATER),
     "MAX_WAVES": ("u32", MAX_WAVES),
+    "WORKGROUP_SIZE": ("u32", WORKGROUP_SIZE),
     "VIEW_SHADED": ("u32", 0),
     **{f"VIEW_{v.name.upper()}": ("u32", views.water_view_id(v.name)) for v in views.WATER_VIEWS},
 }

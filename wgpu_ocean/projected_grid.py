@@ -1,9 +1,10 @@
 """The projected grid (Johanson 2004): four homogeneous corners of the visible water, in float64.
 
-Each frame the camera frustum (padded by 1.2 in x and y) is intersected with the slab
-|y| <= bound that the displaced surface can occupy, and widened by the waves' horizontal reach:
-a Gerstner wave moves rest points sideways by up to Q A, so the rest point drawn at a visible
-spot can lie that far outside the frustum (at the edges of a narrow view, a gap otherwise). A "projector" camera, like the viewer but
+Each frame the camera frustum (exact: the original padded it by 1.2, which put a third of the rows
+off screen) is intersected with the slab |y| <= bound that the displaced surface can occupy, and
+widened by the surface's horizontal reach: a Gerstner wave moves rest points sideways by up to
+Q A, so the rest point drawn at a visible spot can lie that far outside the frustum (at the edges
+of a narrow view, a gap otherwise). A "projector" camera, like the viewer but
 lifted at least bound + 1 above the plane and aimed down at it, parametrises the plane: the
 intersection points, flattened to y = 0 and seen through the projector, give an x/y range, and
 the unit square's corners mapped through that range back onto y = 0 are the grid's corners.

@@ -10,6 +10,7 @@ import numpy as np
 import wgpu
 
 from .bindings import COMPUTE, Bindings, storage
+from .constants import WORKGROUP_SIZE
 from .shaders import load_wgsl
 
 
@@ -50,7 +51,7 @@ class SurfaceReadback:
         cpass = encoder.begin_compute_pass()
         cpass.set_pipeline(self.pipeline(surface.constants(state)))
         cpass.set_bind_group(0, group)
-        cpass.dispatch_workgroups(-(-len(local) // 64))
+        cpass.dispatch_workgroups(-(-len(local) // WORKGROUP_SIZE))
         cpass.end()
         device.queue.submit([encoder.finish()])
         result = np.frombuffer(device.queue.read_buffer(out), dtype=np.float32).reshape(-1, 4)[:, :3].astype(np.float64)

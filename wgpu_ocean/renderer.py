@@ -213,7 +213,8 @@ class Renderer:
         return self.stats
 
     def render(self, scene) -> np.ndarray:
-        """The frame as an (height, width, 4) uint8 array of display (sRGB) values; nothing touches the disk."""
+        """The frame as an (height, width, 4) uint8 array of display (sRGB) values. Nothing is written;
+        the procedural assets are read from (or built into) their disk cache, see assets.py."""
         start = time.perf_counter()
         self.device.queue.submit([self.encode(scene)])
         image = self._read(self.color_target, np.uint8, 4)

@@ -6,7 +6,7 @@
 
 #include "{{SURFACE_CHUNK}}"
 
-@compute @workgroup_size(64)
+@compute @workgroup_size(WORKGROUP_SIZE)
 fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
     if (id.x >= arrayLength(&rest)) {
         return;
