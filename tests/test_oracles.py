@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 
 from wgpu_ocean import cli, frame
-from wgpu_ocean import waves as wavemath
 from wgpu_ocean.colour import linear_to_srgb, srgb_to_linear
 from wgpu_ocean.params import ObjectParams, apply_overrides, default_scene
 from wgpu_ocean.projected_grid import grid_corners, plane_uv
@@ -163,7 +162,7 @@ def test_refraction_lands_in_the_water_over_an_object_below_it(renderer, box_obj
 
 def read_cube(renderer) -> np.ndarray:
     """The sky cube's six faces (6, size, size, 4) float32, linear light."""
-    texture = renderer.sky_cubemap.cube_texture
+    texture = renderer.targets.textures["sky_cube"]
     size = texture.size[0]
     data = renderer.device.queue.read_texture({"texture": texture, "origin": (0, 0, 0)},
                                               {"bytes_per_row": size * 8, "rows_per_image": size}, (size, size, 6))
@@ -223,7 +222,7 @@ def sky_layers(scene, size: int) -> tuple[np.ndarray, np.ndarray]:
     """The original's four sky layers (REFERENCE.md, "The frame", 1.1-1.4) in float64 for every texel
     of a size^2 cube: (display colour (6, size, size, 3), cloud intensity C)."""
     from wgpu_ocean import assets
-    from wgpu_ocean.passes.sky_cubemap import NEBULA_SIZE, star_size
+    from wgpu_ocean.passes.sky_cube import NEBULA_SIZE, star_size
 
     sky = scene.sky
     n = assets.cube_face_directions(size)
@@ -293,7 +292,7 @@ def test_the_grid_is_tight_to_the_frustum(renderer, pitch, yaw):
     vertices off screen)."""
     scene = apply_overrides(default_scene(), [*FLAT, *OPEN_SEA, f"camera.pitch={pitch}", f"camera.yaw={yaw}"])
     camera = renderer.camera(scene)
-    assert wavemath.displacement_bound(scene) == 0.0
+    assert renderer.surface.prepare(scene, camera).vertical == 0.0
     corners = grid_corners(camera, 0.0, SIZE, 0.0)
     rays = camera.ray_directions(np.array([[-1.0, -1.0], [1.0, -1.0], [-1.0, 1.0], [1.0, 1.0]]))
     assert np.all(rays[:, 1] < 0.0), "every corner ray meets the water"

@@ -39,3 +39,20 @@ def test_the_wheel_lists_every_package():
     # The data folders install as packages of their own beside the code: wgpu_ocean.assets is
     # code, wgpu_ocean.assets_data the repository's assets/ folder.
     assert {"wgpu_ocean.wgsl", "wgpu_ocean.assets_data", "wgpu_ocean.scenes"} <= listed
+
+
+def test_the_wheel_carries_every_data_file():
+    """Each file of the data folders (wgsl/, assets/, scenes/) matches a package-data pattern, so a
+    shader in a subfolder (wgsl/layers/) is not silently left out of a wheel."""
+    from fnmatch import fnmatch
+
+    root = Path(__file__).resolve().parent.parent
+    setuptools = tomllib.loads((root / "pyproject.toml").read_text())["tool"]["setuptools"]
+    folders = {folder: package for package, folder in setuptools["package-dir"].items() if folder != "wgpu_ocean"}
+    for folder, package in folders.items():
+        patterns = setuptools["package-data"][package]
+        for path in (root / folder).rglob("*"):
+            if path.is_file() and not path.name.startswith(".") and path.name != "__init__.py":
+                relative = path.relative_to(root / folder).as_posix()
+                assert any(fnmatch(relative, p) and relative.count("/") == p.count("/") for p in patterns), (
+                    f"{folder}/{relative} is in no package-data pattern of {package}: {patterns}")

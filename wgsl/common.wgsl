@@ -70,7 +70,7 @@ fn view_distance(frame: Frame, depth: f32) -> f32 {
     return frame.near / max(depth, 1e-30);
 }
 
-// World direction of a cube-face texel (the Vulkan/WebGPU face convention, as assets.py).
+// World direction of a cube-face texel (the Vulkan/WebGPU face convention, as assets/cube.py).
 fn cube_direction(face: u32, uv: vec2<f32>) -> vec3<f32> {
     let u = uv.x * 2.0 - 1.0;
     let v = uv.y * 2.0 - 1.0;

@@ -15,7 +15,8 @@ Conventions:
 from dataclasses import MISSING, dataclass, field
 from typing import Any
 
-MAX_WAVES = 4  # the water shader has room for 4 Gerstner waves, as in the original
+from ..constants import MAX_WAVES  # the shaders have room for 4 Gerstner waves, as the original
+
 # Beyond this the eye's height (which reaches the GPU in float32) costs the sky and water their
 # precision; x and z are camera-relative and would go further, but one range holds all three.
 MAX_CAMERA_COORDINATE = 1e6
