@@ -106,7 +106,8 @@ def test_a_skipped_writer_reads_as_a_stand_in_and_a_cache_persists(gpu):
     skipped = with_terrain - set(renderer.stats.passes)
     assert skipped == {"sky_cubemap", "reflection", "refraction", "depth_prepass"}, renderer.stats.passes
     # What the composite bound last: stand-ins for the three skipped targets, the cached sky cube.
-    resources = dict(zip(composite.bindings.names, list(composite.groups._groups.values())[-1][1]))
+    program = composite.program_for(renderer.surface_for(default_scene()))
+    resources = dict(zip(program.bindings.names, list(program.groups._groups.values())[-1][1]))
     stand_ins = set(map(id, renderer.targets.stand_ins.values()))
     for name in ("local_reflection", "local_refraction", "scene_depth"):
         assert id(resources[name]) in stand_ins, name

@@ -292,7 +292,7 @@ def test_the_grid_is_tight_to_the_frustum(renderer, pitch, yaw):
     vertices off screen)."""
     scene = apply_overrides(default_scene(), [*FLAT, *OPEN_SEA, f"camera.pitch={pitch}", f"camera.yaw={yaw}"])
     camera = renderer.camera(scene)
-    assert renderer.surface.prepare(scene, camera).vertical == 0.0
+    assert renderer.surface_for(scene).prepare(scene, camera).vertical == 0.0
     corners = grid_corners(camera, 0.0, SIZE, 0.0)
     rays = camera.ray_directions(np.array([[-1.0, -1.0], [1.0, -1.0], [-1.0, 1.0], [1.0, 1.0]]))
     assert np.all(rays[:, 1] < 0.0), "every corner ray meets the water"

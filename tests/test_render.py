@@ -70,7 +70,7 @@ def test_gpu_surface_with_bumps_matches_float64_reference(renderer, position):
     origin = camera.origin[[0, 2]]
     xz = origin + np.random.default_rng(5).uniform(-150.0, 150.0, size=(800, 2))
     gpu_points = SurfaceReadback(renderer).positions(scene, xz)
-    twin = renderer.surface.prepare(scene, camera)
+    twin = renderer.surface_for(scene).prepare(scene, camera)
     reference = twin.positions(xz - origin)
     reference[:, [0, 2]] += origin
     assert np.max(np.abs(gpu_points - reference)) < POSITION_TOLERANCE

@@ -41,7 +41,8 @@ class Frame:
     height: int
     view: View
     wireframe: frozenset
-    surface: object  # the surface model's SurfaceState: float64 twin and bounds
+    surface_model: object  # the surface model drawing the water (surface/)
+    surface: object  # its SurfaceState this frame: float64 twin and bounds
     corners: np.ndarray | None  # the projected grid's homogeneous corners; None: no water in view
     underwater: bool
     has_objects: bool

@@ -17,39 +17,44 @@ from .shaders import load_wgsl
 class SurfaceReadback:
     def __init__(self, renderer):
         self.renderer = renderer
-        surface = renderer.surface
-        device = self.device = renderer.device
-        self.bindings = Bindings(surface.bindings, storage("rest", "array<vec2<f32>>"),
-                                 storage("displaced", "array<vec4<f32>>", writable=True), visibility=COMPUTE)
-        self.module = device.create_shader_module(code=load_wgsl(
-            "displace.wgsl", {"BINDINGS": self.bindings.wgsl(), "SURFACE_CHUNK": surface.chunk}))
-        self.layout = self.bindings.layout(device)
-        self.pipeline_layout = device.create_pipeline_layout(bind_group_layouts=[self.layout])
-        self.pipelines = {}
+        self.device = renderer.device
+        self.programs = {}
 
-    def pipeline(self, constants: dict):
+    def program(self, surface):
+        """(bindings, layout, module, pipelines) of the read-back for a surface model, built on first use."""
+        if surface.name not in self.programs:
+            bindings = Bindings(surface.bindings, storage("rest", "array<vec2<f32>>"),
+                                storage("displaced", "array<vec4<f32>>", writable=True), visibility=COMPUTE)
+            module = self.device.create_shader_module(code=load_wgsl(
+                "displace.wgsl", {"BINDINGS": bindings.wgsl(), "SURFACE_CHUNK": surface.chunk}))
+            self.programs[surface.name] = (bindings, bindings.layout(self.device), module, {})
+        return self.programs[surface.name]
+
+    def pipeline(self, surface, constants: dict):
         """The read-back for the surface's pipeline constants (its wave count, say)."""
+        _, layout, module, pipelines = self.program(surface)
         key = tuple(sorted(constants.items()))
-        if key not in self.pipelines:
-            self.pipelines[key] = self.device.create_compute_pipeline(
-                layout=self.pipeline_layout,
-                compute={"module": self.module, "entry_point": "cs_main", "constants": constants})
-        return self.pipelines[key]
+        if key not in pipelines:
+            pipelines[key] = self.device.create_compute_pipeline(
+                layout=self.device.create_pipeline_layout(bind_group_layouts=[layout]),
+                compute={"module": module, "entry_point": "cs_main", "constants": constants})
+        return pipelines[key]
 
     def positions(self, scene, xz_world) -> np.ndarray:
         """World-space surface points (N, 3) for world rest positions ``xz_world`` (N, 2), as the GPU computes them."""
         camera = self.renderer.camera(scene)
         origin = camera.origin[[0, 2]]
         local = np.ascontiguousarray(np.asarray(xz_world, dtype=np.float64) - origin, dtype=np.float32)
-        surface, device = self.renderer.surface, self.device
+        surface, device = self.renderer.surface_for(scene), self.device
         state = surface.prepare(scene, camera)
         surface.upload(state)
+        bindings, layout, _, _ = self.program(surface)
         rest = device.create_buffer_with_data(data=local, usage=wgpu.BufferUsage.STORAGE)
         out = device.create_buffer(size=len(local) * 16, usage=wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.COPY_SRC)
-        group = self.bindings.group(device, self.layout, {**surface.resources(), "rest": rest, "displaced": out})
+        group = bindings.group(device, layout, {**surface.resources(), "rest": rest, "displaced": out})
         encoder = device.create_command_encoder()
         cpass = encoder.begin_compute_pass()
-        cpass.set_pipeline(self.pipeline(surface.constants(state)))
+        cpass.set_pipeline(self.pipeline(surface, surface.constants(state)))
         cpass.set_bind_group(0, group)
         cpass.dispatch_workgroups(-(-len(local) // WORKGROUP_SIZE))
         cpass.end()

@@ -97,7 +97,8 @@ class Renderer:
         self.color_format = color_format
         frame_buffer = device.create_buffer(size=struct_dtype("Frame").itemsize,
                                             usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
-        self.shared = Shared(self.ctx, color_format, frame_buffer, GerstnerSurface(self.ctx),
+        surfaces = [GerstnerSurface(self.ctx)]
+        self.shared = Shared(self.ctx, color_format, frame_buffer, {s.name: s for s in surfaces},
                              SceneObjects(self.ctx, color_format, frame_buffer),
                              {"sky_sampler": device.create_sampler(mag_filter="linear", min_filter="linear")})
         self.passes = [make(self.shared) for make in passes]
@@ -121,10 +122,9 @@ class Renderer:
     def can_wireframe(self) -> bool:
         return self.ctx.has("polygon-mode-line")
 
-    @property
-    def surface(self):
-        """The surface model (surface/): its chunk, resources and float64 twin."""
-        return self.shared.surface
+    def surface_for(self, scene):
+        """The surface model (surface/) that draws ``scene``'s water: its chunk, resources and float64 twin."""
+        return self.shared.surfaces["gerstner"]
 
     @property
     def objects(self) -> SceneObjects:
@@ -159,7 +159,7 @@ class Renderer:
 
     def eye_under_water(self, scene, camera: Camera, state=None) -> bool:
         """Whether the eye is below the displaced surface right above (or below) it, in float64."""
-        state = state or self.surface.prepare(scene, camera)
+        state = state or self.surface_for(scene).prepare(scene, camera)
         return camera.position[1] < state.height_above(np.zeros((1, 2)), iterations=8)[0]
 
     def _check_modes(self) -> None:
@@ -170,11 +170,12 @@ class Renderer:
     def frame(self, scene) -> Frame:
         """Everything the passes read of ``scene`` this frame, worked out once (float64)."""
         camera = self.camera(scene)
-        state = self.surface.prepare(scene, camera)
+        model = self.surface_for(scene)
+        state = model.prepare(scene, camera)
         self.objects.update(scene, camera.origin)
         return Frame(
             scene=scene, camera=camera, width=self.width, height=self.height, view=views.BY_NAME[self.view_mode],
-            wireframe=frozenset(self.wireframe), surface=state,
+            wireframe=frozenset(self.wireframe), surface_model=model, surface=state,
             corners=grid_corners(camera, state.vertical, self.height, state.horizontal),
             underwater=self.eye_under_water(scene, camera, state),
             has_objects=bool(self.objects.placements), objects_above_water=self.objects.any_above_water,
@@ -190,7 +191,7 @@ class Renderer:
         rebuilt = self.targets.update(self.width, self.height, self.local_scale, frame)
         frame = Frame(**{**frame.__dict__, "rebuilt": rebuilt})
         self.device.queue.write_buffer(self.shared.frame_buffer, 0, frame_uniforms(frame).tobytes())
-        self.surface.upload(frame.surface)
+        frame.surface_model.upload(frame.surface)
 
         targets = FrameTargets(self.targets, self.writers, color_view)
         encoder = self.device.create_command_encoder(label="frame")

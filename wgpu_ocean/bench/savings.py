@@ -43,4 +43,4 @@ def saving_off(renderer, name: str, scene):
 
 def _rebind_every_frame(renderer) -> None:
     """What a naive frame does: build its bind groups again."""
-    renderer.pass_named("composite").groups.clear()
+    renderer.pass_named("composite").forget_bind_groups()

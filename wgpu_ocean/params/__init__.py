@@ -8,7 +8,7 @@ a field there is the whole job of adding a parameter.
 
 The rooms, each importing only those above it:
 
-- ``schema.py``: the dataclasses (what a newcomer edits), ``default_scene``, MAX_WAVES, MOTIONS.
+- ``schema.py``: the dataclasses (what a newcomer edits), ``default_scene``, MOTIONS.
 - ``fields.py``: ParamError, and which field a dotted key names (``sky.time_of_day``,
   ``waves.0.amplitude``, ``objects.1.scale``, ``time``).
 - ``values.py``: coercion to the stored types, ranges, the cross-field rules, the keyframes' checks.
@@ -18,10 +18,11 @@ The rooms, each importing only those above it:
 Functions here never mutate the scene they are given (``validate`` only reads it).
 """
 
+from ..constants import MAX_WAVES
 from .fields import ParamError, shown
 from .keys import (ParamSpec, apply_overrides, get_param, override_keys, param_specs, params_markdown,
                    parse_value_list, set_param, set_params)
-from .schema import (KEYFRAMES, MAX_CAMERA_COORDINATE, MAX_WAVES, MOTIONS, CameraParams, FogParams, Keyframe,
+from .schema import (KEYFRAMES, MAX_CAMERA_COORDINATE, MOTIONS, CameraParams, FogParams, Keyframe,
                      ObjectParams, Scene, SkyParams, SpectrumParams, TerrainParams, WaterParams, WaveParams,
                      default_scene)
 from .toml_io import load_scene, scene_from_dict, scene_to_toml

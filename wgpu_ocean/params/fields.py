@@ -8,7 +8,8 @@ import reprlib
 from dataclasses import fields
 from typing import Any, get_args, get_origin, get_type_hints
 
-from .schema import KEYFRAMES, MAX_WAVES, Scene
+from ..constants import MAX_WAVES
+from .schema import KEYFRAMES, Scene
 
 
 class ParamError(ValueError):

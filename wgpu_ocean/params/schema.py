@@ -15,7 +15,6 @@ Conventions:
 from dataclasses import MISSING, dataclass, field
 from typing import Any
 
-from ..constants import MAX_WAVES  # the shaders have room for 4 Gerstner waves, as the original
 
 # Beyond this the eye's height (which reaches the GPU in float32) costs the sky and water their
 # precision; x and z are camera-relative and would go further, but one range holds all three.

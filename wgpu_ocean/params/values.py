@@ -8,7 +8,8 @@ from dataclasses import fields
 from typing import Any
 
 from .fields import ParamError, field_kind, is_param, leaves, list_item_class, locate, named_field, shown, type_hints
-from .schema import MAX_WAVES, Keyframe, Scene, SpectrumParams
+from ..constants import MAX_WAVES
+from .schema import Keyframe, Scene, SpectrumParams
 
 # Below this length a wave direction cannot be normalised reliably (float32 on the GPU).
 _MIN_DIRECTION_LENGTH = 1e-6

@@ -12,7 +12,9 @@ A pass is data plus one record function (see renderer.py for the loop over them)
     record(encoder, frame, targets, timer)
 
 ``Shared`` holds what several passes use: the device and its features, the colour format, the Frame
-uniform buffer, the surface model, the scene objects and the samplers, with their binding names.
+uniform buffer, the surface models, the scene objects and the samplers, with their binding names.
+A pass that includes the surface model's chunk builds one :class:`Program` per model (its shader,
+layout, bind groups and pipelines), on first use, and takes the frame's (``frame.surface_model``).
 """
 
 from __future__ import annotations
@@ -60,7 +62,7 @@ class Shared:
     ctx: object
     color_format: str
     frame_buffer: object
-    surface: object  # the surface model (surface/__init__.py)
+    surfaces: dict  # surface model by name (surface/__init__.py)
     objects: object  # passes/objects.SceneObjects
     samplers: dict = field(default_factory=dict)
 
@@ -68,9 +70,21 @@ class Shared:
     def device(self):
         return self.ctx.device
 
-    def resources(self) -> dict:
-        """Everything bindable that is not a target, by binding name."""
-        return {"frame": self.frame_buffer, **self.surface.resources(), **self.samplers}
+    def resources(self, surface=None) -> dict:
+        """Everything bindable that is not a target, by binding name (with ``surface``'s, a model)."""
+        return {"frame": self.frame_buffer, **(surface.resources() if surface else {}), **self.samplers}
+
+
+@dataclass
+class Program:
+    """A pass's shader for one surface model: its bindings, module, pipeline layout, bind groups and
+    the pipelines built from them (by whatever key the pass uses: constants, wireframe)."""
+
+    bindings: Bindings
+    module: object
+    layout: object
+    groups: BindGroupCache
+    pipelines: dict = field(default_factory=dict)
 
 
 class Pass:
@@ -112,3 +126,28 @@ class Pass:
         and the targets it reads (or their stand-ins)."""
         resources = {**self.shared.resources(), **own, **targets.resources(self.bindings.names)}
         return self.groups.get(self.device, resources, self.name)
+
+    def program(self, surface, filename: str, bindings: Bindings, defines: dict | None = None) -> Program:
+        """This pass's :class:`Program` for the surface model ``surface``, built on first use."""
+        programs = self.__dict__.setdefault("_programs", {})
+        if surface.name not in programs:
+            module = self.device.create_shader_module(label=f"{self.name} ({surface.name})", code=load_wgsl(
+                filename, {"BINDINGS": bindings.wgsl(), "SURFACE_CHUNK": surface.chunk, **(defines or {})}))
+            layout = bindings.layout(self.device)
+            programs[surface.name] = Program(bindings, module,
+                                             self.device.create_pipeline_layout(bind_group_layouts=[layout]),
+                                             BindGroupCache(bindings, layout))
+        return programs[surface.name]
+
+    def forget_bind_groups(self) -> None:
+        """Drop every bind group made so far (the bench's "naive frame": built again each frame)."""
+        for cache in [getattr(self, "groups", None), *(p.groups for p in self.__dict__.get("_programs", {}).values())]:
+            if cache is not None:
+                cache.clear()
+
+    def surface_group(self, program: Program, frame, targets, **own):
+        """The bind group of ``program`` this frame: the frame's surface model's resources, the shared
+        ones, the pass's ``own`` and the targets it reads (or their stand-ins)."""
+        resources = {**self.shared.resources(frame.surface_model), **own,
+                     **targets.resources(program.bindings.names)}
+        return program.groups.get(self.device, resources, self.name)

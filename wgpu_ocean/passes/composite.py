@@ -70,51 +70,55 @@ class CompositePass(Pass):
 
     def __init__(self, shared, layers=LAYERS):
         super().__init__(shared)
-        surface = shared.surface
-        self.bindings = Bindings(
-            uniform("frame", "Frame"), uniform("shading", "Shading"), surface.bindings,
-            sampler("sky_sampler"), texture("sky_cube", "cube"), texture("scene_depth", sample="depth"),
-            texture("water_surface", sample="unfilterable-float"), *(layer.bindings for layer in layers),
-        )
-        self.module = self.shader("composite.wgsl", {
-            "SURFACE_CHUNK": surface.chunk,
-            "LAYERS": "\n".join(f'#include "layers/{layer.name}.wgsl"' for layer in layers),
-            "LAYER_CALLS": "\n".join(f"    layer_{layer.name}(w);" for layer in layers),
-            "VIEW_SWITCH": views.wgsl_view_switch(),
-        })
-        self.groups = self.group_cache()
+        self.layers = layers
         self.buffer = self.device.create_buffer(size=struct_dtype("Shading", "composite.wgsl").itemsize,
                                                 usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
-        self.pipelines = {}
 
-    def pipelines_for(self, constants: dict) -> list:
+    @property
+    def reads(self) -> tuple[str, ...]:
+        return ("sky_cube", "scene_depth", "water_surface", *(b.name for layer in self.layers for b in layer.bindings))
+
+    def program_for(self, surface):
+        bindings = Bindings(
+            uniform("frame", "Frame"), uniform("shading", "Shading"), surface.bindings,
+            sampler("sky_sampler"), texture("sky_cube", "cube"), texture("scene_depth", sample="depth"),
+            texture("water_surface", sample="unfilterable-float"), *(layer.bindings for layer in self.layers),
+        )
+        return self.program(surface, "composite.wgsl", bindings, {
+            "LAYERS": "\n".join(f'#include "layers/{layer.name}.wgsl"' for layer in self.layers),
+            "LAYER_CALLS": "\n".join(f"    layer_{layer.name}(w);" for layer in self.layers),
+            "VIEW_SWITCH": views.wgsl_view_switch(),
+        })
+
+    def pipelines_for(self, program, constants: dict) -> list:
         """The sky and water draws for the surface's pipeline constants, built on first use."""
         key = tuple(sorted(constants.items()))
-        if key not in self.pipelines:
+        if key not in program.pipelines:
             # The full-screen triangle lies at depth 0: "greater-equal" keeps the cleared (empty) pixels,
             # "less" every pixel the main pass drew into.
-            self.pipelines[key] = [
+            program.pipelines[key] = [
                 self.device.create_render_pipeline(
-                    label=f"composite {entry}", layout=self.pipeline_layout,
-                    vertex={"module": self.module, "entry_point": "vs_fullscreen"},
-                    fragment={"module": self.module, "entry_point": entry, "constants": constants,
+                    label=f"composite {entry}", layout=program.layout,
+                    vertex={"module": program.module, "entry_point": "vs_fullscreen"},
+                    fragment={"module": program.module, "entry_point": entry, "constants": constants,
                               "targets": [{"format": self.shared.color_format, "blend": ALPHA_BLEND}]},
                     primitive={"topology": "triangle-list"},
                     depth_stencil=depth_state(False, compare),
                 )
                 for entry, compare in (("fs_sky", "greater-equal"), ("fs_water", "less"))
             ]
-        return self.pipelines[key]
+        return program.pipelines[key]
 
     def record(self, encoder, frame, targets, timer) -> None:
+        program = self.program_for(frame.surface_model)
         self.device.queue.write_buffer(self.buffer, 0, shading_uniforms(frame).tobytes())
         rpass = encoder.begin_render_pass(
             color_attachments=[{"view": targets.write("colour"), "load_op": "load", "store_op": "store"}],
             depth_stencil_attachment={"view": targets.write("depth"), "depth_read_only": True},
             timestamp_writes=timer.writes(self.name),
         )
-        rpass.set_bind_group(0, self.bind_group(targets, shading=self.buffer))
-        for pipeline in self.pipelines_for(self.shared.surface.constants(frame.surface)):
+        rpass.set_bind_group(0, self.surface_group(program, frame, targets, shading=self.buffer))
+        for pipeline in self.pipelines_for(program, frame.surface_model.constants(frame.surface)):
             rpass.set_pipeline(pipeline)
             rpass.draw(3)
         rpass.end()

@@ -34,45 +34,44 @@ def grid_uniforms(frame, stride: int) -> np.ndarray:
 
 class WaterGrid(Pass):
     """Not a pass of its own (it draws into the main pass), but built like one: its bindings are
-    the frame, the grid and the surface model's."""
+    the frame, the grid and the frame's surface model's."""
 
     name = "water"
 
     def __init__(self, shared):
         super().__init__(shared)
-        surface = shared.surface
-        self.bindings = Bindings(uniform("frame", "Frame"), uniform("grid", "Grid"), surface.bindings,
-                                 visibility=VERTEX | FRAGMENT)
-        self.module = self.shader("water.wgsl", {"SURFACE_CHUNK": surface.chunk})
-        self.groups = self.group_cache()
         self.buffer = self.device.create_buffer(size=struct_dtype("Grid", "water.wgsl").itemsize,
                                                 usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
-        self.pipelines = {}
         self.grid_n = None
         self.index_buffer = None
 
-    def pipeline(self, frame, wireframe: bool):
+    def program_for(self, surface):
+        bindings = Bindings(uniform("frame", "Frame"), uniform("grid", "Grid"), surface.bindings,
+                            visibility=VERTEX | FRAGMENT)
+        return self.program(surface, "water.wgsl", bindings)
+
+    def pipeline(self, program, frame, wireframe: bool):
         """The fill or wireframe (``polygon-mode-line``) pipeline for this frame's surface constants
         and normal mode (pipeline constants: a uniform-steered branch makes lavapipe recompile the
         vertex shader at every draw), built on first use."""
-        constants = {**self.shared.surface.constants(frame.surface),
+        constants = {**frame.surface_model.constants(frame.surface),
                      "vertex_normals": float(frame.scene.water.vertex_normals)}
         key = (wireframe, tuple(sorted(constants.items())))
-        if key not in self.pipelines:
+        if key not in program.pipelines:
             # The projector can mirror the grid, so its winding says nothing about facing.
             primitive = {"topology": "triangle-list", "cull_mode": "none"}
             if wireframe:
                 primitive["polygon_mode"] = "Line"  # wgpu-py 0.32 maps only "Line"; "line" silently fills
-            self.pipelines[key] = self.device.create_render_pipeline(
+            program.pipelines[key] = self.device.create_render_pipeline(
                 label="water wireframe" if wireframe else "water",
-                layout=self.pipeline_layout,
-                vertex={"module": self.module, "entry_point": "vs_main", "constants": constants},
-                fragment={"module": self.module, "entry_point": "fs_main",
+                layout=program.layout,
+                vertex={"module": program.module, "entry_point": "vs_main", "constants": constants},
+                fragment={"module": program.module, "entry_point": "fs_main",
                           "targets": main_targets(self.shared.color_format, "surface")},
                 primitive=primitive,
                 depth_stencil=depth_state(True),
             )
-        return self.pipelines[key]
+        return program.pipelines[key]
 
     def _ensure_grid(self, n: int) -> None:
         if n != self.grid_n:
@@ -87,7 +86,8 @@ class WaterGrid(Pass):
             return
         self._ensure_grid(frame.scene.water.grid)
         self.device.queue.write_buffer(self.buffer, 0, grid_uniforms(frame, self.grid_stride).tobytes())
-        rpass.set_pipeline(self.pipeline(frame, wireframe))
-        rpass.set_bind_group(0, self.bind_group(targets, grid=self.buffer))
+        program = self.program_for(frame.surface_model)
+        rpass.set_pipeline(self.pipeline(program, frame, wireframe))
+        rpass.set_bind_group(0, self.surface_group(program, frame, targets, grid=self.buffer))
         rpass.set_index_buffer(self.index_buffer, wgpu.IndexFormat.uint32)
         rpass.draw_indexed(self.index_count)

@@ -3,6 +3,7 @@
 A model has two halves that must agree, a WGSL chunk for the GPU and a float64 twin for the CPU:
 
 ``SurfaceModel`` (one per renderer, owns its GPU resources)
+    ``name``        what ``water.surface`` calls it
     ``chunk``       the WGSL file defining ``surface_position(rest_xz) -> vec3<f32>`` (camera-relative
                     displaced point of a rest position) and ``surface_normal(rest_xz, footprint)`` (unit
                     upward normal, detail finer than ``footprint`` world units faded out)
@@ -38,6 +39,7 @@ class SurfaceState(Protocol):
 
 
 class SurfaceModel(Protocol):
+    name: str
     chunk: str
 
     def prepare(self, scene, camera) -> SurfaceState: ...

@@ -126,6 +126,7 @@ class GerstnerState:
 class GerstnerSurface:
     """The GPU half: the heightmap, its sampler and the uniform buffer the chunk reads."""
 
+    name = "gerstner"
     chunk = CHUNK
     bindings = BINDINGS
 
