@@ -48,7 +48,6 @@ class Frame:
     has_objects: bool
     objects_above_water: bool
     objects_below_water: bool
-    rebuilt: frozenset = frozenset()  # targets (re)built for this frame (their content is new)
 
 
 def _mat(m: np.ndarray) -> np.ndarray:

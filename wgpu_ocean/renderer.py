@@ -188,8 +188,7 @@ class Renderer:
         self._check_modes()
         self.resize(self.width, self.height, scene.water.local_scale)
         frame = self.frame(scene)
-        rebuilt = self.targets.update(self.width, self.height, self.local_scale, frame)
-        frame = Frame(**{**frame.__dict__, "rebuilt": rebuilt})
+        self.targets.update(self.width, self.height, self.local_scale, frame)
         self.device.queue.write_buffer(self.shared.frame_buffer, 0, frame_uniforms(frame).tobytes())
         frame.surface_model.upload(frame.surface)
 

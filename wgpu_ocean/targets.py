@@ -141,9 +141,9 @@ class Targets:
     def check(self, width, height, local_scale: float) -> None:
         check_budget(self.ctx, self.specs.values(), width, height, local_scale)
 
-    def update(self, width: int, height: int, local_scale: float, frame=None) -> frozenset[str]:
-        """(Re)build the targets whose extent changed; returns the names rebuilt. Screen and local
-        ones are checked first (:meth:`check`), so a refused size builds nothing."""
+    def update(self, width: int, height: int, local_scale: float, frame=None) -> None:
+        """(Re)build the targets whose extent changed. Screen and local ones are checked first
+        (:meth:`check`), so a refused size builds nothing."""
         wanted = {name: spec.extent(width, height, local_scale, frame) for name, spec in self.specs.items()
                   if frame is not None or spec.size in ("screen", "local")}
         changed = {name for name, extent in wanted.items() if self.extents.get(name) != extent}
@@ -165,7 +165,6 @@ class Targets:
             layers = wanted[name][2]
             self.layer_views[name] = [texture.create_view(dimension="2d", base_array_layer=i, array_layer_count=1)
                                       for i in range(layers)] if layers > 1 else [self.views[name]]
-        return frozenset(built)
 
     def stand_in(self, name: str) -> wgpu.GPUTextureView:
         return self.stand_ins[self.specs[name].is_depth]

@@ -96,7 +96,8 @@ class SkyCubePass(Pass):
         return repr((scene.sky, tuple(scene.fog.color)))
 
     def needed(self, frame) -> bool:
-        return self.rendered != self.inputs(frame.scene) or "sky_cube" in frame.rebuilt
+        # The inputs hold sky.cubemap_size, the one thing the registry rebuilds the cube for.
+        return self.rendered != self.inputs(frame.scene)
 
     def _load_layers(self, layers: tuple[int, int]) -> None:
         # Stars and nebula are sampled as display values too, hence the non-sRGB format.
