@@ -263,7 +263,7 @@ def test_param_specs_cover_every_field(tmp_path):
     s = modified_scene(tmp_path)
     s.waves = P.default_scene().waves
     specs = P.param_specs(s)
-    sections = [P.CameraParams, P.SkyParams, P.FogParams, P.WaterParams, P.TerrainParams, P.SpectrumParams]
+    sections = [P.CameraParams, P.SkyParams, P.FogParams, P.WaterParams, P.TerrainParams, P.SpectrumParams, P.FoamParams]
     expected = (
         sum(field_count(c) for c in sections)
         + len(s.waves) * field_count(P.WaveParams)
@@ -280,7 +280,10 @@ def test_param_specs_cover_every_field(tmp_path):
 
 def test_param_spec_defaults_within_range():
     for spec in P.param_specs(P.default_scene()):
-        assert spec.type in (float, int, bool, tuple)
+        assert spec.type in (float, int, bool, tuple, str)
+        if spec.type is str:
+            assert spec.choices and spec.default in spec.choices, spec.key
+            continue
         components = spec.default if spec.length else (spec.default,)
         if spec.length:
             assert spec.type is tuple and len(spec.default) == spec.length
@@ -305,5 +308,8 @@ def test_params_markdown_lists_every_key():
     lines = table.strip().splitlines()
     assert lines[0] == "| key | default | range | doc |"
     specs = P.param_specs(P.default_scene())
-    assert len(lines) == 2 + len(specs)
+    object_fields = len(dataclasses.fields(P.ObjectParams)) - 1  # path is not editable
+    assert len(lines) == 2 + len(specs) + object_fields
     assert "| `sky.time_of_day` | 9 | 0..24 |" in table
+    assert "| `water.surface` | gerstner | gerstner / spectrum |" in table
+    assert "| `objects.N.float` | false | true / false |" in table

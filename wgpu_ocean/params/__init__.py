@@ -22,14 +22,15 @@ from ..constants import MAX_WAVES
 from .fields import ParamError, shown
 from .keys import (ParamSpec, apply_overrides, get_param, override_keys, param_specs, params_markdown,
                    parse_value_list, set_param, set_params)
-from .schema import (KEYFRAMES, MAX_CAMERA_COORDINATE, MOTIONS, CameraParams, FogParams, Keyframe,
-                     ObjectParams, Scene, SkyParams, SpectrumParams, TerrainParams, WaterParams, WaveParams,
-                     default_scene)
+from .schema import (KEYFRAMES, MAX_CAMERA_COORDINATE, MOTIONS, SURFACE_MODELS, CameraParams, FoamParams,
+                     FogParams, Keyframe, ObjectParams, Scene, SkyParams, SpectrumParams, TerrainParams, WaterParams,
+                     WaveParams, default_scene)
 from .toml_io import load_scene, scene_from_dict, scene_to_toml
 from .values import keyframe_motion, validate
 
 __all__ = [
-    "KEYFRAMES", "MAX_CAMERA_COORDINATE", "MAX_WAVES", "MOTIONS", "CameraParams", "FogParams", "Keyframe",
+    "KEYFRAMES", "MAX_CAMERA_COORDINATE", "MAX_WAVES", "MOTIONS", "SURFACE_MODELS", "CameraParams", "FoamParams",
+    "FogParams", "Keyframe",
     "ObjectParams", "ParamError", "ParamSpec", "Scene", "SkyParams", "SpectrumParams", "TerrainParams", "WaterParams",
     "WaveParams", "apply_overrides", "default_scene", "get_param", "keyframe_motion", "load_scene", "override_keys",
     "param_specs", "params_markdown", "parse_value_list", "scene_from_dict", "scene_to_toml", "set_param",

@@ -2,13 +2,13 @@
 viewer's panel and the README table are made from."""
 
 import copy
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any
 
 from ..io import InputError, parse_toml
 from .fields import ParamError, field_kind, is_param, leaves, locate, shown
-from .schema import Scene, default_scene
-from .values import coerce, number_text, range_text, validate
+from .schema import ObjectParams, Scene, default_scene
+from .values import choices_text, coerce, number_text, range_text, validate
 
 
 def get_param(scene: Scene, key: str) -> Any:
@@ -23,7 +23,7 @@ def _set_in_place(scene: Scene, key: str, value: Any) -> None:
     owner, cls, f = locate(scene, key, grow=True)
     if not is_param(f):
         raise ParamError(f"unknown key {shown(key)} ({key} is a section, not a parameter)")
-    if field_kind(cls, f)[0] is str:
+    if field_kind(cls, f)[0] is str and not f.metadata.get("choices"):
         raise ParamError(f"{key} = {shown(value)} cannot be set: allowed only in the scene file")
     setattr(owner, f.name, coerce(key, value, cls, f))
 
@@ -103,6 +103,18 @@ class ParamSpec:
     hi: float | None
     doc: str
     length: int | None  # vector length, None for scalars
+    choices: tuple[str, ...] | None = None  # the values of a choice (a string parameter)
+
+
+def _spec(key: str, cls: type, f, default: Any) -> ParamSpec:
+    typ, length = field_kind(cls, f)
+    lo, hi = f.metadata["range"]
+    return ParamSpec(key, typ, default, lo, hi, f.metadata["doc"], length, f.metadata.get("choices"))
+
+
+def _editable(cls: type, f) -> bool:
+    """Every parameter but a file path (a string without choices), which only a scene file sets."""
+    return field_kind(cls, f)[0] is not str or bool(f.metadata.get("choices"))
 
 
 def param_specs(scene: Scene) -> list[ParamSpec]:
@@ -113,16 +125,21 @@ def param_specs(scene: Scene) -> list[ParamSpec]:
     defaults = default_scene()
     specs = []
     for key, owner, f in leaves(scene):
-        typ, length = field_kind(type(owner), f)
-        if typ is str:
+        if not _editable(type(owner), f):
             continue
         try:
             default = get_param(defaults, key)
         except ParamError:  # e.g. objects.N: the default scene has none
             default = f.default
-        lo, hi = f.metadata["range"]
-        specs.append(ParamSpec(key, typ, default, lo, hi, f.metadata["doc"], length))
+        specs.append(_spec(key, type(owner), f, default))
     return specs
+
+
+def object_specs() -> list[ParamSpec]:
+    """The editable parameters of one ``[[objects]]`` entry, keyed ``objects.N.NAME`` (the README's
+    table: the default scene has no objects)."""
+    return [_spec(f"objects.N.{f.name}", ObjectParams, f, f.default) for f in fields(ObjectParams)
+            if _editable(ObjectParams, f)]
 
 
 def _format_value(value: Any) -> str:
@@ -138,9 +155,11 @@ def _format_value(value: Any) -> str:
 def params_markdown() -> str:
     """A Markdown table (key | default | range | doc) of the default scene's parameters."""
     lines = ["| key | default | range | doc |", "| --- | --- | --- | --- |"]
-    for s in param_specs(default_scene()):
+    for s in param_specs(default_scene()) + object_specs():
         if s.type is bool:
             allowed = "true / false"
+        elif s.choices:
+            allowed = " / ".join(s.choices)
         elif s.length is not None:
             allowed = f"each {range_text(s.lo, s.hi)}"
         else:

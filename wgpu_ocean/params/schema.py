@@ -5,6 +5,8 @@ Conventions:
 - Vectors are tuples of floats; ``lo``/``hi`` bound each component.
 - Every float must be finite, ranged or not.
 - Colours are display (sRGB-encoded) values, as in the original.
+- A string parameter with ``choices`` takes one of them (``water.surface``); one without is a file
+  path, set only in the scene file.
 - The dataclasses are mutable so the viewer can animate fields in place; whoever writes values
   it did not get from this package calls ``validate``.
 - ``[[keyframes]]`` hold values of parameters at scene times; they are not parameters
@@ -30,9 +32,11 @@ MOTIONS = {
 KEYFRAMES = "keyframes"  # the Scene field that holds them
 
 
-def param(default: Any, doc: str, lo: float | None = None, hi: float | None = None, motion: str = "smooth") -> Any:
-    """A parameter field; ``default=MISSING`` makes it required. ``motion``: one of MOTIONS."""
-    return field(default=default, metadata={"doc": doc, "range": (lo, hi), "motion": motion})
+def param(default: Any, doc: str, lo: float | None = None, hi: float | None = None, motion: str = "smooth",
+          choices: tuple[str, ...] | None = None) -> Any:
+    """A parameter field; ``default=MISSING`` makes it required. ``motion``: one of MOTIONS.
+    ``choices``: the values a string parameter may take."""
+    return field(default=default, metadata={"doc": doc, "range": (lo, hi), "motion": motion, "choices": choices})
 
 
 @dataclass
@@ -70,8 +74,14 @@ class FogParams:
     far: float = param(1.0, "distance of full fog density, as a fraction of camera.far", 0.0, 1.0)
 
 
+# The water's surface models (wgpu_ocean/surface/): the original's Gerstner waves, the FFT spectrum sea.
+SURFACE_MODELS = ("gerstner", "spectrum")
+
+
 @dataclass
 class WaterParams:
+    surface: str = param("gerstner", "the water's shape: gerstner (the original's [[waves]], bumps and bounce) or "
+                         "spectrum (the FFT sea of the spectrum section)", choices=SURFACE_MODELS)
     clarity: float = param(0.3, "how much of the refracted scene shows through the water", 0.0, 1.0)
     tint_depth: float = param(0.1, "depth difference over which the tint goes from shallow to deep", 0.0, 1.0)
     soft_edge_depth: float = param(0.05, "depth difference over which the water fades out at shores", 0.0, 1.0)
@@ -129,6 +139,24 @@ class SpectrumParams:
 
 
 @dataclass
+class FoamParams:
+    """Foam on the spectrum sea's folding crests (whitecaps) and where the water is shallow over objects."""
+
+    whitecaps: float = param(1.0, "opacity of the whitecap foam where the spectrum sea's crests fold (0: none; "
+                             "the Gerstner waves make none)", 0.0, 1.0)
+    threshold: float = param(0.3, "Jacobian of the horizontal displacement below which foam forms (1: flat water, "
+                             "0: a crest about to fold, below 0: folded)", -1.0, 1.0)
+    lifetime: float = param(2.0, "s a whitecap takes to fade after its crest has passed (the trail behind crests; "
+                            "0: only where a crest folds now)", 0.0, 6.0)
+    shore: float = param(0.0, "opacity of the foam where the water is shallow over an object or the shore "
+                         "(0 keeps the original's look)", 0.0, 1.0)
+    shore_depth: float = param(0.03, "depth difference (fractions of camera.far, as water.tint_depth) over which "
+                               "the shoreline foam fades out", 0.001, 1.0)
+    color: tuple[float, float, float] = param((0.92, 0.95, 0.97), "foam colour in full sunlight (RGB display "
+                                              "values), half-Lambert lit as the objects", 0.0, 1.0)
+
+
+@dataclass
 class TerrainParams:
     enabled: bool = param(True, "draw the procedural mountain terrain")
     seed: int = param(7, "seed of the terrain heightfield", 0)
@@ -146,6 +174,13 @@ class ObjectParams:
     position: tuple[float, float, float] = param((0.0, 0.0, 0.0), "world position", motion="path")
     scale: tuple[float, float, float] = param((1.0, 1.0, 1.0), "per-axis scale")
     color: tuple[float, float, float] = param((0.6, 0.6, 0.6), "base colour (RGB)", 0.0, 1.0)
+    mass: float = param(1000.0, "kg, for a floating object: with the water-plane area of its footprint it sets the "
+                        "natural period of its heave, pitch and roll (0: it rides the surface exactly)", 0.0, 1e7)
+    damping: float = param(0.5, "a floating object's damping ratio (1: critically damped; below 1 it overshoots "
+                           "waves near its natural period)", 0.01, 4.0)
+    # Declared last: below this line, ``float`` in an annotation would name this field, not the type.
+    float: bool = param(False, "ride the water: heave, pitch and roll from the surface under the object's "
+                        "footprint, smoothed by mass and damping (position y: its height above the mean surface)")
 
 
 def _default_waves() -> list[WaveParams]:
@@ -178,6 +213,7 @@ class Scene:
     terrain: TerrainParams = field(default_factory=TerrainParams)
     waves: list[WaveParams] = field(default_factory=_default_waves)
     spectrum: SpectrumParams = field(default_factory=SpectrumParams)
+    foam: FoamParams = field(default_factory=FoamParams)
     time: float = param(0.0, "wave animation time in seconds", 0.0, 1e9)
     objects: list[ObjectParams] = field(default_factory=list)
     keyframes: list[Keyframe] = field(default_factory=list)

@@ -29,9 +29,15 @@ def range_text(lo, hi) -> str:
     return "finite"
 
 
-def _allowed(typ: type, length: int | None, lo, hi) -> str:
+def choices_text(choices) -> str:
+    return ", ".join(choices[:-1]) + f" or {choices[-1]}" if len(choices) > 1 else choices[0]
+
+
+def _allowed(typ: type, length: int | None, lo, hi, choices=None) -> str:
     if typ is bool:
         return "true or false"
+    if choices:
+        return choices_text(choices)
     if typ is str:
         return "a non-empty string"
     if length is not None:
@@ -49,13 +55,18 @@ def coerce(key: str, value: Any, cls: type, f) -> Any:
     """
     typ, length = field_kind(cls, f)
     lo, hi = f.metadata["range"]
+    choices = f.metadata.get("choices")
 
     def bad(why: str) -> ParamError:
-        return ParamError(f"{key} = {shown(value)} {why}: allowed {_allowed(typ, length, lo, hi)}")
+        return ParamError(f"{key} = {shown(value)} {why}: allowed {_allowed(typ, length, lo, hi, choices)}")
 
     if typ is bool:
         if not isinstance(value, bool):
             raise bad("is not a boolean")
+        return value
+    if choices:
+        if value not in choices or not isinstance(value, str):
+            raise bad("is not one of the choices")
         return value
     if typ is str:
         if not isinstance(value, str) or not value:
@@ -138,7 +149,7 @@ def keyframe_field(scene: Scene, key: str) -> tuple[type, Any]:
         raise ParamError("time cannot be keyframed: it is the clock keyframes follow (set the start with time)")
     typ = field_kind(cls, f)[0]
     if typ in (bool, int, str):
-        what = {bool: "a boolean", int: "an integer", str: "a file path"}[typ]
+        what = {bool: "a boolean", int: "an integer", str: "a choice" if f.metadata.get("choices") else "a file path"}[typ]
         raise ParamError(f"{key} is {what} and cannot be keyframed: allowed float parameters and vectors "
                          f"(set {key} in the scene instead)")
     return cls, f

@@ -127,6 +127,9 @@ class Panel:
         lo, hi = spec.lo, spec.hi
         if spec.type is bool:
             changed, new = imgui.checkbox(label, value)
+        elif spec.choices:
+            changed, index = imgui.combo(label, spec.choices.index(value), list(spec.choices))
+            new = spec.choices[index]
         elif spec.type is int:
             if lo is not None and hi is not None:
                 changed, new = imgui.slider_int(label, value, int(lo), int(hi))
@@ -141,7 +144,12 @@ class Panel:
                 changed, new = imgui.drag_float(label, value, speed, lo if lo is not None else -3e38, hi if hi is not None else 3e38)
         else:
             changed, new = self._vector(label, spec, value)
-        range_text = "any" if lo is None and hi is None else f"{'' if lo is None else f'{lo:g}'}..{'' if hi is None else f'{hi:g}'}"
+        if spec.choices:
+            range_text = " / ".join(spec.choices)
+        elif lo is None and hi is None:
+            range_text = "any"
+        else:
+            range_text = f"{'' if lo is None else f'{lo:g}'}..{'' if hi is None else f'{hi:g}'}"
         imgui.set_item_tooltip(f"{spec.key}: {spec.doc}\nrange {range_text}, default {spec.default}")
         if changed:
             viewer.set_param(spec.key, new)
