@@ -86,6 +86,10 @@ class Camera:
         flat = forward_vector(self.yaw, 0.0)
         return look_at(np.zeros(3), flat)
 
+    def pixel_angle(self, height: int) -> float:
+        """World size of a pixel at unit distance, at the centre of a ``height``-pixel-high view."""
+        return 2.0 * math.tan(math.radians(self.fov) / 2.0) / height
+
     def ray_directions(self, ndc_xy: np.ndarray) -> np.ndarray:
         """Unit world directions of the view rays through NDC points (N, 2)."""
         t = math.tan(math.radians(self.fov) / 2.0)

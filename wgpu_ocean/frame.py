@@ -72,5 +72,5 @@ def frame_uniforms(frame: Frame) -> np.ndarray:
     u["fog_near"], u["fog_far"] = scene.fog.near, scene.fog.far
     u["sun_strength"], u["sun_shininess"] = scene.sky.sun_strength, scene.sky.sun_shininess
     u["dither"] = DITHER_STEPS
-    u["pixel_angle"] = 2.0 * math.tan(math.radians(camera.fov) / 2.0) / frame.height
+    u["pixel_angle"] = camera.pixel_angle(frame.height)
     return u

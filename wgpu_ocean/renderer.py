@@ -46,6 +46,7 @@ from .passes.objects import SceneObjects
 from .projected_grid import grid_corners
 from .shaders import struct_dtype
 from .surface.gerstner import GerstnerSurface
+from .surface.spectrum import SpectrumSurface
 from .targets import FrameTargets, Targets, check_budget
 from .timing import PassTimer
 
@@ -97,7 +98,7 @@ class Renderer:
         self.color_format = color_format
         frame_buffer = device.create_buffer(size=struct_dtype("Frame").itemsize,
                                             usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
-        surfaces = [GerstnerSurface(self.ctx)]
+        surfaces = [GerstnerSurface(self.ctx), SpectrumSurface(self.ctx)]
         self.shared = Shared(self.ctx, color_format, frame_buffer, {s.name: s for s in surfaces},
                              SceneObjects(self.ctx, color_format, frame_buffer),
                              {"sky_sampler": device.create_sampler(mag_filter="linear", min_filter="linear")})
@@ -123,8 +124,9 @@ class Renderer:
         return self.ctx.has("polygon-mode-line")
 
     def surface_for(self, scene):
-        """The surface model (surface/) that draws ``scene``'s water: its chunk, resources and float64 twin."""
-        return self.shared.surfaces["gerstner"]
+        """The surface model (surface/) that draws ``scene``'s water (``water.surface``): its chunk,
+        resources and float64 twin."""
+        return self.shared.surfaces[scene.water.surface]
 
     @property
     def objects(self) -> SceneObjects:
@@ -160,6 +162,8 @@ class Renderer:
     def eye_under_water(self, scene, camera: Camera, state=None) -> bool:
         """Whether the eye is below the displaced surface right above (or below) it, in float64."""
         state = state or self.surface_for(scene).prepare(scene, camera)
+        if abs(camera.position[1]) > state.vertical:  # outside the slab the surface reaches: no need to look
+            return camera.position[1] < 0.0
         return camera.position[1] < state.height_above(np.zeros((1, 2)), iterations=8)[0]
 
     def _check_modes(self) -> None:
@@ -171,7 +175,7 @@ class Renderer:
         """Everything the passes read of ``scene`` this frame, worked out once (float64)."""
         camera = self.camera(scene)
         model = self.surface_for(scene)
-        state = model.prepare(scene, camera)
+        state = model.prepare(scene, camera, pixel_angle=camera.pixel_angle(self.height))
         self.objects.update(scene, camera.origin)
         return Frame(
             scene=scene, camera=camera, width=self.width, height=self.height, view=views.BY_NAME[self.view_mode],

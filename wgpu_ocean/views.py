@@ -32,6 +32,8 @@ VIEWS = (
     View("fresnel", "the water's Fresnel factor as grey", "water", wgsl="vec3<f32>((*w).fresnel)"),
     View("alpha", "the water's soft-edge alpha as grey (0 at the shore, 1 in open water)", "water",
          wgsl="vec3<f32>((*w).alpha)"),
+    View("foam", "the water's foam coverage as grey: whitecaps and shoreline foam (black: none)", "water",
+         wgsl="vec3<f32>((*w).foam)"),
 )
 NAMES = tuple(v.name for v in VIEWS)
 BY_NAME = {v.name: v for v in VIEWS}

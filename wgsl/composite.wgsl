@@ -19,6 +19,14 @@ struct Shading {
     vertex_normals: u32,            // 1: the original's per-vertex normals, packed in the G-buffer
     underwater: u32,                // 1: the eye is below the surface
     pad0: u32,
+    foam_color: vec4<f32>,          // foam in full sunlight (display values)
+    foam_origin: vec2<f32>,         // the render origin modulo the shore foam pattern's period
+    whitecaps: f32,                 // opacity of the whitecaps
+    shore: f32,                     // opacity of the shoreline foam
+    shore_depth: f32,               // depth difference over which the shoreline foam fades out
+    pad1: f32,
+    pad2: f32,
+    pad3: f32,
 }
 
 // One water pixel as the layers see it: what the composite worked out first, and what each layer
@@ -28,6 +36,7 @@ struct WaterPixel {
     rest: vec2<f32>,                // rest position xz on the plane (camera-relative)
     position: vec3<f32>,            // the displaced surface point
     distance: f32,                  // from the eye
+    footprint: f32,                 // the pixel's size on the water, stretched by the grazing angle
     v: vec3<f32>,                   // unit, towards the eye
     n: vec3<f32>,                   // unit surface normal, facing the eye's side of the water
     n_yaw: vec3<f32>,               // the normal in the yaw-only view space (the distortions)
@@ -42,6 +51,7 @@ struct WaterPixel {
     reflection: vec3<f32>,          // what the water mirrors
     fresnel: f32,
     color: vec3<f32>,
+    foam: f32,                      // foam coverage 0..1 (whitecaps and shoreline)
     alpha: f32,
 }
 
@@ -74,6 +84,11 @@ fn sky(direction: vec3<f32>) -> vec3<f32> {
     return textureSampleLevel(sky_cube, sky_sampler, direction, 0.0).rgb;
 }
 
+// Foam is diffuse: half-Lambert lit by the sun, as the objects.
+fn foam_lit(w: ptr<function, WaterPixel>) -> vec3<f32> {
+    return shading.foam_color.rgb * (dot((*w).n, frame.sun_dir.xyz) + 1.0) * 0.5;
+}
+
 {{LAYERS}}
 
 // What every layer starts from: the surface point, the view, the normal, what lies behind.
@@ -86,13 +101,12 @@ fn water_pixel(pixel: vec2<f32>, surface: vec4<f32>, depth: f32) -> WaterPixel {
     let to_eye = frame.eye.xyz - w.position;
     w.distance = length(to_eye);
     w.v = to_eye / max(w.distance, 1e-6);
+    w.footprint = w.distance * frame.pixel_angle / max(abs(w.v.y), 1e-3);
     if (shading.vertex_normals == 1u) {
         let xz = unpack_normal_xz(surface.w);
         w.n = vec3<f32>(xz.x, sqrt(max(1.0 - dot(xz, xz), 0.0)), xz.y);
     } else {
-        // A pixel's footprint on the water, stretched by the grazing angle.
-        let footprint = w.distance * frame.pixel_angle / max(abs(w.v.y), 1e-3);
-        w.n = surface_normal(surface.xy, footprint);
+        w.n = surface_normal(surface.xy, w.footprint);
     }
     // Seen from below, the surface faces the eye downwards. Above the water a normal facing away
     // from the eye is a slope seen edge-on (the Fresnel term takes it as grazing): not flipped.

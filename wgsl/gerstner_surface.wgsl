@@ -86,3 +86,9 @@ fn surface_normal(xz: vec2<f32>, footprint: f32) -> vec3<f32> {
     let dz = t[1] + vec3<f32>(0.0, hz, 0.0);
     return normalize(cross(dz, dx));
 }
+
+// Whitecap coverage: none. The original's waves carry no foam (the steepness scaling keeps their
+// crests at the looping limit at most: they never fold over).
+fn surface_whitecaps(xz: vec2<f32>, footprint: f32) -> f32 {
+    return 0.0;
+}

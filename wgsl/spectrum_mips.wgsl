@@ -22,19 +22,32 @@ struct SpectrumMipLevel {
 @group(0) @binding(0) var<uniform> level: SpectrumMipLevel;
 @group(0) @binding(1) var<storage, read_write> displacement: array<Texel>;
 @group(0) @binding(2) var<storage, read_write> derivatives: array<Texel>;
+@group(0) @binding(3) var<storage, read_write> foam: array<Texel>;  // spectrum_foam.wgsl's, when there is foam
 
 fn mean4(a: Texel, b: Texel, c: Texel, d: Texel) -> Texel {
     return pack_texel(0.25 * (unpack_texel(a) + unpack_texel(b) + unpack_texel(c) + unpack_texel(d)));
 }
 
-@compute @workgroup_size(8, 8)
-fn downsample(@builtin(global_invocation_id) id: vec3<u32>) {
+// Where texel `id` of this level and its 2x2 source block live: (destination, s00, s01); the
+// block is s00, s00 + 1, s01, s01 + 1.
+fn block(id: vec3<u32>) -> vec3<u32> {
     let texel = min(id.xy, vec2<u32>(level.size - 1u));
     let layer = id.z;
     let source_rows = 2u * level.size;
     let s00 = level.source_offset + (layer * source_rows + 2u * texel.y) * level.source_pitch + 2u * texel.x;
-    let s01 = s00 + level.source_pitch;
     let destination = level.target_offset + (layer * level.size + texel.y) * level.target_pitch + texel.x;
-    displacement[destination] = mean4(displacement[s00], displacement[s00 + 1u], displacement[s01], displacement[s01 + 1u]);
-    derivatives[destination] = mean4(derivatives[s00], derivatives[s00 + 1u], derivatives[s01], derivatives[s01 + 1u]);
+    return vec3<u32>(destination, s00, s00 + level.source_pitch);
+}
+
+@compute @workgroup_size(8, 8)
+fn downsample(@builtin(global_invocation_id) id: vec3<u32>) {
+    let b = block(id);
+    displacement[b.x] = mean4(displacement[b.y], displacement[b.y + 1u], displacement[b.z], displacement[b.z + 1u]);
+    derivatives[b.x] = mean4(derivatives[b.y], derivatives[b.y + 1u], derivatives[b.z], derivatives[b.z + 1u]);
+}
+
+@compute @workgroup_size(8, 8)
+fn downsample_foam(@builtin(global_invocation_id) id: vec3<u32>) {
+    let b = block(id);
+    foam[b.x] = mean4(foam[b.y], foam[b.y + 1u], foam[b.z], foam[b.z + 1u]);
 }

@@ -7,7 +7,8 @@
 @group(0) @binding(2) var spectrum_derivatives_texture: texture_2d_array<f32>;
 @group(0) @binding(3) var spectrum_sampler: sampler;
 @group(0) @binding(4) var<storage, read> queries: array<vec4<f32>>;   // (x, z, footprint, 0), camera-relative
-@group(0) @binding(5) var<storage, read_write> answers: array<vec4<f32>>; // per query: (displacement, jacobian), (normal, 0)
+@group(0) @binding(5) var<storage, read_write> answers: array<vec4<f32>>; // per query: (displacement, jacobian), (normal, whitecaps)
+@group(0) @binding(6) var spectrum_foam_texture: texture_2d_array<f32>;
 
 #include "spectrum_surface.wgsl"
 
@@ -20,5 +21,5 @@ fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
     let displacement = select(spectrum_displacement_filtered(q.xy, q.z), spectrum_displacement(q.xy), q.z == 0.0);
     let derivatives = spectrum_derivatives(q.xy, q.z);
     answers[2u * id.x] = vec4<f32>(displacement, spectrum_jacobian_from(derivatives));
-    answers[2u * id.x + 1u] = vec4<f32>(spectrum_normal_from(derivatives), 0.0);
+    answers[2u * id.x + 1u] = vec4<f32>(spectrum_normal_from(derivatives), surface_whitecaps(q.xy, q.z));
 }

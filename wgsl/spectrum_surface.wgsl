@@ -1,15 +1,18 @@
-// The spectrum sea as a function of the camera-relative rest position: sums of the cascades'
-// displacement and derivatives textures (made by spectrum_fft.wgsl, see passes/spectrum_fft.py).
-// A pass that includes this chunk binds `spectrum` (SpectrumSurface, from
-// SpectrumFFT.surface_uniforms), `spectrum_displacement_texture` and `spectrum_derivatives_texture`
-// (texture_2d_array<f32>, SpectrumFFT.displacement_view / derivatives_view) and `spectrum_sampler`
-// (SpectrumFFT.sampler: linear, repeat, linear between mips), and fills {{SPECTRUM_CASCADES}}
-// (SpectrumFFT.wgsl_defines()): a constant, so the loops below read no uniform.
+// The spectrum surface model (wgpu_ocean/surface/spectrum.py): the FFT sea as a function of the
+// camera-relative rest position, sums of the cascades' displacement, derivatives and foam textures
+// (made by spectrum_fft.wgsl, see passes/spectrum_fft.py). Every pass that includes this chunk
+// binds `spectrum` (SpectrumSurface, from spectrum_surface_uniforms), the three texture arrays
+// (texture_2d_array<f32>, SpectrumFFT.displacement_view / derivatives_view / foam_view) and
+// `spectrum_sampler` (linear, repeat, linear between mips), and sets the pipeline constant
+// `spectrum_cascades` (SpectrumSurface.constants): the loops below read no uniform (lavapipe would
+// compile a new shader at every draw whose loop bound reads one).
 //
 // Filtering: each cascade is sampled at the mip level whose texels match the pixel's footprint,
 // so waves shorter than a pixel average out instead of aliasing; footprint 0 is full detail.
 
-const SPECTRUM_CASCADES: u32 = {{SPECTRUM_CASCADES}}u;
+// The cascades drawn: the leading ones whose waves a pixel can show at this camera (the others
+// are not updated either, see spectrum/visibility.py).
+override spectrum_cascades: u32;
 
 struct SpectrumSurface {
     cascades: array<vec4<f32>, 4>,  // per cascade: 1 / patch side, uv offset of the origin (2), texels per m
@@ -28,7 +31,7 @@ fn spectrum_lod(cascade: u32, footprint: f32) -> f32 {
 // Displacement (dx, height, dz) of rest position xz, filtered for a pixel of `footprint` units.
 fn spectrum_displacement_filtered(xz: vec2<f32>, footprint: f32) -> vec3<f32> {
     var d = vec3<f32>(0.0);
-    for (var i = 0u; i < SPECTRUM_CASCADES; i++) {
+    for (var i = 0u; i < spectrum_cascades; i++) {
         d += textureSampleLevel(spectrum_displacement_texture, spectrum_sampler, spectrum_uv(i, xz), i, spectrum_lod(i, footprint)).xyz;
     }
     return d;
@@ -49,7 +52,7 @@ struct SpectrumDerivatives {
 fn spectrum_derivatives(xz: vec2<f32>, footprint: f32) -> SpectrumDerivatives {
     var d = vec4<f32>(0.0);
     var cross_term = 0.0;
-    for (var i = 0u; i < SPECTRUM_CASCADES; i++) {
+    for (var i = 0u; i < spectrum_cascades; i++) {
         let uv = spectrum_uv(i, xz);
         let lod = spectrum_lod(i, footprint);
         d += textureSampleLevel(spectrum_derivatives_texture, spectrum_sampler, uv, i, lod);
@@ -58,12 +61,16 @@ fn spectrum_derivatives(xz: vec2<f32>, footprint: f32) -> SpectrumDerivatives {
     return SpectrumDerivatives(d, cross_term);
 }
 
-// Upward unit normal of the displaced surface from its derivatives: the cross product of the
-// tangents d(position)/dx = (1 + dDx/dx, dh/dx, dDz/dx) and d(position)/dz = (dDx/dz, dh/dz, 1 + dDz/dz).
+// The tangents d(position)/dx = (1 + dDx/dx, dh/dx, dDz/dx) and d(position)/dz = (dDx/dz, dh/dz, 1 + dDz/dz).
+fn spectrum_tangents(d: SpectrumDerivatives) -> array<vec3<f32>, 2> {
+    return array<vec3<f32>, 2>(vec3<f32>(1.0 + d.slope_dxdx_dzdz.z, d.slope_dxdx_dzdz.x, d.dxdz),
+                               vec3<f32>(d.dxdz, d.slope_dxdx_dzdz.y, 1.0 + d.slope_dxdx_dzdz.w));
+}
+
+// Upward unit normal of the displaced surface from its derivatives: the tangents' cross product.
 fn spectrum_normal_from(d: SpectrumDerivatives) -> vec3<f32> {
-    let tx = vec3<f32>(1.0 + d.slope_dxdx_dzdz.z, d.slope_dxdx_dzdz.x, d.dxdz);
-    let tz = vec3<f32>(d.dxdz, d.slope_dxdx_dzdz.y, 1.0 + d.slope_dxdx_dzdz.w);
-    return normalize(cross(tz, tx));
+    let t = spectrum_tangents(d);
+    return normalize(cross(t[1], t[0]));
 }
 
 // Jacobian of the horizontal displacement: 1 on a flat sea, below 0 where crests fold (whitecaps).
@@ -80,4 +87,43 @@ fn spectrum_normal(xz: vec2<f32>, footprint: f32) -> vec3<f32> {
 
 fn spectrum_jacobian(xz: vec2<f32>, footprint: f32) -> f32 {
     return spectrum_jacobian_from(spectrum_derivatives(xz, footprint));
+}
+
+// -- the surface-model contract (surface/__init__.py) ---------------------------------------------
+
+// A point of the surface and its exact tangents d(position)/d(rest x), d(position)/d(rest z):
+// what a Newton step of the per-pixel solver needs. Declared here until common.wgsl holds it
+// (the per-pixel water declares it there under this name).
+struct SurfaceProbe {
+    position: vec3<f32>,
+    dx: vec3<f32>,
+    dz: vec3<f32>,
+}
+
+fn surface_position(xz: vec2<f32>) -> vec3<f32> {
+    let d = spectrum_displacement(xz);
+    return vec3<f32>(xz.x + d.x, d.y, xz.y + d.z);
+}
+
+fn surface_normal(xz: vec2<f32>, footprint: f32) -> vec3<f32> {
+    return spectrum_normal(xz, footprint);
+}
+
+// The tangents are the derivative fields (sampled as the displacement is), not differences of
+// the interpolated displacement: bilinear filtering makes those piecewise constant.
+fn surface_probe(xz: vec2<f32>) -> SurfaceProbe {
+    let t = spectrum_tangents(spectrum_derivatives(xz, 0.0));
+    return SurfaceProbe(surface_position(xz), t[0], t[1]);
+}
+
+// Whitecap coverage 0..1 at rest position xz for a pixel of `footprint` world units: each
+// cascade's foam (its crests folding now, and the trail of those that folded in the last
+// foam.lifetime seconds), combined as independent coverages.
+fn surface_whitecaps(xz: vec2<f32>, footprint: f32) -> f32 {
+    var clear = 1.0;
+    for (var i = 0u; i < spectrum_cascades; i++) {
+        let foam = textureSampleLevel(spectrum_foam_texture, spectrum_sampler, spectrum_uv(i, xz), i, spectrum_lod(i, footprint)).x;
+        clear *= 1.0 - clamp(foam, 0.0, 1.0);
+    }
+    return 1.0 - clear;
 }

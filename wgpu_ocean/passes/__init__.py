@@ -10,8 +10,10 @@ from .depth_prepass import DepthPrepass
 from .local import LocalPass
 from .main import MainPass
 from .sky_cube import SkyCubePass
+from .spectrum import SpectrumPass
 
 PASSES = (
+    SpectrumPass,                             # the spectrum sea's textures  when its time or parameters changed
     SkyCubePass,                              # sky_cube          when the sky or fog changed
     LocalPass.variant("reflection"),          # local_reflection  when an object rises above the water
     LocalPass.variant("refraction"),          # local_refraction  when an object reaches below it

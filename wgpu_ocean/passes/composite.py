@@ -15,6 +15,7 @@ say) is a file and a line here; a water debug view is a line in views.py.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,6 +29,8 @@ from .base import ALPHA_BLEND, COLOUR, SCENE_VIEWS, Pass, depth_state
 # The original's tint colours (display values, as every colour the shaders see).
 DEEP_TINT = (0.0, 0.341, 0.482)
 SHALLOW_TINT = (0.3, 0.941, 0.903)
+# World units after which the shoreline foam's lace repeats (layers/shore_foam.wgsl: 64 cells of 0.25).
+SHORE_LACE_PERIOD = 16.0
 
 
 @dataclass(frozen=True)
@@ -45,6 +48,8 @@ LAYERS = (
     Layer("sun", "the sun's highlight around the reflected direction"),
     Layer("local_reflection", "the local reflection target over the sky", (texture("local_reflection"),)),
     Layer("fresnel", "Schlick Fresnel (F0 = 0.02) between transmission and reflection"),
+    Layer("whitecaps", "foam where the spectrum sea's crests fold, trailing behind them (foam.whitecaps)"),
+    Layer("shore_foam", "a lace of foam where the water is shallow over objects, by the depth delta (foam.shore)"),
     Layer("soft_edges", "alpha fading out where the water meets geometry"),
     Layer("fog", "towards the fog colour with distance"),
 )
@@ -59,7 +64,19 @@ def shading_uniforms(frame) -> np.ndarray:
     u["view"] = views.water_view_id(frame.view.name)
     u["vertex_normals"] = int(water.vertex_normals)
     u["underwater"] = int(frame.underwater)
+    foam = frame.scene.foam
+    u["foam_color"] = (*foam.color, 1.0)
+    u["foam_origin"] = [math.fmod(o, SHORE_LACE_PERIOD) for o in frame.camera.origin[[0, 2]]]
+    u["whitecaps"], u["shore"], u["shore_depth"] = foam.whitecaps, foam.shore, foam.shore_depth
     return u
+
+
+def layer_constants(frame) -> dict:
+    """The foam layers' pipeline constants: on only where they add something, so the water's
+    shading costs nothing more when they do not."""
+    foam = frame.scene.foam
+    return {"foam_whitecaps": float(foam.whitecaps > 0.0 and frame.surface_model.has_whitecaps),
+            "foam_shore": float(foam.shore > 0.0)}
 
 
 class CompositePass(Pass):
@@ -118,7 +135,8 @@ class CompositePass(Pass):
             timestamp_writes=timer.writes(self.name),
         )
         rpass.set_bind_group(0, self.surface_group(program, frame, targets, shading=self.buffer))
-        for pipeline in self.pipelines_for(program, frame.surface_model.constants(frame.surface)):
+        constants = {**frame.surface_model.constants(frame.surface), **layer_constants(frame)}
+        for pipeline in self.pipelines_for(program, constants):
             rpass.set_pipeline(pipeline)
             rpass.draw(3)
         rpass.end()

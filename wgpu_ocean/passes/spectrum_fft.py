@@ -1,15 +1,19 @@
 """Spectrum FFT: the spectrum sea's fields for this frame's time, in textures the water samples.
 
-Reads: the spectrum parameters (``scene.spectrum``) and the time. Writes: ``displacement`` and
-``derivatives``, float 2-D arrays (one layer per cascade, N x N, full mip chain):
-displacement texel (dx, h, dz, dDx/dz), derivatives texel (dh/dx, dh/dz, dDx/dx, dDz/dz), the
-choppiness lambda already applied; texel (i, j) of layer c is the field at x = i L_c / N,
-z = j L_c / N, repeating with period L_c. wgsl/spectrum_surface.wgsl samples them.
-Runs: when the time or the spectrum changed since the last call: one compute pass (evolve + FFT
-along x, one dispatch per cascade over its rows that hold waves; FFT along z; one dispatch per mip
-level) into buffers laid out as the textures, then a copy per mip level into them. The initial
-spectrum h0 is made (on the CPU, float64, by spectrum.SpectrumModel) and uploaded only when a
-parameter other than the choppiness changes; a new size or cascade count also remakes the textures.
+Reads: the spectrum parameters (``scene.spectrum``), the time, the foam's threshold and lifetime.
+Writes: ``displacement``, ``derivatives`` and ``foam``, float 2-D arrays (one layer per cascade,
+N x N, full mip chain): displacement texel (dx, h, dz, dDx/dz), derivatives texel (dh/dx, dh/dz,
+dDx/dx, dDz/dz), the choppiness lambda already applied, foam texel (whitecap coverage, 0, 0, 0);
+texel (i, j) of layer c is the field at x = i L_c / N, z = j L_c / N, repeating with period L_c.
+wgsl/spectrum_surface.wgsl samples them.
+Runs: when the time, the spectrum, the cascades drawn or the foam changed since the last call: one
+compute pass (evolve + FFT along x, one dispatch per cascade over its rows that hold waves; FFT
+along z; with foam, the same at the foam history's new lattice times, each folded into the history
+(spectrum/foam.py), then the frame's foam; one dispatch per mip level) into buffers laid out as the
+textures, then a copy per mip level into them. Only the leading cascades the frame draws are
+updated. The initial spectrum h0 is made (on the CPU, float64, by spectrum.SpectrumModel) and
+uploaded only when a parameter other than the choppiness changes; a new size or cascade count also
+remakes the textures.
 Why a pass of its own: it is compute work whose result outlives the frame (a still frame reuses
 it), and both water passes sample it.
 
@@ -30,8 +34,10 @@ import re
 import numpy as np
 import wgpu
 
+from ..bindings import COMPUTE
 from ..shaders import load_wgsl, struct_dtype
 from ..spectrum import SpectrumModel
+from ..spectrum.foam import FOLD_RAMP, MAX_STEPS, FoamLattice
 
 FIRST_RADIX = 16  # step one of each line's transform; step two has N / 16 points
 MAX_THREADS_PER_LINE = 16
@@ -40,6 +46,16 @@ MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side
 COPY_ROW_ALIGNMENT = 256  # bytes_per_row of a buffer-to-texture copy
 UNIFORM_OFFSET_ALIGNMENT = 256
 TEXEL_BYTES = {wgpu.TextureFormat.rgba32float: 16, wgpu.TextureFormat.rgba16float: 8}
+FOAM_WORKGROUP = 64  # spectrum_foam.wgsl's workgroup size
+# evolve_rows's bindings (spectrum_fft.wgsl): the evolve block is bound at a dynamic offset, one
+# slot per time the pass transforms (the frame's and the foam history's).
+ROWS_LAYOUT = [
+    {"binding": 0, "visibility": COMPUTE, "buffer": {"type": "uniform", "has_dynamic_offset": True}},
+    {"binding": 1, "visibility": COMPUTE, "buffer": {"type": "read-only-storage"}},
+    {"binding": 2, "visibility": COMPUTE, "buffer": {"type": "storage"}},
+    {"binding": 5, "visibility": COMPUTE, "buffer": {"type": "uniform"}},
+    {"binding": 6, "visibility": COMPUTE, "buffer": {"type": "read-only-storage"}},
+]
 
 
 def dft_wgsl(name: str, size: int) -> str:
@@ -154,8 +170,34 @@ def _h0_key(params):
     return dataclasses.replace(params, choppiness=0.0)
 
 
+def surface_uniforms(model: SpectrumModel, origin_xz=(0.0, 0.0)) -> np.ndarray:
+    """The SpectrumSurface block of ``model``'s cascades for camera-relative positions around world ``origin_xz``.
+
+    Per cascade (1 / L, uv offset, texels per m); the offset is the origin modulo the patch,
+    reduced in float64, plus half a texel (texel centres sit at (i + 0.5) / N).
+    """
+    block = np.zeros((), dtype=struct_dtype("SpectrumSurface", "spectrum_surface.wgsl"))
+    n = model.params.resolution
+    for c in model.cascades:
+        offset = [math.fmod(o, c.length) / c.length + 0.5 / n for o in origin_xz]
+        block["cascades"][c.index] = (1.0 / c.length, offset[0], offset[1], n / c.length)
+    return block
+
+
+@dataclasses.dataclass(frozen=True)
+class Foam:
+    """What the whitecaps of one frame depend on (foam.py): the threshold and the history's lattice."""
+
+    threshold: float
+    lattice: FoamLattice
+
+    @classmethod
+    def of(cls, foam_params, loop_period: float) -> "Foam":
+        return cls(float(foam_params.threshold), FoamLattice.of(loop_period, foam_params.lifetime))
+
+
 class SpectrumFFT:
-    """The GPU side of the spectrum sea: h0 upload on change, the per-frame evolve + FFT + mips."""
+    """The GPU side of the spectrum sea: h0 upload on change, the per-frame evolve + FFT + foam + mips."""
 
     name = "spectrum_fft"
 
@@ -166,17 +208,32 @@ class SpectrumFFT:
         self.sampler = device.create_sampler(
             label="spectrum", mag_filter="linear", min_filter="linear", mipmap_filter="linear",
             address_mode_u="repeat", address_mode_v="repeat")
+        # Slot 0: the frame's time; slots 1 on: the foam history's lattice times (foam.py), each
+        # bound by a dynamic offset, since every dispatch of one submit sees the buffer's last write.
+        self._evolve_dtype = struct_dtype("SpectrumEvolve", "spectrum_fft.wgsl")
         self.evolve_uniforms = device.create_buffer(
-            label="spectrum evolve", size=struct_dtype("SpectrumEvolve", "spectrum_fft.wgsl").itemsize,
+            label="spectrum evolve", size=(MAX_STEPS + 1) * UNIFORM_OFFSET_ALIGNMENT,
             usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
-        mips = device.create_shader_module(label="spectrum mips",
-                                           code=load_wgsl("spectrum_mips.wgsl", {"TEXEL_CODEC": _codec(self.format)}))
-        self.mip_pipeline = device.create_compute_pipeline(
-            label="spectrum mips", layout="auto", compute={"module": mips, "entry_point": "downsample"})
+        self.foam_uniforms = device.create_buffer(
+            label="spectrum foam", size=struct_dtype("SpectrumFoam", "spectrum_foam.wgsl").itemsize,
+            usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
+        codec = {"TEXEL_CODEC": _codec(self.format)}
+        mips = device.create_shader_module(label="spectrum mips", code=load_wgsl("spectrum_mips.wgsl", codec))
+        self.mip_pipeline, self.foam_mip_pipeline = (
+            device.create_compute_pipeline(label=f"spectrum {entry}", layout="auto",
+                                           compute={"module": mips, "entry_point": entry})
+            for entry in ("downsample", "downsample_foam"))
+        foam = device.create_shader_module(label="spectrum foam", code=load_wgsl("spectrum_foam.wgsl", codec))
+        self.fold_pipeline, self.compose_pipeline = (
+            device.create_compute_pipeline(label=f"spectrum {entry}", layout="auto",
+                                           compute={"module": foam, "entry_point": entry})
+            for entry in ("fold_step", "compose"))
+        self._rows_layout = device.create_bind_group_layout(entries=ROWS_LAYOUT)
         self._pipelines: dict[int, tuple] = {}
         self._shape = None  # (N, cascades) of the current textures
         self._h0_params = None
-        self._recorded_state = None  # (tick, choppiness) of the textures' contents
+        self._recorded_state = None  # what the textures hold: (tick, choppiness, cascades, foam)
+        self._history = None  # (what the foam history depends on, its lattice index)
         self.model: SpectrumModel | None = None
 
     # -- what the water binds ------------------------------------------------------------------
@@ -189,22 +246,12 @@ class SpectrumFFT:
     def cascade_count(self) -> int:
         return self._shape[1]
 
-    def wgsl_defines(self) -> dict[str, str]:
-        """Placeholders of wgsl/spectrum_surface.wgsl for the current textures."""
-        return {"SPECTRUM_CASCADES": str(self.cascade_count)}
+    def constants(self, cascades: int | None = None) -> dict[str, int]:
+        """Pipeline constants of wgsl/spectrum_surface.wgsl for the first ``cascades`` (None: all)."""
+        return {"spectrum_cascades": self.cascade_count if cascades is None else cascades}
 
     def surface_uniforms(self, origin_xz=(0.0, 0.0)) -> np.ndarray:
-        """The SpectrumSurface block for camera-relative positions around world ``origin_xz``.
-
-        Per cascade (1 / L, uv offset, texels per m); the offset is the origin modulo the patch,
-        reduced in float64, plus half a texel (texel centres sit at (i + 0.5) / N).
-        """
-        block = np.zeros((), dtype=struct_dtype("SpectrumSurface", "spectrum_surface.wgsl"))
-        n = self.resolution
-        for c in self.model.cascades:
-            offset = [math.fmod(o, c.length) / c.length + 0.5 / n for o in origin_xz]
-            block["cascades"][c.index] = (1.0 / c.length, offset[0], offset[1], n / c.length)
-        return block
+        return surface_uniforms(self.model, origin_xz)
 
     # -- per frame ------------------------------------------------------------------------------
 
@@ -229,44 +276,98 @@ class SpectrumFFT:
         self._upload_live_rows()
         self._h0_params = _h0_key(params)
         self._recorded_state = None
+        self._history = None
 
-    def record(self, encoder, params, t: float, timer=None) -> bool:
+    def state(self, params, t: float, cascades: int | None = None, foam: Foam | None = None) -> tuple:
+        """What the textures hold after an update to ``t`` (record() does nothing when it is this already)."""
+        return (self.model.tick(t), float(params.choppiness), cascades or params.cascades, foam)
+
+    def pending(self, params, t: float, cascades: int | None = None, foam: Foam | None = None) -> bool:
+        """Whether record() would record anything (call update(params) first)."""
+        return self.state(params, t, cascades, foam) != self._recorded_state
+
+    def record(self, encoder, params, t: float, timer=None, cascades: int | None = None, foam: Foam | None = None) -> bool:
         """Record the update to time ``t`` into ``encoder``; nothing when the textures already hold it.
 
-        Returns whether anything was recorded. ``timer`` (timing.PassTimer) times the compute pass.
+        ``cascades``: how many of the leading cascades to update (None: all); ``foam``: make the
+        whitecaps texture too. Returns whether anything was recorded. ``timer`` (timing.PassTimer)
+        times the compute pass.
         """
         self.update(params)
-        state = (self.model.tick(t), float(params.choppiness))
+        state = self.state(params, t, cascades, foam)
         if state == self._recorded_state:
             return False
-        uniforms = np.zeros((), dtype=struct_dtype("SpectrumEvolve", "spectrum_fft.wgsl"))
-        uniforms["tick"], uniforms["choppiness"] = state
-        self.device.queue.write_buffer(self.evolve_uniforms, 0, uniforms.tobytes())
-        n, cascades = self._shape
-        groups = n // fft_layout(n)["LINES"]
-        rows_pipeline, columns_pipeline = self._pipelines[n]
+        tick, choppiness, cascades, _ = state
+        lattice_ticks = self._advance_history(encoder, params, t, cascades, foam) if foam is not None else []
+        slots = np.zeros(len(lattice_ticks) + 1, dtype=np.dtype({"names": ["block"], "formats": [self._evolve_dtype],
+                                                                 "itemsize": UNIFORM_OFFSET_ALIGNMENT}))
+        slots["block"]["tick"] = [tick, *lattice_ticks]
+        slots["block"]["choppiness"] = choppiness
+        self.device.queue.write_buffer(self.evolve_uniforms, 0, slots.tobytes())
+        texels = cascades * self.resolution ** 2
+        fold_groups = -(-texels // FOAM_WORKGROUP)
         writes = timer.writes(self.name) if timer is not None else None
         cpass = encoder.begin_compute_pass(label=self.name, timestamp_writes=writes)
-        cpass.set_pipeline(rows_pipeline)
-        for group, count in zip(self._rows_groups, self._live_row_groups):
-            cpass.set_bind_group(0, group)
-            cpass.dispatch_workgroups(count)
-        cpass.set_pipeline(columns_pipeline)
-        cpass.set_bind_group(0, self._columns_group)
-        cpass.dispatch_workgroups(groups, cascades)
-        cpass.set_pipeline(self.mip_pipeline)
-        for level, group in zip(self._levels[1:], self._mip_groups):
-            size = -(-level.size // MIP_WORKGROUP)
-            cpass.set_bind_group(0, group)
-            cpass.dispatch_workgroups(size, size, cascades)
+        for slot in range(1, len(slots)):
+            self._transform(cpass, slot, cascades)
+            cpass.set_pipeline(self.fold_pipeline)
+            cpass.set_bind_group(0, self._fold_group)
+            cpass.dispatch_workgroups(fold_groups)
+        self._transform(cpass, 0, cascades)
+        if foam is not None:
+            cpass.set_pipeline(self.compose_pipeline)
+            cpass.set_bind_group(0, self._compose_group)
+            cpass.dispatch_workgroups(fold_groups)
+        mip_chains = [(self.mip_pipeline, self._mip_groups)]
+        if foam is not None:
+            mip_chains.append((self.foam_mip_pipeline, self._foam_mip_groups))
+        for pipeline, groups in mip_chains:
+            cpass.set_pipeline(pipeline)
+            for level, group in zip(self._levels[1:], groups):
+                size = -(-level.size // MIP_WORKGROUP)
+                cpass.set_bind_group(0, group)
+                cpass.dispatch_workgroups(size, size, cascades)
         cpass.end()
-        for texels, texture in ((self._texels[0], self.displacement), (self._texels[1], self.derivatives)):
+        copies = [(self._texels[0], self.displacement), (self._texels[1], self.derivatives)]
+        if foam is not None:
+            copies.append((self._foam_texels, self.foam))
+        for source, texture in copies:
             for level in self._levels:
                 encoder.copy_buffer_to_texture(
-                    {"buffer": texels, "offset": level.offset, "bytes_per_row": level.pitch, "rows_per_image": level.size},
+                    {"buffer": source, "offset": level.offset, "bytes_per_row": level.pitch, "rows_per_image": level.size},
                     {"texture": texture, "mip_level": level.level}, (level.size, level.size, cascades))
         self._recorded_state = state
         return True
+
+    def _transform(self, cpass, slot: int, cascades: int) -> None:
+        """Evolve + FFT along x (rows that hold waves), then along z, of the first ``cascades``, to
+        the time of evolve slot ``slot``: level 0 of the texel buffers."""
+        n = self.resolution
+        rows_pipeline, columns_pipeline = self._pipelines[n]
+        cpass.set_pipeline(rows_pipeline)
+        for group, count in list(zip(self._rows_groups, self._live_row_groups))[:cascades]:
+            cpass.set_bind_group(0, group, [slot * UNIFORM_OFFSET_ALIGNMENT])
+            cpass.dispatch_workgroups(count)
+        cpass.set_pipeline(columns_pipeline)
+        cpass.set_bind_group(0, self._columns_group)
+        cpass.dispatch_workgroups(n // fft_layout(n)["LINES"], cascades)
+
+    def _advance_history(self, encoder, params, t: float, cascades: int, foam: Foam) -> list[int]:
+        """Bring the foam history to ``t`` (foam.py): write the foam uniforms, clear the history when
+        it starts afresh, and return the lattice ticks the pass must fold in, oldest first."""
+        lattice = foam.lattice
+        key = (self._h0_params, float(params.choppiness), cascades, foam)
+        last = self._history[1] if self._history is not None and self._history[0] == key else None
+        fresh, indices = lattice.steps_to(t, last)
+        if fresh:
+            encoder.clear_buffer(self._history_buffer)
+        u = np.zeros((), dtype=struct_dtype("SpectrumFoam", "spectrum_foam.wgsl"))
+        u["threshold"], u["ramp"] = foam.threshold, FOLD_RAMP
+        u["decay_now"], u["decay_step"] = lattice.decay_since(t), lattice.decay
+        u["texels"] = cascades * self.resolution ** 2
+        self.device.queue.write_buffer(self.foam_uniforms, 0, u.tobytes())
+        self._history = (key, lattice.index(t))
+        return [lattice.tick_of(i) for i in indices]
 
     # -- resources --------------------------------------------------------------------------------
 
@@ -275,18 +376,21 @@ class SpectrumFFT:
         device = self.device
         if n not in self._pipelines:
             module = device.create_shader_module(label=f"spectrum fft {n}", code=fft_source(n, self.format))
-            self._pipelines[n] = tuple(
-                device.create_compute_pipeline(label=f"spectrum {entry} {n}", layout="auto",
-                                               compute={"module": module, "entry_point": entry})
-                for entry in ("evolve_rows", "transform_columns"))
+            rows_layout = device.create_pipeline_layout(bind_group_layouts=[self._rows_layout])
+            self._pipelines[n] = (
+                device.create_compute_pipeline(label=f"spectrum evolve_rows {n}", layout=rows_layout,
+                                               compute={"module": module, "entry_point": "evolve_rows"}),
+                device.create_compute_pipeline(label=f"spectrum transform_columns {n}", layout="auto",
+                                               compute={"module": module, "entry_point": "transform_columns"}))
         self._levels = mip_levels(n, cascades, TEXEL_BYTES[self.format])
         usage = wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_DST | wgpu.TextureUsage.COPY_SRC
-        self.displacement, self.derivatives = (
+        self.displacement, self.derivatives, self.foam = (
             device.create_texture(label=f"spectrum {name}", size=(n, n, cascades), format=self.format,
                                   mip_level_count=len(self._levels), usage=usage)
-            for name in ("displacement", "derivatives"))
+            for name in ("displacement", "derivatives", "foam"))
         self.displacement_view = self.displacement.create_view(dimension="2d-array")
         self.derivatives_view = self.derivatives.create_view(dimension="2d-array")
+        self.foam_view = self.foam.create_view(dimension="2d-array")
         points = cascades * n * n
         storage = wgpu.BufferUsage.STORAGE
         self.modes = device.create_buffer(label="spectrum modes", size=points * 32,
@@ -299,15 +403,19 @@ class SpectrumFFT:
         self._texels = [device.create_buffer(label=f"spectrum {name} texels", size=texel_bytes,
                                              usage=storage | wgpu.BufferUsage.COPY_SRC)
                         for name in ("displacement", "derivatives")]
-        rows_pipeline, columns_pipeline = self._pipelines[n]
+        self._foam_texels = device.create_buffer(label="spectrum foam texels", size=texel_bytes,
+                                                 usage=storage | wgpu.BufferUsage.COPY_SRC)
+        self._history_buffer = device.create_buffer(label="spectrum foam history", size=points * 4,
+                                                    usage=storage | wgpu.BufferUsage.COPY_DST)
+        _, columns_pipeline = self._pipelines[n]
         rows_dtype = struct_dtype("SpectrumRows", "spectrum_fft.wgsl")
         per_cascade = np.zeros(cascades, dtype=np.dtype({"names": ["block"], "formats": [rows_dtype],
                                                           "itemsize": UNIFORM_OFFSET_ALIGNMENT}))
         per_cascade["block"]["cascade"] = np.arange(cascades)
         per_cascade["block"]["first"] = np.arange(cascades) * n
         rows_of = device.create_buffer_with_data(data=per_cascade.tobytes(), usage=wgpu.BufferUsage.UNIFORM)
-        self._rows_groups = [device.create_bind_group(layout=rows_pipeline.get_bind_group_layout(0), entries=[
-            {"binding": 0, "resource": {"buffer": self.evolve_uniforms}},
+        self._rows_groups = [device.create_bind_group(layout=self._rows_layout, entries=[
+            {"binding": 0, "resource": {"buffer": self.evolve_uniforms, "offset": 0, "size": self._evolve_dtype.itemsize}},
             {"binding": 1, "resource": {"buffer": self.modes}},
             {"binding": 2, "resource": {"buffer": rows}},
             {"binding": 5, "resource": {"buffer": rows_of, "offset": c * UNIFORM_OFFSET_ALIGNMENT,
@@ -319,7 +427,20 @@ class SpectrumFFT:
             {"binding": 3, "resource": {"buffer": self._texels[0]}},
             {"binding": 4, "resource": {"buffer": self._texels[1]}},
         ])
-        self._mip_groups = self._make_mip_groups(self._levels)
+        foam_entries = [
+            {"binding": 0, "resource": {"buffer": self.foam_uniforms}},
+            {"binding": 1, "resource": {"buffer": self._texels[0]}},
+            {"binding": 2, "resource": {"buffer": self._texels[1]}},
+            {"binding": 3, "resource": {"buffer": self._history_buffer}},
+        ]
+        self._fold_group = device.create_bind_group(layout=self.fold_pipeline.get_bind_group_layout(0),
+                                                    entries=foam_entries)
+        self._compose_group = device.create_bind_group(
+            layout=self.compose_pipeline.get_bind_group_layout(0),
+            entries=[*foam_entries, {"binding": 4, "resource": {"buffer": self._foam_texels}}])
+        self._mip_groups = self._make_mip_groups(self._levels, self.mip_pipeline,
+                                                 {1: self._texels[0], 2: self._texels[1]})
+        self._foam_mip_groups = self._make_mip_groups(self._levels, self.foam_mip_pipeline, {3: self._foam_texels})
         self._shape = (n, cascades)
 
     def _upload_live_rows(self) -> None:
@@ -342,8 +463,9 @@ class SpectrumFFT:
         encoder.clear_buffer(self._rows)
         self.device.queue.submit([encoder.finish()])
 
-    def _make_mip_groups(self, levels: list[MipLevel]) -> list:
-        """One bind group per level past 0, each with its SpectrumMipLevel block (offsets in texels)."""
+    def _make_mip_groups(self, levels: list[MipLevel], pipeline, buffers: dict) -> list:
+        """One bind group of ``pipeline`` per level past 0, each with its SpectrumMipLevel block (offsets
+        in texels) and the texel ``buffers`` by binding."""
         dtype = struct_dtype("SpectrumMipLevel", "spectrum_mips.wgsl")
         texel = TEXEL_BYTES[self.format]
         blocks = np.zeros(len(levels) - 1, dtype=np.dtype({"names": ["block"], "formats": [dtype],
@@ -353,9 +475,8 @@ class SpectrumFFT:
             b["source_offset"], b["source_pitch"] = source.offset // texel, source.pitch // texel
             b["target_offset"], b["target_pitch"], b["size"] = target.offset // texel, target.pitch // texel, target.size
         uniforms = self.device.create_buffer_with_data(data=blocks.tobytes(), usage=wgpu.BufferUsage.UNIFORM)
-        layout = self.mip_pipeline.get_bind_group_layout(0)
+        layout = pipeline.get_bind_group_layout(0)
         return [self.device.create_bind_group(layout=layout, entries=[
             {"binding": 0, "resource": {"buffer": uniforms, "offset": i * UNIFORM_OFFSET_ALIGNMENT, "size": dtype.itemsize}},
-            {"binding": 1, "resource": {"buffer": self._texels[0]}},
-            {"binding": 2, "resource": {"buffer": self._texels[1]}},
+            *({"binding": b, "resource": {"buffer": buffer}} for b, buffer in buffers.items()),
         ]) for i in range(len(levels) - 1)]

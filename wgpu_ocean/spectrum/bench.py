@@ -100,14 +100,12 @@ def time_updates(ctx, params, updates: int = 30, warmup: int = 3, fft: SpectrumF
     }
 
 
-def sample_heights(fft: SpectrumFFT, readbacks: dict, params, points: np.ndarray, t: float) -> np.ndarray:
-    """Heights the water would sample at rest ``points`` (a read-back per cascade count, kept in ``readbacks``)."""
+def sample_heights(fft: SpectrumFFT, readback: SpectrumReadback, params, points: np.ndarray, t: float) -> np.ndarray:
+    """Heights the water would sample at rest ``points``."""
     encoder = fft.device.create_command_encoder()
     fft.record(encoder, params, t)
     fft.device.queue.submit([encoder.finish()])
-    if params.cascades not in readbacks:
-        readbacks[params.cascades] = SpectrumReadback(fft)
-    return readbacks[params.cascades].sample(points, 0.0)["displacement"][:, 1]
+    return readback.sample(points, 0.0)["displacement"][:, 1]
 
 
 def sweep(ctx, params, resolutions=SWEEP_RESOLUTIONS, cascade_counts=SWEEP_CASCADES, updates: int = 10) -> list[dict]:
@@ -115,15 +113,16 @@ def sweep(ctx, params, resolutions=SWEEP_RESOLUTIONS, cascade_counts=SWEEP_CASCA
     rng = np.random.default_rng(SWEEP_SEED)
     points = rng.uniform(0.0, params.patch_lengths[0], (SWEEP_POINTS, 2))
     t = 10.0
-    fft, readbacks = SpectrumFFT(ctx.device), {}
+    fft = SpectrumFFT(ctx.device)
+    readback = SpectrumReadback(fft)
     finest = dataclasses.replace(params, resolution=max(resolutions), cascades=max(cascade_counts))
-    reference = sample_heights(fft, readbacks, finest, points, t)
+    reference = sample_heights(fft, readback, finest, points, t)
     finest_variance = fft.model.band_variance()
     rows = []
     for n in resolutions:
         for cascades in cascade_counts:
             setting = dataclasses.replace(params, resolution=n, cascades=cascades)
-            heights = sample_heights(fft, readbacks, setting, points, t)
+            heights = sample_heights(fft, readback, setting, points, t)
             error = heights - reference
             exact = fft.model.displacement_at(points[:EXACT_POINTS], t)[:, 1]
             timing = time_updates(ctx, setting, updates=updates, warmup=2, fft=fft)

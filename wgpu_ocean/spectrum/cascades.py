@@ -56,6 +56,14 @@ def tick(t: float, loop_period: float) -> int:
     return int(round(fraction * TICKS_PER_LOOP)) % TICKS_PER_LOOP
 
 
+def absolute_tick(t: float, loop_period: float) -> int:
+    """Ticks from t = 0 to ``t``, counting whole loops: ``tick(t)`` is this modulo TICKS_PER_LOOP
+    (a time that rounds up to the end of its loop counts as the next loop's start)."""
+    fraction = math.fmod(t, loop_period) / loop_period
+    loops = round((t - math.fmod(t, loop_period)) / loop_period)
+    return (loops + round(fraction * TICKS_PER_LOOP) // TICKS_PER_LOOP) * TICKS_PER_LOOP + tick(t, loop_period)
+
+
 def phase(frequency_index: np.ndarray, ticks: int) -> np.ndarray:
     """Phase omega_q t in radians, reduced to [-pi, pi], exactly as the GPU forms it."""
     residue = (frequency_index.astype(np.int64) * ticks) & (TICKS_PER_LOOP - 1)

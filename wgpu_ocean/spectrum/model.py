@@ -15,11 +15,15 @@ x is x + lambda D(x); crests pull points in (dDx/dx < 0 there), as Gerstner wave
 
 from __future__ import annotations
 
+import copy
+import dataclasses
+import functools
 import math
 
 import numpy as np
 
-from .cascades import Cascade, make_cascades, tick
+from ..params import SpectrumParams
+from .cascades import Cascade, make_cascades, phase, tick
 from .physics import SeaState
 
 # Fields per texel, in texture order: displacement texture, then derivatives texture.
@@ -32,15 +36,36 @@ REST_ITERATIONS = 8
 POINT_BLOCK = 64
 
 
-def field_spectra(cascade: Cascade, height: np.ndarray, choppiness: float) -> list[np.ndarray]:
-    """The eight fields' spectra from h(k, t), in FIELDS order."""
-    kx, kz = cascade.kx, cascade.kz
+def field_spectra(kx: np.ndarray, kz: np.ndarray, height: np.ndarray, choppiness: float) -> list[np.ndarray]:
+    """The eight fields' spectra from h(k, t) at wavenumbers (kx, kz), in FIELDS order."""
     k = np.hypot(kx, kz)
     inv_k = np.divide(1.0, k, out=np.zeros_like(k), where=k > 0.0)
     ih = 1j * height
     lam = choppiness * inv_k
     return [lam * kx * ih, height, lam * kz * ih, -lam * kx * kz * height,
             kx * ih, kz * ih, -lam * kx * kx * height, -lam * kz * kz * height]
+
+
+@dataclasses.dataclass(frozen=True)
+class LiveModes:
+    """A cascade's modes in its band, as flat arrays (what the point sums loop over)."""
+
+    kx: np.ndarray
+    kz: np.ndarray
+    h0: np.ndarray
+    h0_mirror: np.ndarray
+    frequency_index: np.ndarray
+
+    @classmethod
+    def of(cls, cascade: Cascade) -> "LiveModes":
+        live = cascade.live
+        return cls(cascade.kx[live], cascade.kz[live], cascade.h0[live], cascade.h0_mirror[live],
+                   cascade.frequency_index[live])
+
+    def parts(self, ticks: int) -> tuple[np.ndarray, np.ndarray]:
+        """The two travelling parts of h(k, t) = h0 e^{-i w t} + conj(h0(-k)) e^{i w t}."""
+        rotation = np.exp(1j * phase(self.frequency_index, ticks))
+        return self.h0 / rotation, self.h0_mirror * rotation
 
 
 class SpectrumModel:
@@ -50,9 +75,29 @@ class SpectrumModel:
         self.params = params
         self.sea = SeaState(params)
         self.cascades = make_cascades(params)
+        self._per_cascade: dict = {}  # per_cascade's values, shared with views
+
+    def per_cascade(self, name: str, compute) -> list:
+        """``compute(cascade)`` of each cascade, made once per cascade (a cascade's initial spectrum
+        does not change once the model is made; views share these)."""
+        out = []
+        for c in self.cascades:
+            key = (name, id(c))
+            if key not in self._per_cascade:
+                self._per_cascade[key] = compute(c)
+            out.append(self._per_cascade[key])
+        return out
 
     def tick(self, t: float) -> int:
         return tick(t, self.params.loop_period)
+
+    def view(self, cascades: int, choppiness: float) -> "SpectrumModel":
+        """The same sea limited to its first ``cascades``, at ``choppiness``: the cascades (and their
+        initial spectra) are shared, not copied."""
+        view = copy.copy(self)
+        view.params = dataclasses.replace(self.params, choppiness=choppiness)
+        view.cascades = self.cascades[:cascades]
+        return view
 
     # -- totals -------------------------------------------------------------------------------
 
@@ -72,7 +117,7 @@ class SpectrumModel:
         n = self.params.resolution
         out = np.empty((len(self.cascades), n, n, len(FIELDS)))
         for c in self.cascades:
-            for j, spectrum in enumerate(field_spectra(c, c.height_spectrum(ticks), self.params.choppiness)):
+            for j, spectrum in enumerate(field_spectra(c.kx, c.kz, c.height_spectrum(ticks), self.params.choppiness)):
                 out[c.index, :, :, j] = np.fft.ifft2(spectrum).real * (n * n)
         return out
 
@@ -83,15 +128,25 @@ class SpectrumModel:
         xz = np.atleast_2d(np.asarray(xz, dtype=np.float64))
         ticks = self.tick(t)
         out = np.zeros((len(xz), len(FIELDS)))
-        for c in self.cascades:
-            live = c.live
-            spectra = np.stack([s[live] for s in field_spectra(c, c.height_spectrum(ticks), self.params.choppiness)], 1)
-            kx, kz = c.kx[live], c.kz[live]
+        for modes, spectra in zip(self.live_modes(), self._live_spectra(ticks)):
             for start in range(0, len(xz), POINT_BLOCK):
                 block = xz[start:start + POINT_BLOCK]
-                waves = np.exp(1j * (np.outer(block[:, 0], kx) + np.outer(block[:, 1], kz)))
+                waves = np.exp(1j * (np.outer(block[:, 0], modes.kx) + np.outer(block[:, 1], modes.kz)))
                 out[start:start + POINT_BLOCK] += (waves @ spectra).real
         return out
+
+    def live_modes(self) -> list[LiveModes]:
+        return self.per_cascade("live modes", LiveModes.of)
+
+    def _live_spectra(self, ticks: int) -> list[np.ndarray]:
+        """Each cascade's (live modes, 8) field spectra at ``ticks``; the last time's are kept, since
+        finding rest positions sums the same spectra at one time again and again."""
+        key = (ticks, self.params.choppiness, len(self.cascades))
+        if self.__dict__.get("_spectra_key") != key:
+            self._spectra = [np.stack(field_spectra(m.kx, m.kz, sum(m.parts(ticks)), self.params.choppiness), 1)
+                             for m in self.live_modes()]
+            self._spectra_key = key
+        return self._spectra
 
     def displacement_at(self, xz_rest, t: float) -> np.ndarray:
         """(M, 3) displacement (dx, height, dz) of rest positions ``xz_rest`` (M, 2)."""
@@ -127,12 +182,25 @@ class SpectrumModel:
         amplitudes: the first holds always but is far too wide for a broad spectrum; the second is
         what a Gaussian sea does not exceed in practice (tests check the fields over a loop).
         """
-        strict = variance = 0.0
-        for c in self.cascades:
-            strict += float(np.sum(np.abs(c.h0) + np.abs(c.h0_mirror)))
-            variance += float(np.sum(np.abs(c.h0) ** 2 + np.abs(c.h0_mirror) ** 2))
+        strict = sum(self.per_cascade("amplitude", lambda c: float(np.sum(np.abs(c.h0) + np.abs(c.h0_mirror)))))
+        variance = sum(self.cascade_variances())
         vertical = min(strict, STATISTICAL_REACH * math.sqrt(variance))
         return vertical, self.params.choppiness * vertical
+
+    def cascade_variances(self) -> list[float]:
+        """Each cascade's realised height variance (m^2): the sum of its modes' powers."""
+        return self.per_cascade("power", lambda c: float(np.sum(mode_power(c))))
+
+    def gradient_reach(self) -> float:
+        """STATISTICAL_REACH standard deviations of |grad h|: the bound of the height's slope along
+        any direction; lambda times it bounds the sideways shift's gradient |dD/dx|."""
+        variance = sum(self.per_cascade("gradient", lambda c: float(np.sum((c.kx ** 2 + c.kz ** 2) * mode_power(c)))))
+        return STATISTICAL_REACH * math.sqrt(variance)
+
+
+def mode_power(cascade: Cascade) -> np.ndarray:
+    """|h0(k)|^2 + |h0(-k)|^2 per mode: each mode's share of the height variance (m^2)."""
+    return np.abs(cascade.h0) ** 2 + np.abs(cascade.h0_mirror) ** 2
 
 
 def surface_normals(fields: np.ndarray) -> np.ndarray:
@@ -146,3 +214,15 @@ def surface_normals(fields: np.ndarray) -> np.ndarray:
 def jacobian(fields: np.ndarray) -> np.ndarray:
     """J = (1 + dDx/dx)(1 + dDz/dz) - (dDx/dz)^2 (choppiness included): below 0 the surface folds."""
     return (1.0 + fields[..., 6]) * (1.0 + fields[..., 7]) - fields[..., 3] ** 2
+
+
+@functools.lru_cache(maxsize=4)
+def _shared_model(h0_fields: tuple) -> SpectrumModel:
+    return SpectrumModel(SpectrumParams(*h0_fields))
+
+
+def model_for(params) -> SpectrumModel:
+    """The sea of ``params`` for float64 queries without a GPU (wgpu_ocean.waves, surface.twin): the
+    initial spectra made once per parameter set (the last few kept), viewed at its choppiness."""
+    h0_fields = dataclasses.astuple(dataclasses.replace(params, choppiness=0.0))
+    return _shared_model(h0_fields).view(params.cascades, params.choppiness)

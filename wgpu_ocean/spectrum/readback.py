@@ -10,21 +10,27 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
-from ..shaders import load_wgsl
+from ..shaders import load_wgsl, struct_dtype
 
 
 class SpectrumReadback:
     def __init__(self, fft):
         self.fft = fft
         device = self.device = fft.device
-        code = load_wgsl("spectrum_readback.wgsl", fft.wgsl_defines())
-        self.pipeline = device.create_compute_pipeline(
-            layout="auto", compute={"module": device.create_shader_module(code=code), "entry_point": "cs_main"})
-        self.uniforms = device.create_buffer(size=fft.surface_uniforms().nbytes,
+        self.module = device.create_shader_module(code=load_wgsl("spectrum_readback.wgsl"))
+        self.pipelines = {}  # by the cascade count, a pipeline constant
+        self.uniforms = device.create_buffer(size=struct_dtype("SpectrumSurface", "spectrum_surface.wgsl").itemsize,
                                              usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
 
-    def sample(self, xz_world, footprint=0.0, origin_xz=(0.0, 0.0)) -> dict[str, np.ndarray]:
-        """``displacement`` (M, 3), ``jacobian`` (M,), ``normal`` (M, 3) at world rest positions ``xz_world`` (M, 2).
+    def pipeline(self, cascades: int):
+        if cascades not in self.pipelines:
+            self.pipelines[cascades] = self.device.create_compute_pipeline(layout="auto", compute={
+                "module": self.module, "entry_point": "cs_main", "constants": self.fft.constants(cascades)})
+        return self.pipelines[cascades]
+
+    def sample(self, xz_world, footprint=0.0, origin_xz=(0.0, 0.0), cascades: int | None = None) -> dict[str, np.ndarray]:
+        """``displacement`` (M, 3), ``jacobian`` (M,), ``normal`` (M, 3), ``whitecaps`` (M,) at world
+        rest positions ``xz_world`` (M, 2), summed over the first ``cascades`` (None: all).
 
         Positions reach the shader camera-relative to ``origin_xz``, as the water passes give them;
         ``footprint`` (scalar or (M,)) is a pixel's size in world units (0: full detail).
@@ -37,20 +43,22 @@ class SpectrumReadback:
         device.queue.write_buffer(self.uniforms, 0, fft.surface_uniforms(origin_xz).tobytes())
         source = device.create_buffer_with_data(data=queries, usage=wgpu.BufferUsage.STORAGE)
         answers = device.create_buffer(size=len(xz) * 32, usage=wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.COPY_SRC)
-        group = device.create_bind_group(layout=self.pipeline.get_bind_group_layout(0), entries=[
+        pipeline = self.pipeline(fft.cascade_count if cascades is None else cascades)
+        group = device.create_bind_group(layout=pipeline.get_bind_group_layout(0), entries=[
             {"binding": 0, "resource": {"buffer": self.uniforms}},
             {"binding": 1, "resource": fft.displacement_view},
             {"binding": 2, "resource": fft.derivatives_view},
             {"binding": 3, "resource": fft.sampler},
             {"binding": 4, "resource": {"buffer": source}},
             {"binding": 5, "resource": {"buffer": answers}},
+            {"binding": 6, "resource": fft.foam_view},
         ])
         encoder = device.create_command_encoder()
         cpass = encoder.begin_compute_pass()
-        cpass.set_pipeline(self.pipeline)
+        cpass.set_pipeline(pipeline)
         cpass.set_bind_group(0, group)
         cpass.dispatch_workgroups(-(-len(xz) // 64))
         cpass.end()
         device.queue.submit([encoder.finish()])
         out = np.frombuffer(device.queue.read_buffer(answers), dtype=np.float32).reshape(-1, 2, 4).astype(np.float64)
-        return {"displacement": out[:, 0, :3], "jacobian": out[:, 0, 3], "normal": out[:, 1, :3]}
+        return {"displacement": out[:, 0, :3], "jacobian": out[:, 0, 3], "normal": out[:, 1, :3], "whitecaps": out[:, 1, 3]}

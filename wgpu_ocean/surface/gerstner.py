@@ -129,6 +129,7 @@ class GerstnerSurface:
     name = "gerstner"
     chunk = CHUNK
     bindings = BINDINGS
+    has_whitecaps = False  # its chunk's surface_whitecaps is 0
 
     def __init__(self, ctx):
         device = self.device = ctx.device
@@ -139,7 +140,8 @@ class GerstnerSurface:
         self.buffer = device.create_buffer(size=struct_dtype("GerstnerSurface", CHUNK).itemsize,
                                            usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
 
-    def prepare(self, scene, camera: Camera) -> GerstnerState:
+    def prepare(self, scene, camera: Camera, pixel_angle: float | None = None) -> GerstnerState:
+        """The frame's state (``pixel_angle``: unused, every wave is drawn)."""
         return GerstnerState(scene, camera, self.heights)
 
     def upload(self, state: GerstnerState) -> None:

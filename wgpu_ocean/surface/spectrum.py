@@ -1,0 +1,173 @@
+"""The FFT spectrum sea as a surface model: JONSWAP wind sea and swell in 1-4 cascades (spectrum/).
+
+GPU half: ``spectrum_surface.wgsl`` (the chunk), the displacement, derivatives and foam texture
+arrays and their sampler, which the spectrum_fft pass (passes/spectrum.py) keeps at the frame's
+time, and the ``SpectrumSurface`` uniform block (each patch's uv offset at the render origin,
+reduced in float64). CPU half: :class:`SpectrumState`, the same sea in float64 by the exact Fourier
+sum of its modes (spectrum.SpectrumModel), camera-relative as the renderer works. The GPU samples
+the FFT's grid bilinearly, so the two differ by that interpolation (the spectrum bench's
+"sampling" error, millimetres at N = 256), not by float32: both reduce every phase exactly
+(integer ticks, see spectrum/cascades.py).
+
+Only the leading cascades a pixel can show at the frame's camera are drawn and updated
+(spectrum/visibility.py); the state holds just those, so the twin is the sea that is drawn.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..bindings import Bindings, sampler, texture, uniform
+from ..camera import Camera
+from ..passes.spectrum_fft import Foam, SpectrumFFT, surface_uniforms
+from ..spectrum.model import STATISTICAL_REACH, SpectrumModel, field_spectra, surface_normals
+from ..spectrum.visibility import visible_cascades
+
+CHUNK = "spectrum_surface.wgsl"
+BINDINGS = Bindings(uniform("spectrum", "SpectrumSurface"), texture("spectrum_displacement_texture", "2d-array"),
+                    texture("spectrum_derivatives_texture", "2d-array"), texture("spectrum_foam_texture", "2d-array"),
+                    sampler("spectrum_sampler"))
+# Fixed-point steps from a horizontal position back to its rest position (rest_under).
+REST_ITERATIONS = 12
+
+
+def _sinc(x: np.ndarray) -> np.ndarray:
+    """sin(x) / x, 1 at 0: the mean of e^{i k x} over x in [-a, a] is sinc(k a)."""
+    return np.sinc(x / math.pi)
+
+
+class SpectrumState:
+    """The float64 sea of ``scene`` at its time, relative to the render origin of ``camera``, as
+    drawn: ``model`` holds the cascades the frame draws."""
+
+    def __init__(self, scene, camera: Camera, model: SpectrumModel):
+        self.scene, self.origin, self.model = scene, camera.origin, model
+        self.t = scene.time
+        self.cascade_count = len(model.cascades)
+        self.vertical, self.horizontal = model.bounds()
+        self.height_range = (-self.vertical, self.vertical)
+        self.height_slope = model.gradient_reach()
+        self.horizontal_gain = model.params.choppiness * self.height_slope
+
+    def _world(self, rest_xz) -> np.ndarray:
+        return np.atleast_2d(np.asarray(rest_xz, dtype=np.float64)) + self.origin[[0, 2]]
+
+    def fields(self, rest_xz) -> np.ndarray:
+        """(N, 8) fields (spectrum.FIELDS) at camera-relative rest positions."""
+        return self.model.fields_at(self._world(rest_xz), self.t)
+
+    def positions(self, rest_xz) -> np.ndarray:
+        """Camera-relative displaced points (N, 3) of camera-relative rest positions (N, 2)."""
+        rest = np.atleast_2d(np.asarray(rest_xz, dtype=np.float64))
+        d = self.model.displacement_at(self._world(rest), self.t)
+        return np.stack([rest[:, 0] + d[:, 0], d[:, 1], rest[:, 1] + d[:, 2]], axis=1)
+
+    def rest_under(self, xz, iterations: int = REST_ITERATIONS) -> np.ndarray:
+        """The rest positions whose displaced points lie over camera-relative xz (N, 2): the sideways
+        shift inverted by fixed point (unique while horizontal_gain < 1, where crests do not fold)."""
+        xz = np.atleast_2d(np.asarray(xz, dtype=np.float64))
+        rest = xz.copy()
+        if self.model.params.choppiness == 0.0:
+            return rest
+        for _ in range(iterations):
+            d = self.model.displacement_at(self._world(rest), self.t)
+            rest = xz - d[:, [0, 2]]
+        return rest
+
+    def height_above(self, xz, iterations: int = REST_ITERATIONS) -> np.ndarray:
+        """Surface height over camera-relative horizontal positions xz (N, 2)."""
+        return self.positions(self.rest_under(xz, iterations))[:, 1]
+
+    def normals(self, rest_xz) -> np.ndarray:
+        """Upward unit normals (N, 3) at camera-relative rest positions, exact."""
+        return surface_normals(self.fields(rest_xz))
+
+    def uniforms(self) -> np.ndarray:
+        """The SpectrumSurface block: each patch's uv offset at the render origin."""
+        return surface_uniforms(self.model, (self.origin[0], self.origin[2]))
+
+    def oscillations(self, rest_xz, half_size) -> tuple[np.ndarray, np.ndarray]:
+        """The eight fields averaged over the rectangle ``rest_xz`` +- ``half_size`` (camera-relative
+        rest positions), split into their oscillations: (values (J, 8) complex, angular frequencies
+        (J,)), the fields now being the real part of the values' sum, each oscillating as e^{i omega t}."""
+        world = self._world(rest_xz)[0]
+        ticks = self.model.tick(self.t)
+        step = 2.0 * math.pi / self.model.params.loop_period
+        values, frequencies = [], []
+        for modes in self.model.live_modes():
+            at = (np.exp(1j * (modes.kx * world[0] + modes.kz * world[1]))
+                  * _sinc(modes.kx * half_size[0]) * _sinc(modes.kz * half_size[1]))
+            omega = modes.frequency_index * step
+            # h0 e^{-i w t} and conj(h0(-k)) e^{i w t}: two oscillations per mode.
+            for part, sign in zip(modes.parts(ticks), (-1.0, 1.0)):
+                spectra = np.stack(field_spectra(modes.kx, modes.kz, part, self.model.params.choppiness), axis=1)
+                values.append(spectra * at[:, None])
+                frequencies.append(sign * omega)
+        if not values:
+            return np.zeros((0, 8), dtype=complex), np.zeros(0)
+        return np.concatenate(values), np.concatenate(frequencies)
+
+
+class SpectrumSurface:
+    """The GPU half: the FFT (made on first use) and the uniform buffer the chunk reads."""
+
+    name = "spectrum"
+    chunk = CHUNK
+    bindings = BINDINGS
+    has_whitecaps = True
+
+    def __init__(self, ctx):
+        self.device = ctx.device
+        self._fft: SpectrumFFT | None = None
+        self.buffer = None
+        # False: every cascade is drawn and updated whatever the camera (the bench's saving off).
+        self.skip_invisible = True
+
+    @property
+    def fft(self) -> SpectrumFFT:
+        if self._fft is None:
+            import wgpu
+
+            from ..shaders import struct_dtype
+
+            self._fft = SpectrumFFT(self.device)
+            self.buffer = self.device.create_buffer(size=struct_dtype("SpectrumSurface", CHUNK).itemsize,
+                                                    usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
+        return self._fft
+
+    def prepare(self, scene, camera: Camera, pixel_angle: float | None = None) -> SpectrumState:
+        """The frame's state; ``pixel_angle`` (radians a pixel spans): drop the cascades it cannot
+        show (None: draw them all)."""
+        fft = self.fft
+        fft.update(scene.spectrum)
+        model = fft.model
+        count = len(model.cascades)
+        if pixel_angle is not None and self.skip_invisible:
+            count = visible_cascades(model, camera, pixel_angle)
+        return SpectrumState(scene, camera, model.view(count, scene.spectrum.choppiness))
+
+    def foam(self, state: SpectrumState) -> Foam | None:
+        """The whitecaps to make this frame (None: none to draw)."""
+        scene = state.scene
+        return Foam.of(scene.foam, scene.spectrum.loop_period) if scene.foam.whitecaps > 0.0 else None
+
+    def pending(self, state: SpectrumState) -> bool:
+        """Whether the textures need an update for this frame (its time, cascades or foam are new)."""
+        return self.fft.pending(state.scene.spectrum, state.t, state.cascade_count, self.foam(state))
+
+    def record(self, encoder, state: SpectrumState, timer=None) -> bool:
+        return self.fft.record(encoder, state.scene.spectrum, state.t, timer, state.cascade_count, self.foam(state))
+
+    def upload(self, state: SpectrumState) -> None:
+        self.device.queue.write_buffer(self.buffer, 0, state.uniforms().tobytes())
+
+    def resources(self) -> dict:
+        fft = self.fft
+        return {"spectrum": self.buffer, "spectrum_displacement_texture": fft.displacement_view,
+                "spectrum_derivatives_texture": fft.derivatives_view, "spectrum_foam_texture": fft.foam_view,
+                "spectrum_sampler": fft.sampler}
+
+    def constants(self, state: SpectrumState) -> dict:
+        return {"spectrum_cascades": state.cascade_count}
