@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import assets
+from .floating import float_pose
 from .obj import ObjError, read_obj
 from .params import ParamError
 from .vertex_order import grid_cells, grid_stride
@@ -39,20 +40,30 @@ class Geometry:
     indices: np.ndarray  # (m * 3,) uint32, counter-clockwise from outside
     y_extent: tuple[float, float]  # local y range of the drawn vertices (padding excluded)
 
+    @property
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """(lowest, highest) local corner of the drawn vertices' box (a heightfield's padding is at the origin)."""
+        return self.positions.min(axis=0), self.positions.max(axis=0)
+
     def vertex_data(self) -> np.ndarray:
         """Interleaved float32 (position, normal) rows, as the objects pass reads them."""
         return np.ascontiguousarray(np.hstack([self.positions, self.normals]), dtype=np.float32)
 
 
+IDENTITY = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+
+
 @dataclass(frozen=True)
 class Placement:
-    """Where a mesh is drawn: ``key`` names its geometry, the rest is per-frame uniform data."""
+    """Where a mesh is drawn: ``key`` names its geometry, the rest is per-frame uniform data.
+    World positions are ``anchor + rotation @ (scale * local)``."""
 
     key: tuple
     anchor: tuple[float, float, float]
     scale: tuple[float, float, float]
     color: tuple[float, float, float] | None  # display values; None: terrain colours
     y_range: tuple[float, float]  # world y extent, for deciding which local passes run
+    rotation: tuple = IDENTITY  # rows of a 3x3 rotation: a floating object's pitch and roll
 
 
 def heightfield_geometry(heights: np.ndarray) -> Geometry:
@@ -91,6 +102,23 @@ def placement(key, anchor, scale, color, cache: "GeometryCache", where: str = "o
     lo, hi = cache.geometry(key, where).y_extent
     ys = (anchor[1] + scale[1] * lo, anchor[1] + scale[1] * hi)
     return Placement(key, tuple(anchor), tuple(scale), None if color is None else tuple(color), (min(ys), max(ys)))
+
+
+def floating_placement(key, obj, cache: "GeometryCache", surface, origin: np.ndarray, where: str) -> Placement:
+    """An object riding the water (floating.py): its footprint is its mesh's xz box, scaled; the
+    pose moves and tilts it about its anchor; its y range is that of its tilted box."""
+    lo, hi = cache.geometry(key, where).bounds
+    scale = np.asarray(obj.scale, dtype=np.float64)
+    centre = 0.5 * (lo + hi) * scale
+    half = 0.5 * np.abs((hi - lo) * scale)
+    anchor = np.asarray(obj.position, dtype=np.float64)
+    footprint = anchor[[0, 2]] + centre[[0, 2]] - origin[[0, 2]]
+    pose = float_pose(surface, footprint, half[[0, 2]], obj.mass, obj.damping)
+    anchor = anchor + pose.offset
+    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]) * scale
+    ys = anchor[1] + corners @ pose.rotation[1]
+    return Placement(key, tuple(anchor), tuple(obj.scale), tuple(obj.color), (float(ys.min()), float(ys.max())),
+                     tuple(map(tuple, pose.rotation)))
 
 
 def obj_key(path: str, mirrored: bool, where: str) -> tuple:
@@ -169,8 +197,10 @@ def reversed_winding(geometry: Geometry) -> Geometry:
                     geometry.y_extent)
 
 
-def scene_placements(scene, cache: GeometryCache) -> list[Placement]:
+def scene_placements(scene, cache: GeometryCache, surface=None, origin=None) -> list[Placement]:
     """Every mesh the scene draws, terrain first; loads OBJ files on first sight (ParamError if bad).
+    Floating objects ride ``surface`` (the frame's SurfaceState, relative to ``origin``; without
+    one they stand where they are placed).
 
     The terrain's heightfield (heights about -0.35 at the seabed border to 1.0) is scaled to
     terrain.size by terrain.height and centred at terrain.center, so its peak stands terrain.height
@@ -184,5 +214,8 @@ def scene_placements(scene, cache: GeometryCache) -> list[Placement]:
     for i, obj in enumerate(scene.objects):
         where = f"objects.{i}.path"
         key = obj_key(obj.path, bool(np.prod(obj.scale) < 0), where)
-        placements.append(placement(key, obj.position, obj.scale, obj.color, cache, where))
+        if obj.float and surface is not None:
+            placements.append(floating_placement(key, obj, cache, surface, origin, where))
+        else:
+            placements.append(placement(key, obj.position, obj.scale, obj.color, cache, where))
     return placements

@@ -176,7 +176,7 @@ class Renderer:
         camera = self.camera(scene)
         model = self.surface_for(scene)
         state = model.prepare(scene, camera, pixel_angle=camera.pixel_angle(self.height))
-        self.objects.update(scene, camera.origin)
+        self.objects.update(scene, camera.origin, state)
         return Frame(
             scene=scene, camera=camera, width=self.width, height=self.height, view=views.BY_NAME[self.view_mode],
             wireframe=frozenset(self.wireframe), surface_model=model, surface=state,

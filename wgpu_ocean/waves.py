@@ -1,86 +1,38 @@
-"""Gerstner waves (GPU Gems 1, ch. 1) in float64: the CPU reference for the water surface.
+"""The water's shape in float64, for either surface model (``water.surface``): public queries.
 
-The shader evaluates the same sum; what it is given is prepared here so that float32 never sees
-a large argument: each wave's phase at the render origin, w (D . origin) + phi t, is reduced
-modulo 2 pi in float64, and the shader adds only w (D . local_xz) for camera-relative xz.
+    from wgpu_ocean.waves import height_at, normal_at
+    h = height_at(scene, [[0.0, 0.0], [12.5, -3.0]], t=42.0)   # (N,) world heights over world xz
+    n = normal_at(scene, [[0.0, 0.0]], t=42.0)                  # (N, 3) upward unit normals
+
+Both evaluate the surface model's float64 twin (surface.twin: the Gerstner sums with the bumps and
+the bounce, or the spectrum sea's exact Fourier sum over all its cascades) at the scene's
+parameters and time ``t``, in world coordinates, finding the rest positions under ``xz`` first
+(the waves' sideways shift inverted). The Gerstner sums themselves (``displace``, ``prepare``,
+``phase_offsets``, ``common_period``) live in surface/gerstner_waves.py and are kept here too.
 """
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
+import dataclasses
 
 import numpy as np
 
-TWO_PI = 2.0 * math.pi
+from . import surface
+from .surface.gerstner_waves import Wave, common_period, displace, phase_offsets, prepare
+
+__all__ = ["Wave", "common_period", "displace", "height_at", "normal_at", "phase_offsets", "prepare"]
 
 
-@dataclass(frozen=True)
-class Wave:
-    """One wave as the surface equations use it: unit direction and the uploaded steepness."""
-
-    amplitude: float
-    frequency: float
-    speed: float
-    q: float  # Q / (w A N): horizontal displacement factor; 0 where w A = 0
-    direction: tuple[float, float]
-
-    @property
-    def active(self) -> bool:
-        return self.amplitude > 0.0
+def _twin(scene, t: float):
+    return surface.twin(dataclasses.replace(scene, time=float(t)))
 
 
-def prepare(waves) -> list[Wave]:
-    """Normalise directions and scale steepness as the original (N = number of waves in the scene)."""
-    n = len(waves)
-    out = []
-    for w in waves:
-        d = np.asarray(w.direction, dtype=np.float64)
-        d = d / np.linalg.norm(d)
-        wa = w.frequency * w.amplitude
-        q = w.steepness / (wa * n) if wa > 0.0 else 0.0
-        out.append(Wave(float(w.amplitude), float(w.frequency), float(w.speed), q, (float(d[0]), float(d[1]))))
-    return out
+def height_at(scene, xz, t: float) -> np.ndarray:
+    """(N,) float64 height of ``scene``'s water over world positions ``xz`` (N, 2) at time ``t``."""
+    return _twin(scene, t).height_above(np.atleast_2d(np.asarray(xz, dtype=np.float64)))
 
 
-def phase_offsets(waves: list[Wave], t: float, origin_xz=(0.0, 0.0)) -> np.ndarray:
-    """Each wave's phase at ``origin_xz`` and time ``t``, reduced to [0, 2 pi) in float64."""
-    ox, oz = origin_xz
-    return np.array(
-        [math.fmod(w.frequency * (w.direction[0] * ox + w.direction[1] * oz) + w.speed * t, TWO_PI) % TWO_PI for w in waves]
-    )
-
-
-def displace(waves, xz, t: float) -> np.ndarray:
-    """Float64 Gerstner surface points (N, 3) for rest positions ``xz`` (N, 2) at time ``t``.
-
-    ``waves`` are the scene's wave parameters (amplitude, frequency, speed, steepness, direction).
-    """
-    xz = np.asarray(xz, dtype=np.float64)
-    out = np.zeros((len(xz), 3))
-    out[:, 0], out[:, 2] = xz[:, 0], xz[:, 1]
-    prepared = prepare(waves)
-    for w, phase in zip(prepared, phase_offsets(prepared, t)):
-        if not w.active:
-            continue
-        theta = w.frequency * (xz @ np.array(w.direction)) + phase
-        c = np.cos(theta)
-        out[:, 0] += w.q * w.amplitude * w.direction[0] * c
-        out[:, 1] += w.amplitude * np.sin(theta)
-        out[:, 2] += w.q * w.amplitude * w.direction[1] * c
-    return out
-
-
-def common_period(waves, tolerance: float = 1e-9, limit: float = 1e7) -> float | None:
-    """A time T after which every active wave repeats (phi_i T a multiple of 2 pi), if one exists below ``limit``."""
-    speeds = [w.speed for w in waves if w.amplitude > 0.0 and w.speed > 0.0]
-    if not speeds:
-        return TWO_PI
-    base = TWO_PI / speeds[0]
-    for k in range(1, 100000):
-        period = base * k
-        if period > limit:
-            return None
-        if all(abs(s * period / TWO_PI - round(s * period / TWO_PI)) < tolerance for s in speeds):
-            return period
-    return None
+def normal_at(scene, xz, t: float) -> np.ndarray:
+    """(N, 3) float64 upward unit normals of ``scene``'s water over world positions ``xz`` at time ``t``."""
+    state = _twin(scene, t)
+    return state.normals(state.rest_under(np.atleast_2d(np.asarray(xz, dtype=np.float64))))

@@ -6,7 +6,8 @@
 // of the water plane to keep, by a hardware clip distance or, without that feature, a discard.
 #include "common.wgsl"
 
-// One scene mesh (terrain or OBJ): world = anchor + scale * local, made camera-relative on the CPU.
+// One scene mesh (terrain or OBJ): world = anchor + rotation * (scale * local), made
+// camera-relative on the CPU.
 struct Model {
     offset: vec4<f32>,          // anchor - camera origin (float64 on the CPU), w unused
     scale: vec4<f32>,           // per-axis scale of the local vertices, w unused
@@ -15,6 +16,7 @@ struct Model {
     pad0: f32,
     pad1: f32,
     pad2: f32,
+    rotation: mat4x4<f32>,      // a floating object's pitch and roll (identity otherwise)
 }
 
 // One variant of the scene-object draw: main, local reflection, local refraction, depth pre-pass.
@@ -56,7 +58,7 @@ struct FragmentIn {
 
 @vertex
 fn vs_main(in: VertexIn) -> VertexOut {
-    let world = model.offset.xyz + model.scale.xyz * in.position;
+    let world = model.offset.xyz + (model.rotation * vec4<f32>(model.scale.xyz * in.position, 0.0)).xyz;
     let p = world * pass_info.scale.xyz;
     var out: VertexOut;
     out.clip = frame.view_proj * vec4<f32>(p, 1.0);
@@ -67,7 +69,7 @@ fn vs_main(in: VertexIn) -> VertexOut {
     // object's own normal (the mirrored normal flipped back), so a mirrored face shows the face's colour.
     let s = model.scale.xyz;
     let cofactor = vec3<f32>(s.y * s.z, s.x * s.z, s.x * s.y);
-    out.normal = in.normal * cofactor * select(1.0, -1.0, s.x * s.y * s.z < 0.0);
+    out.normal = (model.rotation * vec4<f32>(in.normal * cofactor * select(1.0, -1.0, s.x * s.y * s.z < 0.0), 0.0)).xyz;
     out.world_y = world.y;
     out.kept = pass_info.clip_side * world.y;
     {{CLIP_WRITE}}

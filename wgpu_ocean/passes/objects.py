@@ -114,9 +114,10 @@ class SceneObjects:
 
     # -- per frame -----------------------------------------------------------------------------
 
-    def update(self, scene, origin: np.ndarray) -> None:
-        """Sync the mesh list with the scene (new buffers only when it changed), write placements."""
-        placements = scene_placements(scene, self.cache)
+    def update(self, scene, origin: np.ndarray, surface=None) -> None:
+        """Sync the mesh list with the scene (new buffers only when it changed), write placements;
+        floating objects ride ``surface`` (the frame's SurfaceState)."""
+        placements = scene_placements(scene, self.cache, surface, origin)
         if [p.key for p in placements] != [p.key for p, *_ in self.slots]:
             self.slots = []
             for p in placements:
@@ -154,6 +155,8 @@ def model_uniforms(placement, scene, origin: np.ndarray) -> np.ndarray:
     u = np.zeros((), dtype=struct_dtype("Model", "objects.wgsl"))
     u["offset"] = (*(np.asarray(placement.anchor, dtype=np.float64) - origin), 0.0)
     u["scale"] = (*placement.scale, 0.0)
+    u["rotation"][:3, :3] = np.asarray(placement.rotation, dtype=np.float64).T  # column-major, as WGSL
+    u["rotation"][3, 3] = 1.0
     if placement.color is None:
         u["color"] = (0.0, 0.0, 0.0, 0.0)
         u["terrain_height"] = scene.terrain.height

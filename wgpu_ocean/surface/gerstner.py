@@ -2,7 +2,7 @@
 
 GPU half: ``gerstner_surface.wgsl`` (the chunk), the bump heightmap texture and its sampler, the
 ``GerstnerSurface`` uniform block. CPU half: :class:`GerstnerState`, the same surface in float64
-(waves.py's Gerstner sum, the bumps sampled bilinearly with mirrored repeat as the GPU samples them,
+(gerstner_waves.py's Gerstner sum, the bumps sampled bilinearly with mirrored repeat as the GPU samples them,
 the bounce), camera-relative as the renderer works.
 
 What the shader is given is prepared here so that float32 never sees a large argument: each wave's
@@ -18,7 +18,7 @@ import numpy as np
 import wgpu
 
 from .. import assets
-from .. import waves as wavemath
+from . import gerstner_waves as wavemath
 from ..bindings import Bindings, sampler, texture, uniform
 from ..camera import Camera
 from ..shaders import struct_dtype
@@ -29,6 +29,10 @@ CHUNK = "gerstner_surface.wgsl"
 BUMP_ADDRESS_MODE = "mirror-repeat"
 BUMP_UV_PERIOD = 2.0
 BINDINGS = Bindings(uniform("surface", "GerstnerSurface"), sampler("bump_sampler"), texture("heightmap"))
+# The twin's bump slope: central differences this fraction of a heightmap texel apart.
+BUMP_GRADIENT_STEP = 1e-3
+# Bump heights averaged over a floating object's footprint: this many points a side.
+FOOTPRINT_SAMPLES = 9
 
 
 def bump_heightmap() -> np.ndarray:
@@ -99,18 +103,86 @@ class GerstnerState:
         p[:, 1] += self.bump(rest_xz) + self.bounce
         return p
 
-    def height_above(self, xz: np.ndarray, iterations: int = 40) -> np.ndarray:
-        """Surface height over horizontal positions xz: invert the horizontal Gerstner shift by fixed point."""
-        rest = np.array(xz, dtype=np.float64)
-        for _ in range(iterations if self.horizontal_gain > 0.0 else 1):
+    def rest_under(self, xz: np.ndarray, iterations: int = 40) -> np.ndarray:
+        """The rest positions whose displaced points lie over horizontal positions xz (N, 2): the
+        horizontal Gerstner shift inverted by fixed point."""
+        xz = np.atleast_2d(np.asarray(xz, dtype=np.float64))
+        rest = xz.copy()
+        for _ in range(iterations if self.horizontal_gain > 0.0 else 0):
             p = self.positions(rest)
             rest = rest + (xz - p[:, [0, 2]])
-        return self.positions(rest)[:, 1]
+        return rest
+
+    def height_above(self, xz: np.ndarray, iterations: int = 40) -> np.ndarray:
+        """Surface height over horizontal positions xz."""
+        return self.positions(self.rest_under(xz, iterations))[:, 1]
+
+    def _phases(self) -> np.ndarray:
+        return wavemath.phase_offsets(self.waves, self.scene.time, (self.origin[0], self.origin[2]))
+
+    def _bump_gradient(self, xz: np.ndarray) -> np.ndarray:
+        """(N, 2) d(bump)/d(x, z) by central differences, well inside a texel of the bilinear heightmap."""
+        step = BUMP_GRADIENT_STEP / max(self.scene.water.bump_scale * self.heights.shape[0], 1e-12)
+        dx, dz = np.array([step, 0.0]), np.array([0.0, step])
+        return np.stack([self.bump(xz + dx) - self.bump(xz - dx), self.bump(xz + dz) - self.bump(xz - dz)], 1) / (2 * step)
+
+    def normals(self, rest_xz) -> np.ndarray:
+        """Upward unit normals (N, 3) at camera-relative rest positions: the exact Gerstner tangents
+        plus the bumps' slope."""
+        rest = np.atleast_2d(np.asarray(rest_xz, dtype=np.float64))
+        tx = np.tile([1.0, 0.0, 0.0], (len(rest), 1))
+        tz = np.tile([0.0, 0.0, 1.0], (len(rest), 1))
+        for w, phase in zip(self.waves, self._phases()):
+            if not w.active:
+                continue
+            (dx, dz), k, a = w.direction, w.frequency, w.amplitude
+            theta = k * (rest @ np.array(w.direction)) + phase
+            s, c = w.q * a * k * np.sin(theta), a * k * np.cos(theta)
+            tx += np.stack([-s * dx * dx, c * dx, -s * dx * dz], 1)
+            tz += np.stack([-s * dx * dz, c * dz, -s * dz * dz], 1)
+        slope = self._bump_gradient(rest)
+        tx[:, 1] += slope[:, 0]
+        tz[:, 1] += slope[:, 1]
+        n = np.cross(tz, tx)
+        return n / np.linalg.norm(n, axis=1, keepdims=True)
+
+    def footprint_fields(self, rest_xz, half_size, transfer=None) -> np.ndarray:
+        """(8,) the fields (spectrum.FIELDS) averaged over the rectangle ``rest_xz`` +- ``half_size``,
+        each oscillation e^{i nu t} multiplied by ``transfer(nu)`` first (None: as it is). Each wave
+        oscillates at its phase speed, the bounce at its period; the bumps stand still (nu = 0)."""
+        centre = np.asarray(rest_xz, dtype=np.float64).reshape(2)
+        a, b = np.asarray(half_size, dtype=np.float64)
+        values, frequencies = [], []
+        for w, phase in zip(self.waves, self._phases()):
+            if not w.active:
+                continue
+            (dx, dz), k, qa, amp = w.direction, w.frequency, w.q * w.amplitude, w.amplitude
+            # The mean of e^{i theta} over the rectangle: its value at the centre times the sincs.
+            e = np.exp(1j * (k * (dx * centre[0] + dz * centre[1]) + phase)) * np.sinc(k * dx * a / np.pi) * np.sinc(k * dz * b / np.pi)
+            values.append(e * np.array([qa * dx, -1j * amp, qa * dz, 1j * qa * k * dx * dz,
+                                        amp * k * dx, amp * k * dz, 1j * qa * k * dx * dx, 1j * qa * k * dz * dz]))
+            frequencies.append(w.speed)
+        grid = (np.stack(np.meshgrid(np.linspace(-a, a, FOOTPRINT_SAMPLES), np.linspace(-b, b, FOOTPRINT_SAMPLES)), -1)
+                .reshape(-1, 2) + centre)
+        slope = self._bump_gradient(grid).mean(axis=0)
+        values.append(np.array([0.0, self.bump(grid).mean(), 0.0, 0.0, slope[0], slope[1], 0.0, 0.0], dtype=complex))
+        frequencies.append(0.0)
+        water = self.scene.water
+        if water.bounce_period > 0.0:
+            cycles = math.fmod(water.bounce_phase + self.scene.time / water.bounce_period, 1.0)
+            bounce = -1j * water.bounce_amplitude * np.exp(2j * math.pi * cycles)
+            frequencies.append(2.0 * math.pi / water.bounce_period)
+        else:
+            bounce = self.bounce
+            frequencies.append(0.0)
+        values.append(np.array([0.0, bounce, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], dtype=complex))
+        gains = np.ones(len(frequencies)) if transfer is None else transfer(np.array(frequencies))
+        return (gains[:, None] * np.array(values)).sum(axis=0).real
 
     def uniforms(self) -> np.ndarray:
         """The GerstnerSurface block: active waves first, phases and the bump uv at the origin reduced."""
         u = np.zeros((), dtype=struct_dtype("GerstnerSurface", CHUNK))
-        phases = wavemath.phase_offsets(self.waves, self.scene.time, (self.origin[0], self.origin[2]))
+        phases = self._phases()
         # Inactive waves are left out of the shaders' loops: a zero-amplitude wave costs nothing.
         active = [(w, p) for w, p in zip(self.waves, phases) if w.active]
         for i, (w, phase) in enumerate(active):

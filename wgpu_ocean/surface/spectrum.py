@@ -88,26 +88,26 @@ class SpectrumState:
         """The SpectrumSurface block: each patch's uv offset at the render origin."""
         return surface_uniforms(self.model, (self.origin[0], self.origin[2]))
 
-    def oscillations(self, rest_xz, half_size) -> tuple[np.ndarray, np.ndarray]:
-        """The eight fields averaged over the rectangle ``rest_xz`` +- ``half_size`` (camera-relative
-        rest positions), split into their oscillations: (values (J, 8) complex, angular frequencies
-        (J,)), the fields now being the real part of the values' sum, each oscillating as e^{i omega t}."""
+    def footprint_fields(self, rest_xz, half_size, transfer=None) -> np.ndarray:
+        """(8,) the fields (spectrum.FIELDS) averaged over the rectangle ``rest_xz`` +- ``half_size``
+        (camera-relative rest positions), each oscillation e^{i nu t} of the sea multiplied by
+        ``transfer(nu)`` first (None: as it is). Every mode is two oscillations:
+        h0 e^{-i w t} and conj(h0(-k)) e^{i w t}."""
         world = self._world(rest_xz)[0]
         ticks = self.model.tick(self.t)
         step = 2.0 * math.pi / self.model.params.loop_period
-        values, frequencies = [], []
+        out = np.zeros(8)
         for modes in self.model.live_modes():
+            # The mean of e^{i k.x} over the rectangle: its value at the centre times the sincs.
             at = (np.exp(1j * (modes.kx * world[0] + modes.kz * world[1]))
                   * _sinc(modes.kx * half_size[0]) * _sinc(modes.kz * half_size[1]))
-            omega = modes.frequency_index * step
-            # h0 e^{-i w t} and conj(h0(-k)) e^{i w t}: two oscillations per mode.
-            for part, sign in zip(modes.parts(ticks), (-1.0, 1.0)):
-                spectra = np.stack(field_spectra(modes.kx, modes.kz, part, self.model.params.choppiness), axis=1)
-                values.append(spectra * at[:, None])
-                frequencies.append(sign * omega)
-        if not values:
-            return np.zeros((0, 8), dtype=complex), np.zeros(0)
-        return np.concatenate(values), np.concatenate(frequencies)
+            backward, forward = modes.parts(ticks)
+            if transfer is not None:
+                omega = modes.frequency_index * step
+                backward, forward = backward * transfer(-omega), forward * transfer(omega)
+            spectra = field_spectra(modes.kx, modes.kz, (backward + forward) * at, self.model.params.choppiness)
+            out += [float(np.sum(f).real) for f in spectra]
+        return out
 
 
 class SpectrumSurface:
