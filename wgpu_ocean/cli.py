@@ -115,7 +115,8 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("--out", type=Path, default=Path("ocean.png"), help="PNG to write (default ocean.png)")
     render.add_argument("--view", default="final",
                         help="final (default), or a debug view: reflection, refraction (the local targets), "
-                             "depth (the depth pre-pass), normals, fresnel, alpha (the water's soft edges)")
+                             "depth (the depth pre-pass), normals, fresnel, alpha (the water's soft edges), "
+                             "foam (whitecaps and shoreline foam)")
     render.add_argument("--wireframe", default="", metavar="PARTS",
                         help="draw these as lines: a comma list of water, terrain, objects")
     render.add_argument("--stats", type=Path, metavar="FILE.json",

@@ -1,0 +1,211 @@
+"""The spectrum sea as the renderer draws it: whitecaps where the Jacobian folds (and the trail
+they leave) against the float64 twin, none on a calm sea, a rendered image that repeats after the
+loop at t = 1e7, no NaN at wind 0 or at the top of every range, a still frame that computes
+nothing, cascades a pixel cannot show left out (and the image that says it was right), and the
+default Gerstner frame untouched by any of it."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from test_spectrum import read_level
+from wgpu_ocean.params import FoamParams, SpectrumParams, apply_overrides, default_scene
+from wgpu_ocean.params.keys import param_specs
+from wgpu_ocean.params.toml_io import load_scene
+from wgpu_ocean.passes.spectrum_fft import Foam, SpectrumFFT
+from wgpu_ocean.renderer import Renderer
+from wgpu_ocean.spectrum.foam import FOAM_ONE, FOLD_RAMP
+from wgpu_ocean.spectrum.model import SpectrumModel, jacobian
+
+SCENES = Path(__file__).resolve().parent.parent / "scenes"
+WIDTH, HEIGHT = 96, 64
+FAST = ["sky.cubemap_size=128", "water.grid=129", "terrain.enabled=false"]
+OPEN_SEA = [*FAST, "water.surface=spectrum", "spectrum.resolution=64", "camera.position=[0, 6, 0]",
+            "camera.pitch=-12", "camera.far=300"]
+
+
+@pytest.fixture(scope="module")
+def renderer(gpu):
+    return Renderer(WIDTH, HEIGHT, ctx=gpu)
+
+
+def sea(*overrides):
+    return apply_overrides(default_scene(), [*OPEN_SEA, *overrides])
+
+
+def water_rows(image: np.ndarray) -> np.ndarray:
+    """The lower third of a frame looking down at the open sea: water only."""
+    return image[2 * HEIGHT // 3:]
+
+
+# -- whitecaps -----------------------------------------------------------------------------------
+
+
+def folds(model: SpectrumModel, t: float, threshold: float) -> np.ndarray:
+    """(cascades, N, N) each cascade's folding 0..1 at ``t`` from the twin, in FOAM_ONE units as the GPU rounds it."""
+    fields = model.grid_fields(t)
+    return np.round(np.clip((threshold - jacobian(fields)) / FOLD_RAMP, 0.0, 1.0) * FOAM_ONE)
+
+
+def gpu_foam(fft) -> np.ndarray:
+    return read_level(fft, fft.foam, 0)[..., 0]
+
+
+def record(fft, params, t, foam):
+    encoder = fft.device.create_command_encoder()
+    fft.record(encoder, params, t, foam=foam)
+    fft.device.queue.submit([encoder.finish()])
+
+
+STORMY = dataclasses.replace(SpectrumParams(), resolution=64, cascades=2, wind_speed=18.0, choppiness=1.6,
+                             patch_lengths=(60.0, 9.0, 2.0, 0.5))
+
+
+def test_whitecaps_are_where_each_cascade_folds_now(gpu):
+    """Without a trail the foam texture is the cascade's folding now, texel for texel (float32 FFT
+    against the float64 twin), and some of the stormy sea folds while most of it does not."""
+    fft = SpectrumFFT(gpu.device)
+    foam = Foam.of(FoamParams(threshold=0.5, lifetime=0.0), STORMY.loop_period)
+    record(fft, STORMY, 41.3, foam)
+    expected = folds(fft.model, 41.3, 0.5) / FOAM_ONE
+    got = gpu_foam(fft)
+    assert np.max(np.abs(got - expected)) < 2e-3
+    assert 0.002 < np.mean(expected > 0.0) < 0.3
+
+
+def test_whitecaps_trail_behind_the_crests_exactly(gpu):
+    """With a lifetime the foam is the history on the lattice of earlier times (foam.py), each
+    fold fading linearly: the same from a fresh start as carried on from an earlier frame."""
+    lifetime = 1.0
+    params = FoamParams(threshold=0.7, lifetime=lifetime)
+    foam = Foam.of(params, STORMY.loop_period)
+    lattice = foam.lattice
+    t = 73.37
+    model = SpectrumModel(STORMY)
+    now = lattice.index(t)
+    history = np.zeros((STORMY.cascades, STORMY.resolution, STORMY.resolution))
+    for j in range(now - lattice.steps + 1, now + 1):
+        history = np.maximum(history - lattice.decay, folds(model, j * lattice.step, params.threshold))
+        history = np.maximum(history, 0.0)
+    expected = np.maximum(np.maximum(history - lattice.decay_since(t), 0.0), folds(model, t, params.threshold)) / FOAM_ONE
+
+    fresh = SpectrumFFT(gpu.device)
+    record(fresh, STORMY, t, foam)
+    carried = SpectrumFFT(gpu.device)
+    for earlier in (t - 0.75, t - 0.4, t):
+        record(carried, STORMY, earlier, foam)
+    got = gpu_foam(fresh)
+    assert np.array_equal(got, gpu_foam(carried))
+    assert np.max(np.abs(got - expected)) < 2e-3
+    # The trail: foam where nothing folds now.
+    assert np.mean((expected > 0.05) & (folds(model, t, params.threshold) == 0)) > 0.002
+
+
+def test_foam_view_shows_whitecaps_on_a_storm_and_none_on_a_calm_sea(renderer):
+    stormy = renderer.render(sea("spectrum.wind_speed=20", "spectrum.choppiness=1.6", "foam.threshold=0.8",
+                                 "time=12"))
+    renderer.view_mode = "foam"
+    try:
+        storm_foam = water_rows(renderer.render(sea("spectrum.wind_speed=20", "spectrum.choppiness=1.6",
+                                                    "foam.threshold=0.8", "time=12")))
+        calm_foam = water_rows(renderer.render(sea("spectrum.wind_speed=1.5", "spectrum.swell_height=1.5",
+                                                   "spectrum.swell_period=12", "time=12")))
+    finally:
+        renderer.view_mode = "final"
+    assert np.mean(storm_foam[..., 0] > 40) > 0.02
+    assert calm_foam[..., :3].max() == 0
+    # The final image carries the foam: off, the same storm is darker where it was.
+    no_caps = renderer.render(sea("spectrum.wind_speed=20", "spectrum.choppiness=1.6", "foam.threshold=0.8",
+                                  "foam.whitecaps=0", "time=12"))
+    foamy = storm_foam[..., 0] > 40
+    assert water_rows(stormy)[foamy].astype(int).sum() > water_rows(no_caps)[foamy].astype(int).sum() * 1.05
+
+
+# -- time, NaN, still frames ---------------------------------------------------------------------------
+
+
+def test_the_rendered_sea_repeats_after_its_loop_at_1e7_seconds(renderer):
+    """t and t + loop_period give the same bytes at t = 1e7 s (whitecap trail and all), and half a
+    second later the sea has moved."""
+    scene = load_scene(SCENES / "storm.toml")
+    scene = apply_overrides(scene, [*FAST, "spectrum.resolution=64"])
+    t = 1e7 + 123.25
+    image = renderer.render(dataclasses.replace(scene, time=t))
+    again = renderer.render(dataclasses.replace(scene, time=t + scene.spectrum.loop_period))
+    assert np.array_equal(image, again)
+    assert not np.array_equal(image, renderer.render(dataclasses.replace(scene, time=t + 0.5)))
+
+
+def spectrum_and_foam_tops() -> list[str]:
+    """Every spectrum and foam parameter at the top of its range (the patch lengths decreasing)."""
+    items = []
+    for spec in param_specs(default_scene()):
+        section, _, name = spec.key.partition(".")
+        if section not in ("spectrum", "foam") or spec.hi is None:
+            continue
+        if name == "patch_lengths":
+            items.append(f"spectrum.patch_lengths=[{', '.join(str(spec.hi / 8.0 ** i) for i in range(4))}]")
+        elif name == "color":
+            items.append("foam.color=[1, 1, 1]")
+        else:
+            items.append(f"{spec.key}={spec.type(spec.hi)}")
+    return items
+
+
+@pytest.mark.parametrize("case", ["no wind", "flat", "shallow", "top of every range"])
+def test_no_nan_in_the_rendered_edge_seas(renderer, case):
+    """Every pixel of the lower rows is water (a NaN vertex would drop its triangles and show the
+    sky) whose normal (the normals view) is unit length and upward (a NaN normal is not), and the
+    final image is a lit sea, not black."""
+    overrides = {"no wind": ["spectrum.wind_speed=0"], "flat": ["spectrum.wind_speed=0", "spectrum.swell_height=0"],
+                 "shallow": ["spectrum.depth=0.1", "foam.shore=1"], "top of every range": spectrum_and_foam_tops()}[case]
+    scene = sea(*overrides, "time=77")
+    image = renderer.render(scene)
+    assert water_rows(image)[..., :3].mean() > 10, case
+    renderer.view_mode = "normals"
+    try:
+        normals = water_rows(renderer.render(scene))[..., :3] / 255.0 * 2.0 - 1.0
+    finally:
+        renderer.view_mode = "final"
+    assert np.all(np.abs(np.linalg.norm(normals, axis=-1) - 1.0) < 0.03), case
+    assert np.all(normals[..., 1] > 0.0), case
+
+
+def test_a_still_frame_computes_nothing_and_the_gerstner_frame_no_fft(renderer):
+    scene = sea("time=5")
+    renderer.render(scene)
+    assert "spectrum_fft" in renderer.stats.passes
+    renderer.render(scene)
+    assert "spectrum_fft" not in renderer.stats.passes
+    renderer.render(dataclasses.replace(scene, time=5.1))
+    assert "spectrum_fft" in renderer.stats.passes
+    gerstner = Renderer(WIDTH, HEIGHT, ctx=renderer.ctx)
+    gerstner.render(apply_overrides(default_scene(), FAST))
+    assert "spectrum_fft" not in gerstner.stats.passes
+    assert gerstner.shared.surfaces["spectrum"]._fft is None  # the FFT is never made for a Gerstner frame
+
+
+# -- model only what a pixel can show ------------------------------------------------------------------
+
+
+def test_cascades_a_pixel_cannot_show_are_left_out_without_changing_the_image(renderer):
+    """High above the sea the fine cascades are skipped (fewer cascades drawn), and the image is
+    the one drawn with all of them, to within a level; close to the water every cascade is drawn."""
+    model = renderer.shared.surfaces["spectrum"]
+    high = sea("spectrum.cascades=4", "camera.position=[0, 150, 0]", "camera.pitch=-30", "camera.far=2000", "time=3")
+    low = sea("spectrum.cascades=4", "camera.position=[0, 2, 0]", "camera.pitch=-20", "time=3")
+    skipped = renderer.render(high)
+    assert renderer.frame(high).surface.cascade_count < 4
+    assert renderer.frame(low).surface.cascade_count == 4
+    model.skip_invisible = False
+    try:
+        assert renderer.frame(high).surface.cascade_count == 4
+        everything = renderer.render(high)
+    finally:
+        model.skip_invisible = True
+    difference = np.abs(skipped[..., :3].astype(int) - everything[..., :3].astype(int))
+    assert difference.mean() < 0.5 and np.mean(difference > 8) < 0.01
