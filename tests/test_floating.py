@@ -164,3 +164,19 @@ def test_an_animation_frame_equals_a_fresh_render_of_its_time(gpu):
     fresh = Renderer(96, 64, ctx=gpu).render(dataclasses.replace(scene, time=31.0))
     assert np.array_equal(last, fresh)
     assert not np.array_equal(fresh, in_order.render(dataclasses.replace(scene, time=31.5)))
+
+
+def test_a_floating_object_is_drawn_tilted_with_the_water(gpu):
+    """The drawn buoy takes its pose's rotation: the same buoy fixed upright at the floating one's
+    anchor has another shape in the depth pre-pass."""
+    scene = sea("gerstner", ["camera.position=[3, 0.8, 0.5]", "camera.pitch=-8", "sky.cubemap_size=128", "water.grid=129",
+                             "time=2.0"], objects=[buoy(0.0)])
+    renderer = Renderer(96, 64, ctx=gpu)
+    renderer.view_mode = "depth"  # the objects' shape alone, not their shading
+    floating = renderer.render(scene)
+    pose = placements_at(scene, scene.time)[-1]
+    assert np.degrees(np.arccos(np.array(pose.rotation)[1, 1])) > 5.0  # the water under it is tilted
+    upright = dataclasses.replace(scene, objects=[dataclasses.replace(buoy(0.0), float=False, position=pose.anchor)])
+    fixed = renderer.render(upright)
+    assert np.mean(fixed[..., 0] > 0) > 0.05  # the buoy is in view
+    assert np.mean(np.any(floating != fixed, axis=-1)) > 0.01

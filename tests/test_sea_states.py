@@ -17,7 +17,9 @@ from wgpu_ocean.params import FoamParams, SpectrumParams, apply_overrides, defau
 from wgpu_ocean.params.keys import param_specs
 from wgpu_ocean.params.toml_io import load_scene
 from wgpu_ocean.passes.spectrum_fft import Foam, SpectrumFFT
+from wgpu_ocean.readback import SurfaceReadback
 from wgpu_ocean.renderer import Renderer
+from wgpu_ocean import surface
 from wgpu_ocean.spectrum.foam import FOAM_ONE, FOLD_RAMP
 from wgpu_ocean.spectrum.model import SpectrumModel, jacobian
 
@@ -40,6 +42,20 @@ def sea(*overrides):
 def water_rows(image: np.ndarray) -> np.ndarray:
     """The lower third of a frame looking down at the open sea: water only."""
     return image[2 * HEIGHT // 3:]
+
+
+def test_the_drawn_surface_is_the_twins(renderer):
+    """The chunk's surface_position (the water geometry's), read back after a frame has updated the
+    textures, against the float64 twin: within the FFT grid's bilinear sampling (about 1 cm RMS and
+    under 5 cm at worst on a 2 m sea at N = 128), where the sideways displacement alone reaches a metre."""
+    scene = sea("spectrum.resolution=128", "camera.position=[0, 2, 0]", "time=9.5")
+    renderer.render(scene)
+    assert renderer.frame(scene).surface.cascade_count == scene.spectrum.cascades
+    xz = np.random.default_rng(4).uniform(-40.0, 40.0, (256, 2))
+    drawn = SurfaceReadback(renderer).positions(scene, xz)
+    exact = surface.twin(scene).positions(xz)
+    assert np.sqrt(np.mean((drawn - exact) ** 2)) < 0.02 and np.max(np.abs(drawn - exact)) < 0.1
+    assert np.max(np.abs(exact[:, [0, 2]] - xz)) > 0.5
 
 
 # -- whitecaps -----------------------------------------------------------------------------------
@@ -209,3 +225,22 @@ def test_cascades_a_pixel_cannot_show_are_left_out_without_changing_the_image(re
         model.skip_invisible = True
     difference = np.abs(skipped[..., :3].astype(int) - everything[..., :3].astype(int))
     assert difference.mean() < 0.5 and np.mean(difference > 8) < 0.01
+
+
+@pytest.mark.parametrize("model", ["gerstner", "spectrum"])
+def test_shoreline_foam_where_the_water_is_shallow_over_the_island(renderer, model):
+    """foam.shore puts foam on the water just over the island's flanks (small depth delta), none
+    in open water (the foam view shows the sky and the island as they are)."""
+    base = apply_overrides(default_scene(), ["sky.cubemap_size=128", "water.grid=129", f"water.surface={model}",
+                                             "spectrum.resolution=64", "spectrum.wind_speed=3", "time=4"])
+    renderer.view_mode = "foam"
+    try:
+        shore = renderer.render(apply_overrides(base, ["foam.shore=1", "foam.shore_depth=0.05"]))[..., 0]
+        none = renderer.render(base)[..., 0]
+    finally:
+        renderer.view_mode = "final"
+    open_water = slice(-HEIGHT // 6, None)  # the rows right in front of the camera
+    assert none[open_water].max() == 0
+    foam = shore.astype(int) - none
+    assert foam.min() >= 0 and np.mean(foam > 40) > 0.002
+    assert foam[open_water].max() == 0
