@@ -499,6 +499,16 @@ def test_bench_sweep_rows(gpu):
     assert rows[0]["missing_rms_m"] > rows[1]["missing_rms_m"], "a second cascade holds the shorter waves"
 
 
+def test_bench_image_sweep_rows(gpu):
+    scene = apply_overrides(default_scene(), ["terrain.enabled=false", "sky.cubemap_size=128", "water.grid=129",
+                                              "camera.pitch=-10", "time=3"])
+    rows = spectrum_bench.image_sweep(gpu, scene, (48, 32), resolutions=(64, 128), cascade_counts=(1, 2), frames=2)
+    assert [(r["resolution"], r["cascades"]) for r in rows] == [(64, 1), (64, 2), (128, 1), (128, 2)]
+    assert rows[-1]["image_mean_levels"] == 0.0, "the finest setting is the reference"
+    assert all(r["image_mean_levels"] > 0.0 for r in rows[:-1])
+    assert all(r["frame_ms"] > r["fft_ms"] > 0.0 and 1 <= r["visible_cascades"] <= 2 for r in rows)
+
+
 @pytest.mark.parametrize("argv", [["--set", "spectrum.resolution=100"], ["--json", "out.txt"]])
 def test_bench_bad_input_is_one_line(argv, capsys):
     assert spectrum_bench.main(argv) == 2

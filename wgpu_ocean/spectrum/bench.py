@@ -17,6 +17,12 @@
     this error also holds a different, equally likely sea;
   - sampling: against the exact Fourier sum of the same setting's sea (the textures' resolution);
   - missing: sqrt of the variance the finest setting holds and this one does not.
+- with ``--image-sweep``: the same settings drawn by the renderer (the scene's camera,
+  ``--width`` x ``--height``, every cascade drawn: the visibility rule is what it tests): the
+  frame's time (the sum of its passes' GPU times, and the FFT pass's, medians over animated frames)
+  and the image's error against the finest setting's at the same time (mean absolute difference in
+  8-bit levels, share of pixels off by more than IMAGE_VISIBLE_LEVELS), beside the cascade count
+  the visibility rule (spectrum/visibility.py) picks for that camera.
 
 On lavapipe a compute pass's end stamp is written only once a later pass begins, so each timed
 update is followed by an empty compute pass.
@@ -49,6 +55,8 @@ SWEEP_CASCADES = (1, 2, 3, 4)
 SWEEP_POINTS = 4096  # rest positions the sweep compares heights at
 EXACT_POINTS = 512  # of those, the first ones also summed exactly (points x modes complex exponentials)
 SWEEP_SEED = 3
+IMAGE_SIZE = (320, 200)
+IMAGE_VISIBLE_LEVELS = 8  # an 8-bit difference a viewer notices
 
 
 def wait_for_gpu(fft: SpectrumFFT) -> None:
@@ -138,6 +146,46 @@ def sweep(ctx, params, resolutions=SWEEP_RESOLUTIONS, cascade_counts=SWEEP_CASCA
     return rows
 
 
+def image_sweep(ctx, scene, size=IMAGE_SIZE, resolutions=SWEEP_RESOLUTIONS, cascade_counts=SWEEP_CASCADES,
+                frames: int = 6) -> list[dict]:
+    """Each (N, cascades) drawn: frame and FFT pass times, image error against the finest (module docstring)."""
+    from ..renderer import Renderer
+
+    renderer = Renderer(*size, ctx=ctx)
+    model = renderer.surface_for(dataclasses.replace(scene, water=dataclasses.replace(scene.water, surface="spectrum")))
+    last = scene.time + (frames - 1) * FRAME_DT
+
+    def setting(n: int, cascades: int):
+        spectrum = dataclasses.replace(scene.spectrum, resolution=n, cascades=cascades)
+        return dataclasses.replace(scene, water=dataclasses.replace(scene.water, surface="spectrum"), spectrum=spectrum)
+
+    model.skip_invisible = True
+    picked = {n: renderer.frame(setting(n, max(cascade_counts))).surface.cascade_count for n in resolutions}
+    model.skip_invisible = False
+    reference = renderer.render(dataclasses.replace(setting(max(resolutions), max(cascade_counts)), time=last))
+    rows = []
+    for n in resolutions:
+        for cascades in cascade_counts:
+            frame_ms, fft_ms = [], []
+            for i in range(frames):
+                image = renderer.render(dataclasses.replace(setting(n, cascades), time=scene.time + i * FRAME_DT))
+                passes = renderer.stats.pass_ms
+                frame_ms.append(sum(passes.values()))
+                fft_ms.append(passes.get("spectrum_fft", 0.0))
+            difference = np.abs(image[..., :3].astype(int) - reference[..., :3].astype(int))
+            row = {"resolution": n, "cascades": cascades, "visible_cascades": picked[n],
+                   "image_mean_levels": float(difference.mean()),
+                   "image_visible_share": float(np.mean(difference.max(axis=-1) > IMAGE_VISIBLE_LEVELS)),
+                   "frame_ms": float(np.median(frame_ms)), "fft_ms": float(np.median(fft_ms)),
+                   "timing": renderer.stats.timing}
+            rows.append(row)
+            print(f"N={n:4d} cascades={cascades} (the rule picks {picked[n]}): image off by {row['image_mean_levels']:.2f} "
+                  f"levels on average, {100 * row['image_visible_share']:.2f} % of pixels by more than "
+                  f"{IMAGE_VISIBLE_LEVELS}; frame {row['frame_ms']:.1f} ms, FFT {row['fft_ms']:.1f} ms", file=sys.stderr)
+    model.skip_invisible = True
+    return rows
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(prog="python -m wgpu_ocean.spectrum.bench",
                            description="time the spectrum sea's FFT update; sweep N and the cascade count")
@@ -146,6 +194,10 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--warmup", type=positive_size, default=3, help="untimed updates first (default 3)")
     parser.add_argument("--sweep", action="store_true", help="also sweep N 64..512 and 1..4 cascades")
     parser.add_argument("--sweep-updates", type=positive_size, default=10, help="timed updates per sweep row")
+    parser.add_argument("--image-sweep", action="store_true",
+                        help="also render the scene at each N and cascade count: image error and frame time")
+    parser.add_argument("--width", type=positive_size, default=IMAGE_SIZE[0], help="image sweep width")
+    parser.add_argument("--height", type=positive_size, default=IMAGE_SIZE[1], help="image sweep height")
     parser.add_argument("--json", type=Path, metavar="FILE.json", help="write the results as JSON here")
     return parser
 
@@ -153,7 +205,8 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        params = copy.deepcopy(scene_from_args(args).spectrum)
+        scene = scene_from_args(args)
+        params = copy.deepcopy(scene.spectrum)
         out = check_output(args.json, "--json", ".json") if args.json else None
         ctx = create_context(args.adapter)
         print(f"adapter: {ctx.description}", file=sys.stderr)
@@ -166,6 +219,8 @@ def main(argv: list[str] | None = None) -> int:
               f"{u['still_frame']['compute_passes']} passes, {u['still_frame']['gpu_ms']:.2f} ms GPU")
         if args.sweep:
             report["sweep"] = sweep(ctx, params, updates=args.sweep_updates)
+        if args.image_sweep:
+            report["image_sweep"] = image_sweep(ctx, scene, (args.width, args.height))
         if out:
             print(f"wrote {write_text(out, json.dumps(report, indent=2) + chr(10), '--json', '.json')}")
     except (ParamError, AdapterError, UsageError, OutputError, ValueError) as error:
