@@ -55,12 +55,23 @@ class LiveModes:
     h0: np.ndarray
     h0_mirror: np.ndarray
     frequency_index: np.ndarray
+    axis: np.ndarray  # (N,) the patch's wavenumbers along either axis, in FFT order
+    column: np.ndarray  # each mode's index into axis along x
+    row: np.ndarray  # and along z
 
     @classmethod
     def of(cls, cascade: Cascade) -> "LiveModes":
         live = cascade.live
+        row, column = np.nonzero(live)  # the order of cascade.kx[live]
         return cls(cascade.kx[live], cascade.kz[live], cascade.h0[live], cascade.h0_mirror[live],
-                   cascade.frequency_index[live])
+                   cascade.frequency_index[live], cascade.kx[0].copy(), column, row)
+
+    def waves(self, xz: np.ndarray) -> np.ndarray:
+        """(P, modes) e^{i k . x} at points ``xz`` (P, 2): products of the per-axis exponentials, one
+        complex exp per point and axis wavenumber rather than per point and mode (N, not N^2)."""
+        along_x = np.exp(1j * np.outer(xz[:, 0], self.axis))
+        along_z = np.exp(1j * np.outer(xz[:, 1], self.axis))
+        return along_x[:, self.column] * along_z[:, self.row]
 
     def parts(self, ticks: int) -> tuple[np.ndarray, np.ndarray]:
         """The two travelling parts of h(k, t) = h0 e^{-i w t} + conj(h0(-k)) e^{i w t}."""
@@ -131,8 +142,7 @@ class SpectrumModel:
         for modes, spectra in zip(self.live_modes(), self._live_spectra(ticks)):
             for start in range(0, len(xz), POINT_BLOCK):
                 block = xz[start:start + POINT_BLOCK]
-                waves = np.exp(1j * (np.outer(block[:, 0], modes.kx) + np.outer(block[:, 1], modes.kz)))
-                out[start:start + POINT_BLOCK] += (waves @ spectra).real
+                out[start:start + POINT_BLOCK] += (modes.waves(block) @ spectra).real
         return out
 
     def live_modes(self) -> list[LiveModes]:

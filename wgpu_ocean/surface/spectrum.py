@@ -99,8 +99,7 @@ class SpectrumState:
         out = np.zeros(8)
         for modes in self.model.live_modes():
             # The mean of e^{i k.x} over the rectangle: its value at the centre times the sincs.
-            at = (np.exp(1j * (modes.kx * world[0] + modes.kz * world[1]))
-                  * _sinc(modes.kx * half_size[0]) * _sinc(modes.kz * half_size[1]))
+            at = modes.waves(world[None])[0] * _sinc(modes.kx * half_size[0]) * _sinc(modes.kz * half_size[1])
             backward, forward = modes.parts(ticks)
             if transfer is not None:
                 omega = modes.frequency_index * step
