@@ -26,8 +26,8 @@
 
 const N: u32 = {{N}}u;
 const M: u32 = {{M}}u;                  // N / 16
-const THREADS: u32 = {{THREADS}}u;      // invocations per line: min(M, 16)
-const LINES: u32 = {{LINES}}u;          // lines per workgroup: 16 / THREADS
+const THREADS: u32 = {{THREADS}}u;      // invocations per line: min(M, spectrum_fft.MAX_THREADS_PER_LINE)
+const LINES: u32 = {{LINES}}u;          // lines per workgroup: spectrum_fft.INVOCATIONS_PER_WORKGROUP / THREADS
 const A_PER_THREAD: u32 = M / THREADS;  // 16-point DFTs per invocation
 const B_PER_THREAD: u32 = 16u / THREADS; // M-point DFTs per invocation
 // Time is a tick count within the loop: 2^24 ticks per period (see spectrum/cascades.py).

@@ -40,8 +40,11 @@ from ..spectrum import SpectrumModel
 from ..spectrum.foam import FOLD_RAMP, MAX_STEPS, FoamLattice
 
 FIRST_RADIX = 16  # step one of each line's transform; step two has N / 16 points
-MAX_THREADS_PER_LINE = 16
-INVOCATIONS_PER_WORKGROUP = 16  # lines are packed until a workgroup has this many
+# Eight invocations a line, one line a workgroup from N = 128 up: llvmpipe runs a workgroup as
+# SIMD groups of 8 lanes (256-bit AVX2), and at N = 256 this was 8 to 13 % faster than 16 (same-run
+# medians, 3 cascades); a line's workgroup memory (N x 32 bytes) stays within WebGPU's 16 KiB at N = 512.
+MAX_THREADS_PER_LINE = 8
+INVOCATIONS_PER_WORKGROUP = 8  # lines are packed until a workgroup has this many
 MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side
 COPY_ROW_ALIGNMENT = 256  # bytes_per_row of a buffer-to-texture copy
 UNIFORM_OFFSET_ALIGNMENT = 256
