@@ -34,6 +34,10 @@ STATISTICAL_REACH = 6.0
 REST_ITERATIONS = 8
 # Points per block of the exact Fourier sum (bounds the (points x modes) matrix in memory).
 POINT_BLOCK = 64
+# Up to this many points a sum is numpy's own loop (einsum), not BLAS: the renderer asks for one
+# point a frame (is the eye under water?) while lavapipe's threads draw, and OpenBLAS's threads
+# spinning against them made the storm's 512^2 frame 2.4 times as long (353 against 148 ms).
+FEW_POINTS = 4
 
 
 def field_spectra(kx: np.ndarray, kz: np.ndarray, height: np.ndarray, choppiness: float) -> list[np.ndarray]:
@@ -141,8 +145,9 @@ class SpectrumModel:
         out = np.zeros((len(xz), len(FIELDS)))
         for modes, spectra in zip(self.live_modes(), self._live_spectra(ticks)):
             for start in range(0, len(xz), POINT_BLOCK):
-                block = xz[start:start + POINT_BLOCK]
-                out[start:start + POINT_BLOCK] += (modes.waves(block) @ spectra).real
+                waves = modes.waves(xz[start:start + POINT_BLOCK])
+                sums = np.einsum("pm,mf->pf", waves, spectra) if len(waves) <= FEW_POINTS else waves @ spectra
+                out[start:start + POINT_BLOCK] += sums.real
         return out
 
     def live_modes(self) -> list[LiveModes]:
