@@ -36,12 +36,11 @@ import numpy as np
 import wgpu
 from tqdm import tqdm
 
-from . import waves as wavemath
 from .cli import at_least, window_size
 from .colour import srgb_to_linear
 from .io import check_output, write_bytes, write_text
 from .params import apply_overrides
-from .reference import SurfaceReference, pixel_rays, ray_surface_distance
+from .reference import SurfaceReference, first_crossing, pixel_angle, pixel_error, pixel_rays
 
 FRAME_DT = 1.0 / 60.0
 SWEEPS = {
@@ -271,39 +270,33 @@ def image_error(image: np.ndarray, reference: np.ndarray) -> dict:
     return {"rmse": rmse, "psnr": float(20 * math.log10(1.0 / rmse)) if rmse > 0 else math.inf}
 
 
-def geometric_error(renderer, scene, samples: int = GEOMETRY_SAMPLES) -> dict:
-    """Rendered surface against the exact float64 surface along view rays, over a pixel lattice.
+def lattice_pixels(width: int, height: int, samples: int) -> tuple[np.ndarray, np.ndarray]:
+    """Integer pixel coordinates (x, y) of a ``samples`` x ``samples`` lattice spanning the screen."""
+    gx, gy = np.meshgrid(np.linspace(0, width - 1, samples).astype(int), np.linspace(0, height - 1, samples).astype(int))
+    return gx.ravel(), gy.ravel()
 
-    World error: |rendered distance - exact distance| along the ray. Pixel error: that error
-    turned into the surface's normal offset (times |d.n|) and projected on screen (times the
-    sine of the ray-surface angle over the pixel footprint at that distance).
+
+def geometric_error(renderer, scene, samples: int = GEOMETRY_SAMPLES, pixels=None) -> dict:
+    """Rendered surface against the exact float64 surface along view rays, over a pixel lattice
+    (or at the integer ``pixels`` (x, y) given).
+
+    World error: |rendered distance - exact distance| along the ray (the exact one: the float64
+    first crossing, reference.first_crossing). Pixel error: reference.pixel_error.
     """
     depth = renderer.read_depth()
     camera = renderer.camera(scene)
     h, w = depth.shape
-    xs = np.linspace(0, w - 1, samples).astype(int)
-    ys = np.linspace(0, h - 1, samples).astype(int)
-    gx, gy = np.meshgrid(xs, ys)
-    gx, gy = gx.ravel(), gy.ravel()
+    gx, gy = lattice_pixels(w, h, samples) if pixels is None else pixels
     z = depth[gy, gx].astype(np.float64)
     keep = z > 0.0
     gx, gy, z = gx[keep], gy[keep], z[keep]
     dirs = pixel_rays(camera, w, h, gx + 0.5, gy + 0.5)
     rendered = camera.near / z / (dirs @ camera.forward)
-    reference = SurfaceReference(scene, camera)
-    exact = ray_surface_distance(reference, camera.local_position, dirs, wavemath.displacement_bound(scene))
+    reference = SurfaceReference(scene, camera, renderer.bump_heights)
+    exact, _ = first_crossing(reference, camera.local_position, dirs, camera.near / (dirs @ camera.forward))
     ok = np.isfinite(exact)
     err = np.abs(rendered - exact)[ok]
-    points = camera.local_position[None] + exact[ok, None] * dirs[ok]
-    # Surface normal at the exact hit, by central differences of the reference heights.
-    eps = 1e-3
-    xz = points[:, [0, 2]]
-    hx = (reference.height_above(xz + [eps, 0]) - reference.height_above(xz - [eps, 0])) / (2 * eps)
-    hz = (reference.height_above(xz + [0, eps]) - reference.height_above(xz - [0, eps])) / (2 * eps)
-    n = np.stack([-hx, np.ones_like(hx), -hz], axis=1)
-    n /= np.linalg.norm(n, axis=1, keepdims=True)
-    cos = np.abs(np.sum(n * dirs[ok], axis=1))
-    px = err * cos * np.sqrt(np.maximum(1.0 - cos ** 2, 0.0)) / (exact[ok] * math.radians(camera.fov) / h)
+    px = pixel_error(reference, camera.local_position, dirs[ok], exact[ok], rendered[ok], pixel_angle(camera, h))
     stat = lambda v: {"median": float(np.median(v)), "p90": float(np.percentile(v, 90)), "max": float(np.max(v))}  # noqa: E731
     return {"world": stat(err), "pixels": stat(px), "rays": int(ok.sum())}
 

@@ -57,19 +57,32 @@ def displace(waves, xz, t: float) -> np.ndarray:
 
     ``waves`` are the scene's wave parameters (amplitude, frequency, speed, steepness, direction).
     """
+    prepared = prepare(waves)
+    return gerstner(prepared, phase_offsets(prepared, t), xz)[0]
+
+
+def gerstner(prepared: list[Wave], phases, xz) -> tuple[np.ndarray, np.ndarray]:
+    """Surface points (N, 3) of rest positions ``xz`` (N, 2), and their exact Jacobian (N, 3, 2):
+    d(point)/d(rest x, rest z). ``phases``: each wave's phase where ``xz`` is zero."""
     xz = np.asarray(xz, dtype=np.float64)
     out = np.zeros((len(xz), 3))
     out[:, 0], out[:, 2] = xz[:, 0], xz[:, 1]
-    prepared = prepare(waves)
-    for w, phase in zip(prepared, phase_offsets(prepared, t)):
+    jacobian = np.zeros((len(xz), 3, 2))
+    jacobian[:, 0, 0] = jacobian[:, 2, 1] = 1.0
+    for w, phase in zip(prepared, phases):
         if not w.active:
             continue
-        theta = w.frequency * (xz @ np.array(w.direction)) + phase
-        c = np.cos(theta)
-        out[:, 0] += w.q * w.amplitude * w.direction[0] * c
-        out[:, 1] += w.amplitude * np.sin(theta)
-        out[:, 2] += w.q * w.amplitude * w.direction[1] * c
-    return out
+        d = np.array(w.direction)
+        theta = w.frequency * (xz @ d) + phase
+        c, s = np.cos(theta), np.sin(theta)
+        out[:, 0] += w.q * w.amplitude * d[0] * c
+        out[:, 1] += w.amplitude * s
+        out[:, 2] += w.q * w.amplitude * d[1] * c
+        # d(theta)/d(xz) = w D: the horizontal part moves along D by -q A w sin, the height by A w cos.
+        along = np.array([d[0], 0.0, d[1]])[None, :, None] * (-w.q * w.amplitude * w.frequency * s)[:, None, None]
+        jacobian += along * d[None, None, :]
+        jacobian[:, 1, :] += (w.amplitude * w.frequency * c)[:, None] * d[None, :]
+    return out, jacobian
 
 
 def common_period(waves, tolerance: float = 1e-9, limit: float = 1e7) -> float | None:
