@@ -86,6 +86,24 @@ class Camera:
         flat = forward_vector(self.yaw, 0.0)
         return look_at(np.zeros(3), flat)
 
+    def horizon_row(self, height: int) -> float:
+        """Where level rays cross a ``height``-pixel-high screen, in pixel rows from the top: with no
+        roll the horizon is a row, the same in every column."""
+        ndc = -math.tan(math.radians(self.pitch)) / math.tan(math.radians(self.fov) / 2.0)
+        return (1.0 - ndc) / 2.0 * height
+
+    def rows_meeting_slab(self, height: int, bound: float) -> tuple[int, int]:
+        """The rows [first, end) of a ``height``-pixel-high screen whose view rays can meet the slab
+        |y| <= ``bound``: below the horizon seen from above it, above it seen from below, all from
+        inside (a row of margin either way)."""
+        eye_y = self.position[1]
+        if abs(eye_y) <= bound:
+            return 0, height
+        horizon = self.horizon_row(height)
+        if eye_y > bound:
+            return int(min(max(math.floor(horizon) - 1, 0), height)), height
+        return 0, int(min(max(math.ceil(horizon) + 1, 0), height))
+
     def ray_directions(self, ndc_xy: np.ndarray) -> np.ndarray:
         """Unit world directions of the view rays through NDC points (N, 2)."""
         t = math.tan(math.radians(self.fov) / 2.0)
