@@ -139,8 +139,9 @@ class SurfaceReference:
 MIN_STEP = 1e-8
 # With the waves at the looping limit the height field's slope has no bound: step this fraction
 # of the shortest wavelength and of a bump texel instead (horizontally).
-LOOPING_STEP = 1.0 / 64.0
+LOOPING_STEP = 1.0 / 16.0
 BISECTIONS = 64
+SLAB_MARGIN = 1e-9
 
 
 def first_crossing(reference: SurfaceReference, eye, dirs, t_near: float = 0.0,
@@ -157,7 +158,9 @@ def first_crossing(reference: SurfaceReference, eye, dirs, t_near: float = 0.0,
     eye = np.asarray(eye, dtype=np.float64)
     dirs = np.asarray(dirs, dtype=np.float64)
     n = len(dirs)
-    lo, hi = reference.height_range
+    # A hair thicker than the surface's range, so flat water is a slab too.
+    margin = SLAB_MARGIN * (1.0 + abs(eye[1] - reference.bounce))
+    lo, hi = reference.height_range[0] - margin, reference.height_range[1] + margin
     with np.errstate(divide="ignore", invalid="ignore"):
         t_lo, t_hi = (lo - eye[1]) / dirs[:, 1], (hi - eye[1]) / dirs[:, 1]
     level = dirs[:, 1] == 0.0

@@ -164,14 +164,15 @@ def time_configs(renderer, scene, configs: list[dict], frames: int, warmup: int,
             "whole_screen_gpu_ms": median(gpu[n + 1]), "whole_screen_cpu_ms": median(cpu[n + 1]), "flat_ms": median(flat)}
 
 
-def sample_pixels(camera, width: int, height: int) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    """Integer pixels (x, y) where the accuracy is measured: a LATTICE x LATTICE lattice over the
-    screen (as the bench's geometric error, denser), and the horizon band: HORIZON_COLUMNS pixels
-    in each of the rows HORIZON_ROWS below the horizon."""
-    below = np.floor(camera.horizon_row(height)).astype(int) + np.array(HORIZON_ROWS) - 1
+def sample_pixels(camera, width: int, height: int, lattice: int = LATTICE,
+                  horizon_rows=HORIZON_ROWS) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Integer pixels (x, y) where the accuracy is measured: a ``lattice`` x ``lattice`` lattice over
+    the screen (as the bench's geometric error, denser), and the horizon band: HORIZON_COLUMNS
+    pixels in each of the ``horizon_rows`` rows below the horizon."""
+    below = int(np.floor(camera.horizon_row(height))) + np.array(horizon_rows) - 1
     keep = (below >= 0) & (below < height)
     bx = np.tile(np.linspace(0, width - 1, HORIZON_COLUMNS).astype(int), int(keep.sum()))
-    return {"lattice": lattice_pixels(width, height, LATTICE), "horizon": (bx, np.repeat(below[keep], HORIZON_COLUMNS))}
+    return {"lattice": lattice_pixels(width, height, lattice), "horizon": (bx, np.repeat(below[keep], HORIZON_COLUMNS))}
 
 
 class Accuracy:
@@ -201,16 +202,17 @@ def stats(errors: np.ndarray) -> dict:
     return {"median": float(np.median(errors)), "p90": float(np.percentile(errors, 90)), "max": float(np.max(errors))}
 
 
-def sweep_solver(renderer, scene=None, configs: list[dict] | None = None, frames: int = 10, warmup: int = 2) -> dict:
+def sweep_solver(renderer, scene=None, configs: list[dict] | None = None, frames: int = 10, warmup: int = 2,
+                 lattice: int = LATTICE, horizon_rows=HORIZON_ROWS) -> dict:
     """The solve at the renderer's size for each configuration: ``rows``, each with its constants,
     ms (GPU, CPU, ratio to the flat pass) and pixel errors (median, p90, max) over the lattice and
-    the horizon band of ``scene``'s view; the baselines (``rays``, ``whole_screen``, ``flat`` ms);
+    the horizon band of ``scene``'s view (sample_pixels); the baselines (``rays``, ``whole_screen``, ``flat`` ms);
     and ``grid``: the same errors of the projected grid the renderer draws (scene.water.grid)."""
     scene = scene or default_scene()
     configs = SWEEP if configs is None else configs
     width, height = renderer.width, renderer.height
     camera = Camera.from_params(scene.camera, width / height)
-    samples = sample_pixels(camera, width, height)
+    samples = sample_pixels(camera, width, height, lattice, horizon_rows)
     accuracy = {name: Accuracy(renderer, scene, camera, pixels, width, height) for name, pixels in samples.items()}
     timing = time_configs(renderer, scene, configs, frames, warmup, (width, height))
     rows = []
@@ -223,7 +225,8 @@ def sweep_solver(renderer, scene=None, configs: list[dict] | None = None, frames
     water_only = apply_overrides(scene, ["terrain.enabled=false"])
     renderer.render(water_only)
     grid = {name: geometric_error(renderer, water_only, pixels=pixels)["pixels"] for name, pixels in samples.items()}
-    return {"rows": rows, "grid": grid, "grid_n": scene.water.grid, **{k: v for k, v in timing.items() if not isinstance(v, list)}}
+    return {"rows": rows, "grid": grid, "grid_n": scene.water.grid, "lattice": lattice, "horizon_rows": list(horizon_rows),
+            **{k: v for k, v in timing.items() if not isinstance(v, list)}}
 
 
 def solver_markdown(sweep: dict, context: str) -> str:
@@ -243,8 +246,8 @@ def solver_markdown(sweep: dict, context: str) -> str:
     lines += ["", f"Same pass without the solve (view rays and the rgba32float write only): {sweep['rays_gpu_ms']:.1f} ms GPU. "
               f"The defaults over the whole screen (no scissor to the rows that can see the water): "
               f"{sweep['whole_screen_gpu_ms']:.1f} ms GPU. Flat full-screen pass: {sweep['flat_ms']:.2f} ms (CPU, submit to done). "
-              f"Rays: {rows[0]['lattice']['rays']} of the {LATTICE}x{LATTICE} lattice meet the water; the horizon band is "
-              f"{rows[0]['horizon']['rays']} rays in the rows {', '.join(map(str, HORIZON_ROWS))} px below the horizon."]
+              f"Rays: {rows[0]['lattice']['rays']} of the {sweep['lattice']}x{sweep['lattice']} lattice meet the water; the horizon "
+              f"band is {rows[0]['horizon']['rays']} rays in the rows {', '.join(map(str, sweep['horizon_rows']))} px below the horizon."]
     return "\n".join(lines) + "\n"
 
 

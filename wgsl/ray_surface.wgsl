@@ -23,7 +23,7 @@
 
 // Probes that march across the slab at most: each step is at least the fraction of the distance
 // that makes this many reach the slab's far side.
-override ray_march_steps: u32 = 12u;
+override ray_march_steps: u32 = 48u;
 // Probes left for the refinement at least (Newton, or the bracket's secant).
 override ray_refine_steps: u32 = 4u;
 // The march's optimism: it steps as if the surface rose towards the ray no faster than this slope,
@@ -35,6 +35,8 @@ override ray_slope: f32 = 0.1;
 override ray_tolerance: f32 = 1.0e-3;
 // From inside the slab, the march's least step is at most this fraction of the distance travelled.
 const RAY_MAX_GROWTH: f32 = 0.25;
+// The slab is this much thicker than the surface's reach, relative to the eye's height over it.
+const RAY_SLAB_MARGIN: f32 = 1.0e-5;
 // Beyond this distance along the ray nothing is searched: float32 positions there are coarser than
 // the waves (and the slab far below a pixel for any eye the camera allows near the water).
 const RAY_FAR: f32 = 1.0e7;
@@ -117,6 +119,19 @@ fn surface_reach() -> f32 {
     return reach;
 }
 
+// The steepest the waves can be seen from above: their slopes over rest positions, sum A w, over
+// 1 - sum Q A w, the least the horizontal shift can shrink a rest step (1 at the looping limit).
+fn wave_slope() -> f32 {
+    var rise = 0.0;
+    var shift = 0.0;
+    for (var i = 0u; i < wave_count; i++) {
+        let a = water.wave_a[i];
+        rise += a.z * a.w;
+        shift += water.wave_b[i].x * a.z * a.w;
+    }
+    return rise / max(1.0 - shift, 1e-6);
+}
+
 // The first crossing of the surface along eye + t dir (dir unit), t > t_near.
 fn surface_hit(eye: vec3<f32>, dir: vec3<f32>, t_near: f32) -> SurfaceHit {
     var result: SurfaceHit;
@@ -124,8 +139,9 @@ fn surface_hit(eye: vec3<f32>, dir: vec3<f32>, t_near: f32) -> SurfaceHit {
     result.t = RAY_FAR;
     result.rest = eye.xz + RAY_FAR * dir.xz;
 
-    // The stretch of the ray inside the slab; a level ray is kept off zero so the bounds stay finite.
-    let reach = surface_reach();
+    // The stretch of the ray inside the slab (a hair thicker, so flat water is a slab too); a
+    // level ray is kept off zero so the bounds stay finite.
+    let reach = surface_reach() + RAY_SLAB_MARGIN * (1.0 + abs(eye.y - water.bounce));
     let dy = select(dir.y, select(-1e-30, 1e-30, dir.y >= 0.0), abs(dir.y) < 1e-30);
     let t_low = (water.bounce - reach - eye.y) / dy;
     let t_high = (water.bounce + reach - eye.y) / dy;
@@ -150,7 +166,11 @@ fn surface_hit(eye: vec3<f32>, dir: vec3<f32>, t_near: f32) -> SurfaceHit {
     let approach = 0.5 * abs(dir.y) + ray_slope * length(dir.xz);
     var above = eye.y > water.bounce;
     var t = t_start;
-    var t_next = select(min(t + clamp(reach / abs(dy), grow * t, max(reach / approach, grow * t)), t_end), t, inside);
+    // From outside, a ray steeper than any wave (and ray_slope for the bumps) probes first where
+    // it meets the mean level, near its one crossing; a flatter one where it enters the slab, as
+    // a crest may reach up to it there.
+    let steep = abs(dy) >= (wave_slope() + ray_slope) * length(dir.xz);
+    var t_next = select(t, min(t + reach / abs(dy), t_end), steep && !inside);
     var rest_next = eye.xz + t_next * dir.xz;
     var t_a = t;
     var f_a = select(-reach, reach, above);
