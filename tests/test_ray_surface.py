@@ -18,6 +18,7 @@ from wgpu_ocean.params import apply_overrides, default_scene
 from wgpu_ocean.readback import RayReadback
 from wgpu_ocean.reference import SurfaceReference, first_crossing, pixel_angle, pixel_error, pixel_rays
 from wgpu_ocean.renderer import Renderer
+from wgpu_ocean import solver_bench
 from wgpu_ocean.solver_bench import SolverTiming, solver_markdown, sweep_solver
 
 HEIGHT = 1024  # the view the pixel errors are measured in
@@ -107,7 +108,7 @@ class Solve:
 
 
 def test_default_view(renderer, readback):
-    """Default waves with their bumps: p90 0.003 px, max 19 px (a crest tip 16 rows below the horizon)."""
+    """Default waves with their bumps: p90 0.001 px, max 24 px (a crest tip 16 rows below the horizon)."""
     solve = Solve(renderer, readback, default_scene(), lattice(32))
     solve.check(max_px=50.0)
     assert solve.near_max() < NEAR_MAX_PX
@@ -120,17 +121,17 @@ def test_default_view(renderer, readback):
 
 
 def test_rows_below_the_horizon(renderer, readback):
-    """Level camera, 32 to 96 rows below the horizon (rays 40 to 130 units long): p90 0.011 px, max 24 px."""
+    """Level camera, 32 to 96 rows below the horizon (rays 40 to 130 units long): p90 0.007 px, max 24 px."""
     scene = default_scene()
     solve = Solve(renderer, readback, scene, below_horizon(Camera.from_params(scene.camera, 1.0), [32, 48, 64, 96]))
     solve.check(max_px=40.0)
 
 
 # Nearer the horizon rays graze the waves for hundreds of units and meet them first at crest tips
-# the march steps over: 1 to 16 rows below it, median 1.9 px, p90 11.1 px (1 row: 14.1, 16 rows:
-# 3.7), max 30 px. This misses the issue's 0.25 px; the 513 projected grid has p90 21 px there.
-HORIZON_MEDIAN_PX = 3.0
-HORIZON_P90_PX = 15.0
+# the march steps over: 1 to 16 rows below it, median 0.12 px, p90 8.7 px (1 row: 15.7, 16 rows:
+# 0.32), max 30 px. This misses the issue's 0.25 px; the 513 projected grid has p90 21 px there.
+HORIZON_MEDIAN_PX = 0.5
+HORIZON_P90_PX = 12.0
 
 
 def test_horizon(renderer, readback):
@@ -152,8 +153,9 @@ def test_straight_down_and_up(renderer, readback, pitch):
 
 @pytest.mark.parametrize("offset", [0.01, -0.01])
 def test_eye_a_hair_above_and_below_the_surface(renderer, readback, offset):
-    """The eye inside the slab, 0.01 above or below the surface: p90 0.002 px, max 91 px. 0.7 % of
-    the rays, rising slowly from the eye, pass through a crest tip the march steps over."""
+    """The eye inside the slab, 0.01 above or below the surface: p90 0.001 and 0.002 px, max 91 px.
+    0.5 and 0.3 % of the rays, rising slowly from the eye, pass through a crest tip the march
+    steps over."""
     scene = default_scene()
     height = surface_height_at_camera(renderer, scene) + offset
     scene = apply_overrides(scene, [f"camera.position=0,{height},70"])
@@ -168,14 +170,14 @@ def test_eye_a_hair_above_and_below_the_surface(renderer, readback, offset):
     ["time=10000000"],
 ], ids=["eye at y 1e4", "x 1e6", "t 1e7"])
 def test_far_eye_far_position_late_time(renderer, readback, overrides):
-    """p90 0.004, 0.001 and 0.001 px; max 0.02, 50 and 27 px (at x = 1e6 a ray 10 degrees down
+    """p90 0.010, 0.001 and 0.001 px; max 0.03, 44 and 7 px (at x = 1e6 a ray 10 degrees down
     steps over a bump's crest 3 units long: the march's ray_slope is below that bump's slope)."""
     solve = Solve(renderer, readback, apply_overrides(default_scene(), overrides), lattice())
     solve.check(max_px=60.0)
 
 
 def test_high_eye_at_the_horizon(renderer, readback):
-    """From y = 1e4 rows just below the horizon meet the water 1e6 to 1e7 units away: p90 0.014 px."""
+    """From y = 1e4 rows just below the horizon meet the water 1e6 to 1e7 units away: p90 0.020 px, max 0.03."""
     scene = apply_overrides(default_scene(), ["camera.position=0,10000,70"])
     solve = Solve(renderer, readback, scene, below_horizon(Camera.from_params(scene.camera, 1.0), [1, 4, 16, 64]))
     solve.check(max_px=NEAR_MAX_PX)
@@ -282,10 +284,25 @@ def test_solves_hold_resident_memory_flat(renderer):
 
 def test_sweep_reports_each_configuration(gpu):
     renderer = Renderer(64, 64, ctx=gpu)
-    sweep = sweep_solver(renderer, configs=[{}, {"ray_march_steps": 4}], frames=1, warmup=0, lattice=8, horizon_rows=(8,))
+    sweep = sweep_solver(renderer, configs=[{}, {"ray_march_steps": 4}], frames=1, warmup=0, lattice=8, horizon_rows=(8,),
+                         poses={"low": ["camera.position=0,0.3,70"]})
     assert [r["constants"] for r in sweep["rows"]] == [{}, {"ray_march_steps": 4}]
     for row in sweep["rows"]:
         assert row["cpu_ms"] > 0 and row["lattice"]["rays"] > 0 and row["horizon"]["p90"] >= 0
     assert {"lattice", "horizon"} <= set(sweep["grid"])
     table = solver_markdown(sweep, "test")
-    assert "| defaults |" in table and "ray_march_steps=4" in table and "projected grid" in table
+    assert sweep["poses"]["low"]["gpu_ms"] > 0 or sweep["poses"]["low"]["flat_ratio"] > 0
+    assert "| defaults |" in table and "ray_march_steps=4" in table and "projected grid" in table and "| low |" in table
+
+
+@pytest.mark.parametrize("args", [["--frames", "0"], ["--warmup", "-1"], ["--out", "table.txt"], ["--out", "missing/table.md"]])
+def test_solver_bench_refuses_bad_arguments(tmp_path, monkeypatch, capsys, args):
+    """One line on stderr, exit status 2, before any work, nothing written."""
+    monkeypatch.chdir(tmp_path)
+    try:
+        code = solver_bench.main(args)
+    except SystemExit as exit:
+        code = exit.code
+    assert code == 2
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1
+    assert list(tmp_path.iterdir()) == []

@@ -18,40 +18,52 @@ from __future__ import annotations
 import argparse
 import copy
 import math
+import os
 import sys
 import time
 
 import numpy as np
 import wgpu
 
-from .camera import Camera
 from .bench import FRAME_DT, FlatFloor, geometric_error, lattice_pixels, wait_for_gpu
-from .waves import displacement_bound
+from .camera import Camera
+from .cli import EXIT_USAGE, OneLineParser, at_least, one_line
 from .frame import frame_uniforms, water_uniforms, wave_count
-from .io import write_text
+from .gpu import AdapterError
+from .io import check_output, write_text
 from .params import apply_overrides, default_scene
 from .readback import RayReadback
 from .reference import SurfaceReference, first_crossing, pixel_angle, pixel_error, pixel_rays
 from .shaders import load_wgsl, struct_dtype
 from .timing import PassTimer
+from .waves import displacement_bound
 
 TARGET_FORMAT = wgpu.TextureFormat.rgba32float
+# Other views the defaults are timed in: more water on screen, the eye inside the slab or under it.
+POSES = {
+    "eye inside the slab (y 0.3)": ["camera.position=0,0.3,70"],
+    "just above the slab (y 1.5)": ["camera.position=0,1.5,70"],
+    "all water (y 20, pitch -20)": ["camera.position=0,20,70", "camera.pitch=-20"],
+    "under the water (y -2, pitch 10)": ["camera.position=0,-2,70", "camera.pitch=10"],
+}
 LATTICE = 48  # sampled pixels per side of the accuracy lattice
 HORIZON_ROWS = (1, 2, 4, 8, 16, 32)  # pixel rows below the horizon of the horizon band
 HORIZON_COLUMNS = 32
 # The configurations swept: pipeline constants of ray_surface.wgsl, each against its defaults.
 SWEEP = [
     {},
-    {"ray_march_steps": 8},
+    {"ray_march_steps": 12},
     {"ray_march_steps": 24},
     {"ray_march_steps": 48},
-    {"ray_march_steps": 24, "ray_slope": 0.25},
-    {"ray_march_steps": 48, "ray_slope": 0.25},
+    {"ray_march_steps": 192},
     {"ray_slope": 0.05},
-    {"ray_slope": 0.25},
+    {"ray_slope": 0.2},
+    {"ray_slope": 0.4},
     {"ray_refine_steps": 2},
+    {"ray_refine_steps": 8},
     {"ray_tolerance": 1e-4},
     {"ray_tolerance": 3e-3},
+    {"ray_tolerance": 1e-2},
 ]
 
 
@@ -203,11 +215,12 @@ def stats(errors: np.ndarray) -> dict:
 
 
 def sweep_solver(renderer, scene=None, configs: list[dict] | None = None, frames: int = 10, warmup: int = 2,
-                 lattice: int = LATTICE, horizon_rows=HORIZON_ROWS) -> dict:
+                 lattice: int = LATTICE, horizon_rows=HORIZON_ROWS, poses: dict | None = None) -> dict:
     """The solve at the renderer's size for each configuration: ``rows``, each with its constants,
     ms (GPU, CPU, ratio to the flat pass) and pixel errors (median, p90, max) over the lattice and
     the horizon band of ``scene``'s view (sample_pixels); the baselines (``rays``, ``whole_screen``, ``flat`` ms);
-    and ``grid``: the same errors of the projected grid the renderer draws (scene.water.grid)."""
+    ``grid``: the same errors of the projected grid the renderer draws (scene.water.grid); and
+    ``poses``: the defaults' ms in other views (``poses``, POSES unless given)."""
     scene = scene or default_scene()
     configs = SWEEP if configs is None else configs
     width, height = renderer.width, renderer.height
@@ -225,7 +238,12 @@ def sweep_solver(renderer, scene=None, configs: list[dict] | None = None, frames
     water_only = apply_overrides(scene, ["terrain.enabled=false"])
     renderer.render(water_only)
     grid = {name: geometric_error(renderer, water_only, pixels=pixels)["pixels"] for name, pixels in samples.items()}
+    views = {}
+    for name, overrides in (POSES if poses is None else poses).items():
+        t = time_configs(renderer, apply_overrides(scene, overrides), [{}], frames, warmup, (width, height))
+        views[name] = {"gpu_ms": t["gpu_ms"][0], "rays_gpu_ms": t["rays_gpu_ms"], "flat_ratio": t["cpu_ms"][0] / t["flat_ms"]}
     return {"rows": rows, "grid": grid, "grid_n": scene.water.grid, "lattice": lattice, "horizon_rows": list(horizon_rows),
+            "poses": views,
             **{k: v for k, v in timing.items() if not isinstance(v, list)}}
 
 
@@ -248,20 +266,31 @@ def solver_markdown(sweep: dict, context: str) -> str:
               f"{sweep['whole_screen_gpu_ms']:.1f} ms GPU. Flat full-screen pass: {sweep['flat_ms']:.2f} ms (CPU, submit to done). "
               f"Rays: {rows[0]['lattice']['rays']} of the {sweep['lattice']}x{sweep['lattice']} lattice meet the water; the horizon "
               f"band is {rows[0]['horizon']['rays']} rays in the rows {', '.join(map(str, sweep['horizon_rows']))} px below the horizon."]
+    if sweep["poses"]:
+        lines += ["", "The defaults in other views (the same scissor; ms GPU):", "",
+                  "| view | solve ms GPU | the pass without the solve | CPU / flat pass |", "| --- | --- | --- | --- |"]
+        lines += [f"| {name} | {v['gpu_ms']:.1f} | {v['rays_gpu_ms']:.1f} | {v['flat_ratio']:.1f}x |" for name, v in sweep["poses"].items()]
     return "\n".join(lines) + "\n"
 
 
 def main(argv=None) -> int:
     from .renderer import Renderer
 
-    parser = argparse.ArgumentParser(prog="python -m wgpu_ocean.solver_bench", description=__doc__.split("\n")[0])
+    parser = OneLineParser(prog="python -m wgpu_ocean.solver_bench", description=__doc__.split("\n")[0])
     parser.add_argument("--out", help="write the table here (a .md file)")
-    parser.add_argument("--frames", type=int, default=10)
-    parser.add_argument("--warmup", type=int, default=2)
+    parser.add_argument("--frames", type=at_least(1), default=10, help="timed frames per configuration (default 10)")
+    parser.add_argument("--warmup", type=at_least(0), default=2, help="untimed frames first (default 2)")
     args = parser.parse_args(argv)
-    renderer = Renderer(1024, 1024)
+    try:
+        if args.out:
+            check_output(args.out, "--out", ".md")
+        renderer = Renderer(1024, 1024)
+    except (AdapterError, ValueError) as error:
+        print(f"{parser.prog}: error: {one_line(error)}", file=sys.stderr)
+        return EXIT_USAGE
     sweep = sweep_solver(renderer, frames=args.frames, warmup=args.warmup)
-    table = solver_markdown(sweep, f"{renderer.ctx.description}, 1024x1024, {args.frames} frames")
+    load = f", load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores" if hasattr(os, "getloadavg") else ""
+    table = solver_markdown(sweep, f"{renderer.ctx.description}, 1024x1024, {args.frames} frames{load}")
     print(table)
     if args.out:
         print(f"wrote {write_text(args.out, table, '--out', '.md')}", file=sys.stderr)

@@ -23,7 +23,7 @@
 
 // Probes that march across the slab at most: each step is at least the fraction of the distance
 // that makes this many reach the slab's far side.
-override ray_march_steps: u32 = 48u;
+override ray_march_steps: u32 = 96u;
 // Probes left for the refinement at least (Newton, or the bracket's secant).
 override ray_refine_steps: u32 = 4u;
 // The march's optimism: it steps as if the surface rose towards the ray no faster than this slope,
@@ -33,6 +33,8 @@ override ray_slope: f32 = 0.1;
 
 // Converged: a refining step below this fraction of the distance (Newton's next is far smaller).
 override ray_tolerance: f32 = 1.0e-3;
+// Nearer the surface than this, the first probe from inside the slab is taken again.
+const RAY_NEAR_SURFACE: f32 = 0.05;
 // From inside the slab, the march's least step is at most this fraction of the distance travelled.
 const RAY_MAX_GROWTH: f32 = 0.25;
 // The slab is this much thicker than the surface's reach, relative to the eye's height over it.
@@ -151,11 +153,11 @@ fn surface_hit(eye: vec3<f32>, dir: vec3<f32>, t_near: f32) -> SurfaceHit {
         return result;
     }
 
-    // Outside the slab the side is known and the first clearance guessed from the mean level;
-    // inside it, the first probes are where the ray starts and tell the side (twice: the second
-    // from the first's rest position, as a near eye may be a hair's breadth from the surface).
+    // Outside the slab the side is known; inside it, the first probe is where the ray starts and
+    // tells the side, and is taken again from its own rest position where it found the surface
+    // nearer than RAY_NEAR_SURFACE (its rest position, from the ray's, can be that far off).
     let inside = abs(eye.y - water.bounce) <= reach;
-    let start_probes = select(0u, 2u, inside);
+    var settling = inside;
     // The march's least step, a fraction of the distance, makes ray_march_steps reach t_end.
     // From outside, the last march probe goes straight to t_end, where the ray is past the
     // surface. Inside, where the slab may be thousands of units long, the least step is at most
@@ -181,7 +183,8 @@ fn surface_hit(eye: vec3<f32>, dir: vec3<f32>, t_near: f32) -> SurfaceHit {
     for (var k = 0u; k < 2u + ray_march_steps + ray_refine_steps; k++) {
         t = t_next;
         let here = probe(eye + t * dir, rest_next);
-        above = select(above, here.clearance >= 0.0, k < start_probes);
+        above = select(above, here.clearance >= 0.0, settling);
+        let again = settling && k == 0u && abs(here.clearance) < RAY_NEAR_SURFACE;
         if ((here.clearance >= 0.0) != above) {
             t_b = t;
             f_b = here.clearance;
@@ -206,9 +209,9 @@ fn surface_hit(eye: vec3<f32>, dir: vec3<f32>, t_near: f32) -> SurfaceHit {
         let last_march = !inside && k + 1u == ray_march_steps;
         // Done where Newton's next step is tiny, also still on the near side: the crossing is
         // then closer ahead than the tolerance, with no room for another.
-        let converged = in_bracket && abs(newton - t) <= ray_tolerance * t && k + 1u >= start_probes;
-        t_next = select(select(select(select(marched, t_end, last_march), t, k + 1u < start_probes), refined, bracketed),
-                        newton, converged);
+        let converged = in_bracket && abs(newton - t) <= ray_tolerance * t && !again;
+        t_next = select(select(select(select(marched, t_end, last_march), t, again), refined, bracketed), newton, converged);
+        settling = again;
         rest_next = rest_ahead(here, (t_next - t) * dir.xz);
         found = bracketed || converged;
         if (converged || (bracketed && abs(t_next - t) <= ray_tolerance * t)) {
