@@ -83,7 +83,7 @@ class Solve:
         self.eye = camera.local_position
         self.reference = SurfaceReference(scene, camera, renderer.bump_heights)
         self.exact, self.exact_rest = first_crossing(self.reference, self.eye, self.dirs, self.t_near)
-        self.hit, self.t, self.rest = readback.hits(scene, camera, self.eye, self.dirs, self.t_near, constants)
+        self.hit, self.t, self.rest, self.normal = readback.hits(scene, camera, self.eye, self.dirs, self.t_near, constants)
         self.water = np.isfinite(self.exact)
         both = self.water & self.hit
         self.pixels = pixel_error(self.reference, self.eye, self.dirs[both], self.exact[both], self.t[both],
@@ -118,6 +118,12 @@ def test_default_view(renderer, readback):
     footprint = solve.t[both] * pixel_angle(solve.camera, HEIGHT)
     miss = np.linalg.norm(solve.reference.positions(solve.rest[both]) - points, axis=1) / footprint
     assert np.percentile(miss, 90) < P90_PX
+    # The normal is the exact one within a Newton step (a probe across a texel edge sees the
+    # bilinear bump's next slope): median 0.02 degrees; 128+ rows below the horizon p90 0.09, max 3.1.
+    exact = solve.reference.normals(solve.exact_rest[both])
+    angle = np.degrees(np.arccos(np.clip(np.sum(exact * solve.normal[both], axis=1), -1.0, 1.0)))
+    near = solve.rows_below >= NEAR_ROWS
+    assert np.median(angle) < 0.1 and np.percentile(angle[near], 90) < 0.5 and angle[near].max() < 10.0
 
 
 def test_rows_below_the_horizon(renderer, readback):
@@ -240,7 +246,7 @@ def test_full_screen_solve_equals_the_readback(renderer, readback):
     camera = Camera.from_params(scene.camera, 1.0)
     y, x = np.mgrid[0:size, 0:size]
     dirs = pixel_rays(camera, size, size, x.ravel() + 0.5, y.ravel() + 0.5)
-    hit, t, rest = readback.hits(scene, camera, camera.local_position, dirs, camera.near / (dirs @ camera.forward))
+    hit, t, _, _ = readback.hits(scene, camera, camera.local_position, dirs, camera.near / (dirs @ camera.forward))
     solved = image.reshape(-1, 4)
     assert (solved[:, 3] > 0.5).tolist() == hit.tolist()
     # Float32 rays from the matrices and from the CPU differ in the last bits, which can change

@@ -38,8 +38,10 @@ class _Readback:
                 layout="auto", compute={"module": self.module, "entry_point": "cs_main", "constants": constants})
         return self.pipelines[key]
 
-    def run(self, scene, camera, inputs: np.ndarray, outputs: int, constants: dict | None = None) -> np.ndarray:
-        """(outputs, 4) float32 results of the shader over float32 ``inputs``, for ``scene`` seen by ``camera``."""
+    def run(self, scene, camera, inputs: np.ndarray, outputs: int, constants: dict | None = None,
+            invocations: int | None = None) -> np.ndarray:
+        """(outputs, 4) float32 results of the shader over float32 ``inputs``, for ``scene`` seen by
+        ``camera``, from ``invocations`` threads (one per output unless given)."""
         device = self.device
         device.queue.write_buffer(self.uniforms, 0, water_uniforms(scene, camera, None, scene.water.grid).tobytes())
         source = device.create_buffer_with_data(data=np.ascontiguousarray(inputs, dtype=np.float32),
@@ -58,7 +60,7 @@ class _Readback:
         cpass = encoder.begin_compute_pass()
         cpass.set_pipeline(pipeline)
         cpass.set_bind_group(0, group)
-        cpass.dispatch_workgroups(-(-outputs // WORKGROUP))
+        cpass.dispatch_workgroups(-(-(invocations or outputs) // WORKGROUP))
         cpass.end()
         device.queue.submit([encoder.finish()])
         return np.frombuffer(device.queue.read_buffer(out), dtype=np.float32).reshape(-1, 4)
@@ -80,13 +82,15 @@ class SurfaceReadback(_Readback):
 class RayReadback(_Readback):
     SHADER = "ray_readback.wgsl"
 
-    def hits(self, scene, camera, eye, dirs, t_near: float, constants: dict | None = None):
-        """surface_hit() for camera-relative rays from ``eye`` along unit ``dirs`` (N, 3), as the GPU
-        solves them: (hit (N,) bool, t (N,), camera-relative rest position (N, 2)), float64.
-        ``constants``: the solver's pipeline constants (ray_march_steps, ...), else its defaults."""
+    def hits(self, scene, camera, eye, dirs, t_near, constants: dict | None = None):
+        """surface_hit() for camera-relative rays from ``eye`` along unit ``dirs`` (N, 3), beyond
+        ``t_near`` (one or N), as the GPU solves them: hit (N,) bool, t (N,), camera-relative
+        rest position (N, 2), normal (N, 3), float64. ``constants``: the solver's pipeline
+        constants (ray_march_steps, ...), else its defaults."""
         dirs = np.asarray(dirs, dtype=np.float64)
         rays = np.zeros((len(dirs), 2, 4))
         rays[:, 0, :3], rays[:, 0, 3] = eye, t_near
         rays[:, 1, :3] = dirs
-        out = self.run(scene, camera, rays.reshape(-1, 4), len(dirs), constants).astype(np.float64)
-        return out[:, 0] > 0.5, out[:, 1], out[:, 2:]
+        out = self.run(scene, camera, rays.reshape(-1, 4), 2 * len(dirs), constants, len(dirs)).astype(np.float64)
+        out = out.reshape(-1, 2, 4)
+        return out[:, 0, 0] > 0.5, out[:, 0, 1], out[:, 0, 2:], out[:, 1, :3]

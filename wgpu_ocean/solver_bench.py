@@ -25,7 +25,7 @@ import time
 import numpy as np
 import wgpu
 
-from .bench import FRAME_DT, FlatFloor, geometric_error, lattice_pixels, wait_for_gpu
+from .bench import FRAME_DT, FlatFloor, geometric_error, lattice_pixels, time_frames, wait_for_gpu
 from .camera import Camera
 from .cli import EXIT_USAGE, OneLineParser, at_least, one_line
 from .frame import frame_uniforms, water_uniforms, wave_count
@@ -205,7 +205,7 @@ class Accuracy:
 
     def pixels(self, constants: dict) -> np.ndarray:
         """Pixel errors (bench.geometric_error's measure) of the GPU's hits on the rays that meet the water."""
-        hit, t, _ = self.readback.hits(self.scene, self.camera, self.eye, self.dirs, self.t_near, constants)
+        hit, t, _, _ = self.readback.hits(self.scene, self.camera, self.eye, self.dirs, self.t_near, constants)
         t = np.where(hit, t, np.inf)
         return pixel_error(self.reference, self.eye, self.dirs, self.exact, t, pixel_angle(self.camera, self.height))
 
@@ -220,7 +220,8 @@ def sweep_solver(renderer, scene=None, configs: list[dict] | None = None, frames
     ms (GPU, CPU, ratio to the flat pass) and pixel errors (median, p90, max) over the lattice and
     the horizon band of ``scene``'s view (sample_pixels); the baselines (``rays``, ``whole_screen``, ``flat`` ms);
     ``grid``: the same errors of the projected grid the renderer draws (scene.water.grid); and
-    ``poses``: the defaults' ms in other views (``poses``, POSES unless given)."""
+    ``poses``: the defaults' ms in other views (``poses``, POSES unless given); ``frame_passes``:
+    the renderer's own frame, GPU ms per pass, timed in the same run."""
     scene = scene or default_scene()
     configs = SWEEP if configs is None else configs
     width, height = renderer.width, renderer.height
@@ -238,12 +239,14 @@ def sweep_solver(renderer, scene=None, configs: list[dict] | None = None, frames
     water_only = apply_overrides(scene, ["terrain.enabled=false"])
     renderer.render(water_only)
     grid = {name: geometric_error(renderer, water_only, pixels=pixels)["pixels"] for name, pixels in samples.items()}
+    # The renderer's own frame (the projected grid) in the same run, pass by pass.
+    passes = {name: v["median"] for name, v in time_frames(renderer, scene, frames, warmup, "frame")["passes"].items()}
     views = {}
     for name, overrides in (POSES if poses is None else poses).items():
         t = time_configs(renderer, apply_overrides(scene, overrides), [{}], frames, warmup, (width, height))
         views[name] = {"gpu_ms": t["gpu_ms"][0], "rays_gpu_ms": t["rays_gpu_ms"], "flat_ratio": t["cpu_ms"][0] / t["flat_ms"]}
     return {"rows": rows, "grid": grid, "grid_n": scene.water.grid, "lattice": lattice, "horizon_rows": list(horizon_rows),
-            "poses": views,
+            "poses": views, "frame_passes": passes,
             **{k: v for k, v in timing.items() if not isinstance(v, list)}}
 
 
@@ -266,6 +269,9 @@ def solver_markdown(sweep: dict, context: str) -> str:
               f"{sweep['whole_screen_gpu_ms']:.1f} ms GPU. Flat full-screen pass: {sweep['flat_ms']:.2f} ms (CPU, submit to done). "
               f"Rays: {rows[0]['lattice']['rays']} of the {sweep['lattice']}x{sweep['lattice']} lattice meet the water; the horizon "
               f"band is {rows[0]['horizon']['rays']} rays in the rows {', '.join(map(str, sweep['horizon_rows']))} px below the horizon."]
+    if sweep["frame_passes"]:
+        lines += ["", "The renderer's frame in the same run (GPU ms, median): " + ", ".join(
+            f"{name} {ms:.1f}" for name, ms in sweep["frame_passes"].items()) + f" (water.grid {sweep['grid_n']})."]
     if sweep["poses"]:
         lines += ["", "The defaults in other views (the same scissor; ms GPU):", "",
                   "| view | solve ms GPU | the pass without the solve | CPU / flat pass |", "| --- | --- | --- | --- |"]

@@ -6,17 +6,18 @@
 @group(0) @binding(1) var bump_sampler: sampler;
 @group(0) @binding(2) var heightmap: texture_2d<f32>;
 @group(0) @binding(3) var<storage, read> rays: array<vec4<f32>>;      // per ray: (eye, t_near), (dir, 0)
-@group(0) @binding(4) var<storage, read_write> hits: array<vec4<f32>>; // per ray: (hit, t, rest x, rest z)
+@group(0) @binding(4) var<storage, read_write> hits: array<vec4<f32>>; // per ray: (hit, t, rest x, rest z), (normal, 0)
 
 #include "surface.wgsl"
 #include "ray_surface.wgsl"
 
 @compute @workgroup_size(64)
 fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
-    if (id.x >= arrayLength(&hits)) {
+    if (2u * id.x >= arrayLength(&hits)) {
         return;
     }
     let origin = rays[2u * id.x];
     let hit = surface_hit(origin.xyz, rays[2u * id.x + 1u].xyz, origin.w);
-    hits[id.x] = vec4<f32>(select(0.0, 1.0, hit.hit), hit.t, hit.rest);
+    hits[2u * id.x] = vec4<f32>(select(0.0, 1.0, hit.hit), hit.t, hit.rest);
+    hits[2u * id.x + 1u] = vec4<f32>(hit.normal, 0.0);
 }

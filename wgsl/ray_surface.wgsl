@@ -47,6 +47,10 @@ struct SurfaceHit {
     hit: bool,
     t: f32,             // distance along the (unit) ray
     rest: vec2<f32>,    // camera-relative rest position of the hit: shade surface_normal(rest, ...)
+    normal: vec3<f32>,  // the upward unit normal of the surface the solve meets, at its last probe
+                        // (within a Newton step of the hit): exact Gerstner tangents and the bilinear
+                        // bump's own slope, none faded (surface_normal fades what a pixel cannot
+                        // resolve and takes the bump's slope over a texel), at no extra cost
 }
 
 // The surface near the point below (or above) a ray point, from one evaluation of the waves.
@@ -140,6 +144,7 @@ fn surface_hit(eye: vec3<f32>, dir: vec3<f32>, t_near: f32) -> SurfaceHit {
     result.hit = false;
     result.t = RAY_FAR;
     result.rest = eye.xz + RAY_FAR * dir.xz;
+    result.normal = vec3<f32>(0.0, 1.0, 0.0);
 
     // The stretch of the ray inside the slab (a hair thicker, so flat water is a slab too); a
     // level ray is kept off zero so the bounds stay finite.
@@ -180,6 +185,7 @@ fn surface_hit(eye: vec3<f32>, dir: vec3<f32>, t_near: f32) -> SurfaceHit {
     var f_b = 0.0;
     var bracketed = false;
     var found = false;
+    var normal = vec3<f32>(0.0, 1.0, 0.0);
     for (var k = 0u; k < 2u + ray_march_steps + ray_refine_steps; k++) {
         t = t_next;
         let here = probe(eye + t * dir, rest_next);
@@ -200,6 +206,7 @@ fn surface_hit(eye: vec3<f32>, dir: vec3<f32>, t_near: f32) -> SurfaceHit {
         // bracket's secant. March: towards the tangent plane's crossing, but at least the least
         // step and at most the clearance over the assumed approach rate.
         let n = cross(here.dz, here.dx);
+        normal = n;
         let newton = t - here.clearance * n.y / select(dot(dir, n), -1e-30, dot(dir, n) == 0.0);
         let in_bracket = newton > t_a && newton < t_b;
         let secant = mix(t_a, t_b, select(clamp(f_a / (f_a - f_b), 0.0, 1.0), 0.5, f_a == f_b));
@@ -221,5 +228,6 @@ fn surface_hit(eye: vec3<f32>, dir: vec3<f32>, t_near: f32) -> SurfaceHit {
     result.hit = found;
     result.t = select(RAY_FAR, t_next, found);
     result.rest = select(result.rest, rest_next, found);
+    result.normal = select(result.normal, normalize(normal), found);
     return result;
 }
