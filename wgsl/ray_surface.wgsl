@@ -21,8 +21,8 @@
 // exits early per pixel, which pays where neighbours agree: lavapipe shades neighbouring pixels
 // in lock step (blocks 4 pixels wide, measured), and runs both sides of an `if` for all of them.
 
-// Probes that march across the slab at most: each step is at least the fraction of the distance
-// that makes this many reach the slab's far side.
+// Probes that march across the slab at most from outside it: each step is at least the fraction
+// of the distance that makes this many reach the slab's far side.
 override ray_march_steps: u32 = 96u;
 // Probes left for the refinement at least (Newton, or the bracket's secant).
 override ray_refine_steps: u32 = 4u;
