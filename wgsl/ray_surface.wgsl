@@ -215,7 +215,8 @@ fn surface_hit(eye: vec3<f32>, dir: vec3<f32>, t_near: f32) -> SurfaceHit {
         let marched = min(t + select(cap, clamp(newton - t, grow * t, cap), newton > t), t_end);
         let last_march = !inside && k + 1u == ray_march_steps;
         // Done where Newton's next step is tiny, also still on the near side: the crossing is
-        // then closer ahead than the tolerance, with no room for another.
+        // then closer ahead than the tolerance, with no room for another (a ray passing that
+        // close over a crest top counts as meeting it).
         let converged = in_bracket && abs(newton - t) <= ray_tolerance * t && !again;
         t_next = select(select(select(select(marched, t_end, last_march), t, again), refined, bracketed), newton, converged);
         settling = again;
