@@ -100,18 +100,36 @@ def test_bindings_write_wgsl_and_layouts_from_one_declaration():
 def test_a_skipped_writer_reads_as_a_stand_in_and_a_cache_persists(gpu):
     renderer = Renderer(SIZE, SIZE, ctx=gpu)
     composite = renderer.pass_named("composite")
-    renderer.render(default_scene())  # the terrain: every local pass runs
+    grid = apply_overrides(default_scene(), ["water.geometry=grid"])
+    renderer.render(grid)  # the terrain: every local pass runs
     with_terrain = set(renderer.stats.passes)
-    renderer.render(apply_overrides(default_scene(), ["terrain.enabled=false"]))
+    renderer.render(apply_overrides(grid, ["terrain.enabled=false"]))
     skipped = with_terrain - set(renderer.stats.passes)
     assert skipped == {"sky_cubemap", "reflection", "refraction", "depth_prepass"}, renderer.stats.passes
     # What the composite bound last: stand-ins for the three skipped targets, the cached sky cube.
-    program = composite.program_for(renderer.surface_for(default_scene()))
+    program = composite.program_for(renderer.surface_for(grid), "grid")
     resources = dict(zip(program.bindings.names, list(program.groups._groups.values())[-1][1]))
     stand_ins = set(map(id, renderer.targets.stand_ins.values()))
     for name in ("local_reflection", "local_refraction", "scene_depth"):
         assert id(resources[name]) in stand_ins, name
     assert resources["sky_cube"] is renderer.targets.views["sky_cube"], "the cube persisted, not rendered again"
+
+
+def test_the_pixel_geometry_runs_no_depth_prepass_and_samples_the_main_depth(gpu):
+    """Where each pixel solves its water, nothing needs the pre-pass: with objects in view it is
+    skipped, the main pass draws no water, and the composite binds the main pass's depth as what
+    lies behind the water."""
+    renderer = Renderer(SIZE, SIZE, ctx=gpu)
+    scene = default_scene()  # the terrain: objects above and below the water
+    assert scene.water.geometry == "pixel"
+    renderer.render(scene)
+    assert "depth_prepass" not in renderer.stats.passes and {"main", "composite"} <= set(renderer.stats.passes)
+    program = renderer.pass_named("composite").program_for(renderer.surface_for(scene), "pixel")
+    resources = dict(zip(program.bindings.names, list(program.groups._groups.values())[-1][1]))
+    assert "water_surface" not in resources
+    assert resources["scene_depth"] is renderer.targets.views["depth"]
+    renderer.render(apply_overrides(scene, ["water.geometry=grid"]))
+    assert "depth_prepass" in renderer.stats.passes
 
 
 def test_the_timer_refuses_more_passes_than_it_was_sized_for(gpu):

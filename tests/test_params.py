@@ -10,6 +10,7 @@ import pytest
 from wgpu_ocean import params as P
 from wgpu_ocean.io import tomllib  # tomllib, or tomli on Python 3.10
 from wgpu_ocean.params import ParamError
+from wgpu_ocean.params.values import keyframe_field
 
 REPO = Path(__file__).resolve().parent.parent
 DEFAULT_TOML = REPO / "scenes" / "default.toml"
@@ -280,7 +281,9 @@ def test_param_specs_cover_every_field(tmp_path):
 
 def test_param_spec_defaults_within_range():
     for spec in P.param_specs(P.default_scene()):
-        assert spec.type in (float, int, bool, tuple)
+        assert spec.type in (float, int, bool, tuple) or (spec.type is str and spec.default in spec.choices)
+        if spec.choices:
+            continue
         components = spec.default if spec.length else (spec.default,)
         if spec.length:
             assert spec.type is tuple and len(spec.default) == spec.length
@@ -307,3 +310,18 @@ def test_params_markdown_lists_every_key():
     specs = P.param_specs(P.default_scene())
     assert len(lines) == 2 + len(specs)
     assert "| `sky.time_of_day` | 9 | 0..24 |" in table
+
+
+def test_a_choice_parameter_takes_only_its_names(tmp_path):
+    """water.geometry: set by --set or the scene file, one of its names, never keyframed."""
+    assert P.apply_overrides(P.default_scene(), ["water.geometry=grid"]).water.geometry == "grid"
+    with pytest.raises(P.ParamError, match=r"water.geometry = 'mesh' is not a choice: allowed pixel or grid"):
+        P.apply_overrides(P.default_scene(), ["water.geometry=mesh"])
+    path = tmp_path / "scene.toml"
+    path.write_text('[water]\ngeometry = "grid"\n')
+    assert P.load_scene(path).water.geometry == "grid"
+    path.write_text("[water]\ngeometry = 3\n")
+    with pytest.raises(P.ParamError, match="allowed pixel or grid"):
+        P.load_scene(path)
+    with pytest.raises(P.ParamError, match="a choice and cannot be keyframed"):
+        keyframe_field(P.default_scene(), "water.geometry")

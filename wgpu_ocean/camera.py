@@ -81,10 +81,34 @@ class Camera:
     def view_projection(self) -> np.ndarray:
         return self.projection() @ self.view()
 
+    def eye_view_projection(self) -> np.ndarray:
+        """The view projection with the eye at the origin: maps points relative to the eye, so view
+        rays read from its inverse keep their precision however high the eye is."""
+        return self.projection() @ look_at(np.zeros(3), self.forward)
+
     def yaw_view(self) -> np.ndarray:
         """Rotation into a view space that turns with the yaw only (pitch ignored)."""
         flat = forward_vector(self.yaw, 0.0)
         return look_at(np.zeros(3), flat)
+
+    def horizon_row(self, height: int) -> float:
+        """Where level rays cross a ``height``-pixel-high screen, in pixel rows from the top: with no
+        roll the horizon is a row, the same in every column."""
+        ndc = -math.tan(math.radians(self.pitch)) / math.tan(math.radians(self.fov) / 2.0)
+        return (1.0 - ndc) / 2.0 * height
+
+    def rows_meeting_slab(self, height: int, low: float, high: float) -> tuple[int, int]:
+        """The rows [first, end) of a ``height``-pixel-high screen whose view rays can meet the slab
+        ``low`` <= y <= ``high``: below the horizon seen from above it, above it seen from below,
+        all from inside (a row of margin either way). With no roll, whether a view ray rises or
+        falls depends on its row alone."""
+        eye_y = self.position[1]
+        if low <= eye_y <= high:
+            return 0, height
+        horizon = self.horizon_row(height)
+        if eye_y > high:
+            return int(min(max(math.floor(horizon) - 1, 0), height)), height
+        return 0, int(min(max(math.ceil(horizon) + 1, 0), height))
 
     def ray_directions(self, ndc_xy: np.ndarray) -> np.ndarray:
         """Unit world directions of the view rays through NDC points (N, 2)."""

@@ -11,6 +11,9 @@ from . import views
 NO_WATER = 3.0e38
 # Gerstner waves the shaders have room for, as in the original.
 MAX_WAVES = 4
+# Beyond this distance along a view ray the per-pixel solve searches nothing (ray_surface.wgsl):
+# float32 positions there are coarser than the waves.
+RAY_FAR = 1.0e7
 # Invocations per workgroup of the one-point-per-invocation compute shaders (the read-back).
 WORKGROUP_SIZE = 64
 
@@ -19,6 +22,7 @@ WGSL = {
     "NO_WATER": ("f32", NO_WATER),
     "MAX_WAVES": ("u32", MAX_WAVES),
     "WORKGROUP_SIZE": ("u32", WORKGROUP_SIZE),
+    "RAY_FAR": ("f32", RAY_FAR),
     "VIEW_SHADED": ("u32", 0),
     **{f"VIEW_{v.name.upper()}": ("u32", views.water_view_id(v.name)) for v in views.WATER_VIEWS},
 }

@@ -12,6 +12,7 @@
 struct Frame {
     view_proj: mat4x4<f32>,
     inv_view_proj: mat4x4<f32>,
+    inv_eye_view_proj: mat4x4<f32>,  // the inverse with the eye at the origin: view rays (composite)
     yaw_view: mat4x4<f32>,      // rotation into a view space that follows the yaw only
     eye: vec4<f32>,             // camera position (camera-relative: (0, y, 0)), w = 1
     sun_dir: vec4<f32>,         // unit direction towards the sun
@@ -25,6 +26,17 @@ struct Frame {
     sun_shininess: f32,
     dither: f32,                // amplitude in 8-bit steps (0 turns it off)
     pixel_angle: f32,           // world size of a pixel at unit distance: 2 tan(fov / 2) / height
+    surface_bounds: vec4<f32>,  // the water's lowest and highest point (camera-relative y), its
+                                // steepest height slope and horizontal gain over rest positions
+}
+
+// One evaluation of a surface model (its chunk's surface_probe): the displaced point of a rest
+// position and its exact tangents d(position)/d(rest x), d(position)/d(rest z), what a Newton step
+// of the per-pixel solve (ray_surface.wgsl) needs.
+struct SurfaceProbe {
+    position: vec3<f32>,
+    dx: vec3<f32>,
+    dz: vec3<f32>,
 }
 
 // The sRGB encode, for the cloud layer's intensity (the original's cloud shader applies it to a luma).
@@ -59,10 +71,14 @@ fn fog_amount(frame: Frame, distance: f32) -> f32 {
 
 // One triangle that covers the whole viewport (vertex ids 0, 1, 2), at depth 0: the vertex entry
 // of every full-screen pass.
-@vertex
-fn vs_fullscreen(@builtin(vertex_index) vertex_index: u32) -> @builtin(position) vec4<f32> {
+fn fullscreen_position(vertex_index: u32) -> vec4<f32> {
     let uv = vec2<f32>(f32((vertex_index << 1u) & 2u), f32(vertex_index & 2u));
     return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+}
+
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) vertex_index: u32) -> @builtin(position) vec4<f32> {
+    return fullscreen_position(vertex_index);
 }
 
 // View distance of a depth-buffer value: reversed-Z with an infinite far plane stores near / distance.

@@ -1,10 +1,14 @@
-// Composite: the water's shading layers from the G-buffer the water geometry wrote, and the sky
-// cube where nothing was drawn; two full-screen draws over the main pass's colour (objects show
-// through the soft edges), so each pixel is shaded once, whatever the density of the grid.
-// The main depth is attached read-only and the depth test picks each draw's pixels: fs_sky where
-// it is still cleared (0), fs_water where something was drawn. A branch would not do: a software
-// rasteriser runs both sides of it for every pixel. With the eye under the water, everything is
-// seen through it: colours fade with distance towards the deep tint, and "nothing" is deep water.
+// Composite: the water's shading layers and the sky, once per pixel, over the main pass's colour
+// (objects show through the soft edges). Where the water is comes from one of two sources (the
+// scene's water.geometry), each an include that holds the fragment entries:
+// - grid (composite_grid.wgsl): the projected grid's G-buffer; the main depth is attached
+//   read-only and the depth test picks each draw's pixels, fs_sky where nothing was drawn,
+//   fs_water where something was;
+// - pixel (composite_pixel.wgsl): each pixel's view ray solved against the surface
+//   (ray_surface.wgsl), in the rows that can see the water; the objects' depth is sampled.
+// A branch would not do for picking sky or water: a software rasteriser runs both sides of it for
+// every pixel. With the eye under the water, everything is seen through it: colours fade with
+// distance towards the deep tint, and "nothing" is deep water.
 #include "common.wgsl"
 
 // The water's shading parameters (display colours, fractions of Frame.far), packed by composite.py.
@@ -48,10 +52,7 @@ struct WaterPixel {
 {{BINDINGS}}
 
 #include "{{SURFACE_CHUNK}}"
-
-fn ndc_of(pixel: vec2<f32>) -> vec2<f32> {
-    return vec2<f32>(pixel.x * frame.viewport.z * 2.0 - 1.0, 1.0 - pixel.y * frame.viewport.w * 2.0);
-}
+{{WATER_SOURCE_CHUNKS}}
 
 fn ndc_to_uv(ndc: vec2<f32>) -> vec2<f32> {
     return vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
@@ -63,11 +64,17 @@ fn sample_local(target_texture: texture_2d<f32>, uv: vec2<f32>) -> vec4<f32> {
     return textureLoad(target_texture, clamp(texel, vec2<i32>(0), vec2<i32>(size) - 1), 0);
 }
 
-// View distance of whatever the depth pre-pass drew behind this pixel.
-fn scene_distance(pixel: vec2<f32>) -> f32 {
+// The objects' depth behind this pixel (reversed-Z, 0: none): the depth pre-pass's, or the main
+// pass's where it drew only the objects.
+fn scene_depth_at(pixel: vec2<f32>) -> f32 {
     let size = vec2<f32>(textureDimensions(scene_depth));
     let texel = vec2<i32>(clamp(pixel * frame.viewport.zw * size, vec2<f32>(0.0), size - 1.0));
-    return view_distance(frame, textureLoad(scene_depth, texel, 0));
+    return textureLoad(scene_depth, texel, 0);
+}
+
+// View distance of whatever object lies behind this pixel.
+fn scene_distance(pixel: vec2<f32>) -> f32 {
+    return view_distance(frame, scene_depth_at(pixel));
 }
 
 fn sky(direction: vec3<f32>) -> vec3<f32> {
@@ -76,44 +83,46 @@ fn sky(direction: vec3<f32>) -> vec3<f32> {
 
 {{LAYERS}}
 
-// What every layer starts from: the surface point, the view, the normal, what lies behind.
-fn water_pixel(pixel: vec2<f32>, surface: vec4<f32>, depth: f32) -> WaterPixel {
+// The shading normal at rest position xz seen from a pixel at `distance` along `v`: the model's,
+// with what a pixel's footprint on the water (stretched by the grazing angle) cannot resolve faded.
+fn shading_normal(xz: vec2<f32>, distance: f32, v: vec3<f32>) -> vec3<f32> {
+    let footprint = distance * frame.pixel_angle / max(abs(v.y), 1e-3);
+    return surface_normal(xz, footprint);
+}
+
+// What every layer starts from: the surface point (rest position and displaced point), the view,
+// the upward normal `n`, what lies behind.
+fn water_pixel(pixel: vec2<f32>, rest: vec2<f32>, position: vec3<f32>, n: vec3<f32>) -> WaterPixel {
     var w: WaterPixel;
     w.pixel = pixel;
-    w.rest = surface.xy;
-    let clip = frame.inv_view_proj * vec4<f32>(ndc_of(pixel), depth, 1.0);
-    w.position = clip.xyz / clip.w;
+    w.rest = rest;
+    w.position = position;
     let to_eye = frame.eye.xyz - w.position;
     w.distance = length(to_eye);
     w.v = to_eye / max(w.distance, 1e-6);
-    if (shading.vertex_normals == 1u) {
-        let xz = unpack_normal_xz(surface.w);
-        w.n = vec3<f32>(xz.x, sqrt(max(1.0 - dot(xz, xz), 0.0)), xz.y);
-    } else {
-        // A pixel's footprint on the water, stretched by the grazing angle.
-        let footprint = w.distance * frame.pixel_angle / max(abs(w.v.y), 1e-3);
-        w.n = surface_normal(surface.xy, footprint);
-    }
     // Seen from below, the surface faces the eye downwards. Above the water a normal facing away
     // from the eye is a slope seen edge-on (the Fresnel term takes it as grazing): not flipped.
-    if (shading.underwater == 1u) {
-        w.n = -w.n;
-    }
+    w.n = select(n, -n, shading.underwater == 1u);
     w.daylight = clamp(frame.sun_dir.y, 0.0, 1.0);
     // Depth behind the water, as view depth along the camera axis, in fractions of far.
-    w.depth_delta = max(scene_distance(pixel) - view_distance(frame, depth), 0.0) / frame.far;
+    w.depth_delta = max(scene_distance(pixel) - view_depth(position), 0.0) / frame.far;
     // The local targets are sampled at the point at height 0 below the surface point, bent by the
     // yaw-space normal, less with distance.
     w.n_yaw = (frame.yaw_view * vec4<f32>(w.n, 0.0)).xyz;
     w.strength = 0.1 * (1.0 - clamp(w.distance / frame.far, 0.0, 1.0));
-    let flat_clip = frame.view_proj * vec4<f32>(surface.x, 0.0, surface.y, 1.0);
+    let flat_clip = frame.view_proj * vec4<f32>(rest.x, 0.0, rest.y, 1.0);
     w.flat_uv = ndc_to_uv(flat_clip.xy / max(flat_clip.w, 1e-6));
     return w;
 }
 
+// View depth (distance along the camera axis) of a camera-relative point.
+fn view_depth(position: vec3<f32>) -> f32 {
+    return (frame.view_proj * vec4<f32>(position, 1.0)).w;
+}
+
 // The layers, mixing display values as the original did; then what this pixel shows.
-fn shade_water(pixel: vec2<f32>, surface: vec4<f32>, depth: f32) -> vec4<f32> {
-    var pixel_state = water_pixel(pixel, surface, depth);
+fn shade_water(pixel: vec2<f32>, rest: vec2<f32>, position: vec3<f32>, n: vec3<f32>) -> vec4<f32> {
+    var pixel_state = water_pixel(pixel, rest, position, n);
     let w = &pixel_state;
 {{LAYER_CALLS}}
 {{VIEW_SWITCH}}
@@ -129,31 +138,55 @@ fn underwater_amount(distance: f32) -> f32 {
     return 1.0 - exp(-distance / max(shading.visibility * frame.far, 1e-6));
 }
 
-@fragment
-fn fs_water(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
-    let surface = textureLoad(water_surface, vec2<i32>(position.xy), 0);
-    if (surface.x == NO_WATER) {
-        // An object, already shaded by the main pass; under water, veiled by what lies in front.
-        if (shading.underwater == 1u) {
-            return vec4<f32>(underwater_color(), underwater_amount(scene_distance(position.xy)));
-        }
-        return vec4<f32>(0.0);
-    }
-    var shaded = shade_water(position.xy, surface, surface.z);
-    if (shading.view != VIEW_SHADED) {
-        return shaded;
-    }
-    if (shading.underwater == 1u) {
-        shaded = vec4<f32>(mix(shaded.rgb, underwater_color(), underwater_amount(view_distance(frame, surface.z))),
-                           shaded.a);
-    }
-    return vec4<f32>(dithered(shaded.rgb, position.xy, frame.dither), shaded.a);
+// The full-screen triangle of common.wgsl's vs_fullscreen, with each pixel's view ray: from the
+// eye to the pixel's point on the near plane. Points on a plane are affine in screen position, so
+// the rasteriser's interpolation of the corners' rays is exact and costs the fragments nothing
+// (two matrix products and a normalisation per pixel cost the composite about 5 ms at 1024x1024
+// on lavapipe).
+struct RayVertex {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) to_near: vec3<f32>,
 }
 
-@fragment
-fn fs_sky(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
-    let far_point = frame.inv_view_proj * vec4<f32>(ndc_of(position.xy), 1e-6, 1.0);
-    let direction = normalize(far_point.xyz / far_point.w - frame.eye.xyz);
-    let color = select(sky(direction), underwater_color(), shading.underwater == 1u);
-    return vec4<f32>(dithered(color, position.xy, frame.dither), 1.0);
+@vertex
+fn vs_view_rays(@builtin(vertex_index) vertex_index: u32) -> RayVertex {
+    var out: RayVertex;
+    out.clip = fullscreen_position(vertex_index);
+    // Reversed-Z: ndc z 1 is the near plane. Relative to the eye, so a ray keeps its precision
+    // however high the eye is (eye + a near-plane offset would round it away at y = 1e6).
+    let near_clip = frame.inv_eye_view_proj * vec4<f32>(out.clip.xy, 1.0, 1.0);
+    out.to_near = near_clip.xyz / near_clip.w;
+    return out;
 }
+
+// The view ray through a pixel: its unit direction and the near plane's distance along it.
+struct ViewRay {
+    dir: vec3<f32>,
+    t_near: f32,
+}
+
+fn view_ray(to_near: vec3<f32>) -> ViewRay {
+    var ray: ViewRay;
+    ray.t_near = length(to_near);
+    ray.dir = to_near / ray.t_near;
+    return ray;
+}
+
+// What a pixel shows where no water is in front: the sky along `direction` (any length; deep water
+// from below), or an object the main pass drew (alpha 0 keeps it; from below, veiled by the water
+// in front of it).
+fn background(pixel: vec2<f32>, direction: vec3<f32>, object_depth: f32) -> vec4<f32> {
+    let underwater = shading.underwater == 1u;
+    let open = vec4<f32>(dithered(select(sky(direction), underwater_color(), underwater), pixel, frame.dither), 1.0);
+    let veil = select(vec4<f32>(0.0), vec4<f32>(underwater_color(), underwater_amount(view_distance(frame, object_depth))),
+                      underwater);
+    return select(open, veil, object_depth > 0.0);
+}
+
+// The shaded water as the frame shows it: dithered, and from below faded with its distance.
+fn finish_water(shaded: vec4<f32>, pixel: vec2<f32>, distance: f32) -> vec4<f32> {
+    let faded = select(shaded.rgb, mix(shaded.rgb, underwater_color(), underwater_amount(distance)), shading.underwater == 1u);
+    return select(vec4<f32>(dithered(faded, pixel, frame.dither), shaded.a), shaded, shading.view != VIEW_SHADED);
+}
+
+#include "{{WATER_SOURCE}}"

@@ -22,17 +22,17 @@ from .memory import print_soak, soak
 from .sweeps import SWEEPS, run_sweep, sweep_markdown
 
 # The original's cost choices; its sky was also re-rendered every frame (see run()).
-FAITHFUL = ["sky.cubemap_size=2048", "water.grid=513", "water.vertex_normals=true"]
+FAITHFUL = ["sky.cubemap_size=2048", "water.geometry=grid", "water.grid=513", "water.vertex_normals=true"]
 EVERY_FRAME_SKY = {"sky_cubemap"}  # the original re-rendered its sky every frame
-FAITHFUL_LABEL = "sky every frame at 2048, 513 grid, finite-difference vertex normals"
+FAITHFUL_LABEL = "sky every frame at 2048, 513 projected grid, finite-difference vertex normals"
 
 
 def check_arguments(args) -> None:
     """Everything about the command line that can fail, checked before the first frame."""
     if args.plot and not args.sweep:
         raise ValueError("--plot needs --sweep: it plots the sweeps run")
-    if args.soak and (args.sweep or args.savings or args.compare_faithful):
-        raise ValueError("--soak runs alone: leave out --sweep, --savings and --compare-faithful")
+    if args.soak and (args.sweep or args.savings or args.compare_faithful or args.compare_grid):
+        raise ValueError("--soak runs alone: leave out --sweep, --savings, --compare-faithful and --compare-grid")
     if args.sweep or args.plot:
         try:
             import matplotlib  # noqa: F401  (the sweep plots; checked before minutes of sweeping)
@@ -106,6 +106,19 @@ def run(args, scene) -> int:
         report["faithful_frame_ms"] = f["frame_ms"]
         print_times(f"preset faithful ({FAITHFUL_LABEL})", f["frame_ms"])
 
+    if args.compare_grid:
+        grid = time_frames(renderer, apply_overrides(scene, ["water.geometry=grid"]), args.frames, args.warmup,
+                           "water.geometry = grid", counter=counter)
+        report["grid"] = {"frame_ms": grid["frame_ms"], "passes": grid["passes"]}
+        print_times("water.geometry = grid", grid["frame_ms"])
+        print(f"| pass | {scene.water.geometry}: GPU ms (median) | grid: GPU ms (median) |")
+        print("| --- | --- | --- |")
+        for name in dict.fromkeys([*grid["passes"], *main["passes"]]):
+            shown = [f"{runs[name]['median']:.1f}" if name in runs else "-" for runs in (main["passes"], grid["passes"])]
+            print(f"| {name} | {shown[0]} | {shown[1]} |")
+        print(f"| frame (CPU) | {main['frame_ms']['median']:.1f} | {grid['frame_ms']['median']:.1f} |")
+        print(f"frame / grid frame: {main['frame_ms']['median'] / grid['frame_ms']['median']:.2f}")
+
     if args.sweep:
         results_dir = Path(args.results)
         sweeps = {}
@@ -139,3 +152,5 @@ def add_arguments(parser) -> None:
                         help=f"faithful: the original's costs ({FAITHFUL_LABEL})")
     parser.add_argument("--savings", action="store_true", help="time each saving on and off")
     parser.add_argument("--compare-faithful", action="store_true", help="also time the faithful preset")
+    parser.add_argument("--compare-grid", action="store_true",
+                        help="also time the scene with water.geometry = grid (the projected grid), pass by pass")

@@ -6,7 +6,7 @@ import io
 from pathlib import Path
 
 from ..io import write_bytes
-from .sweeps import SWEEPS
+from .sweeps import GEOMETRIC, SWEEPS
 
 
 def plot_sweeps(results: dict[str, list[dict]], path: Path, option: str) -> None:
@@ -16,14 +16,19 @@ def plot_sweeps(results: dict[str, list[dict]], path: Path, option: str) -> None
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, len(results), figsize=(5 * len(results), 4), squeeze=False)
-    for ax, (name, rows) in zip(axes[0], results.items()):
-        ms = [r["frame_ms"] for r in rows]
-        err = [max(r["rmse"] * 255, 1e-3) for r in rows]
-        ax.plot(ms, err, "o-", label="image RMSE x 255 (linear)")
-        if name == "grid":
-            ax.plot(ms, [max(r["geo_px_p90"], 1e-3) for r in rows], "s--", label="geometric error p90 (px)")
-        for r, x, y in zip(rows, ms, err):
-            ax.annotate(str(r["value"]), (x, y), textcoords="offset points", xytext=(4, 4), fontsize=8)
+    for ax, (name, all_rows) in zip(axes[0], results.items()):
+        # The geometry sweep's two families (grid sizes, probe counts) are two curves.
+        families = {}
+        for r in all_rows:
+            families.setdefault(str(r["value"]).split()[0] if name == "geometry" else "", []).append(r)
+        for family, rows in families.items():
+            ms = [r["frame_ms"] for r in rows]
+            err = [max(r["rmse"] * 255, 1e-3) for r in rows]
+            ax.plot(ms, err, "o-", label=f"{family} image RMSE x 255 (linear)".strip())
+            if name in GEOMETRIC:
+                ax.plot(ms, [max(r["geo_px_p90"], 1e-3) for r in rows], "s--", label=f"{family} geometric p90 (px)".strip())
+            for r, x, y in zip(rows, ms, err):
+                ax.annotate(str(r["value"]), (x, y), textcoords="offset points", xytext=(4, 4), fontsize=8)
         ax.axhline(1.0, color="grey", lw=0.8, ls=":")
         ax.set_yscale("log")
         ax.set_xlabel("frame time, median (ms)")

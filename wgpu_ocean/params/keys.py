@@ -23,7 +23,7 @@ def _set_in_place(scene: Scene, key: str, value: Any) -> None:
     owner, cls, f = locate(scene, key, grow=True)
     if not is_param(f):
         raise ParamError(f"unknown key {shown(key)} ({key} is a section, not a parameter)")
-    if field_kind(cls, f)[0] is str:
+    if field_kind(cls, f)[0] is str and not f.metadata.get("choices"):
         raise ParamError(f"{key} = {shown(value)} cannot be set: allowed only in the scene file")
     setattr(owner, f.name, coerce(key, value, cls, f))
 
@@ -97,31 +97,33 @@ def apply_overrides(scene: Scene, overrides: list[str]) -> Scene:
 @dataclass(frozen=True)
 class ParamSpec:
     key: str  # e.g. "sky.time_of_day", "waves.0.amplitude"
-    type: type  # float, int, bool or tuple (a vector of floats)
+    type: type  # float, int, bool, str (one of ``choices``) or tuple (a vector of floats)
     default: Any  # the value in default_scene(), else the field default
     lo: float | None  # bounds of the value, or of each vector component
     hi: float | None
     doc: str
     length: int | None  # vector length, None for scalars
+    choices: tuple[str, ...] | None = None  # the names a str parameter takes
 
 
 def param_specs(scene: Scene) -> list[ParamSpec]:
     """Every editable parameter of ``scene`` (waves and objects expanded), in declaration order.
 
-    Object paths are left out: they are not editable.
+    Object paths are left out: they are not editable (str parameters with choices are).
     """
     defaults = default_scene()
     specs = []
     for key, owner, f in leaves(scene):
         typ, length = field_kind(type(owner), f)
-        if typ is str:
+        choices = f.metadata.get("choices")
+        if typ is str and not choices:
             continue
         try:
             default = get_param(defaults, key)
         except ParamError:  # e.g. objects.N: the default scene has none
             default = f.default
         lo, hi = f.metadata["range"]
-        specs.append(ParamSpec(key, typ, default, lo, hi, f.metadata["doc"], length))
+        specs.append(ParamSpec(key, typ, default, lo, hi, f.metadata["doc"], length, choices))
     return specs
 
 
@@ -139,7 +141,9 @@ def params_markdown() -> str:
     """A Markdown table (key | default | range | doc) of the default scene's parameters."""
     lines = ["| key | default | range | doc |", "| --- | --- | --- | --- |"]
     for s in param_specs(default_scene()):
-        if s.type is bool:
+        if s.choices:
+            allowed = " / ".join(s.choices)
+        elif s.type is bool:
             allowed = "true / false"
         elif s.length is not None:
             allowed = f"each {range_text(s.lo, s.hi)}"

@@ -29,7 +29,13 @@ def range_text(lo, hi) -> str:
     return "finite"
 
 
-def _allowed(typ: type, length: int | None, lo, hi) -> str:
+def choices_text(choices) -> str:
+    return ", ".join(choices[:-1]) + f" or {choices[-1]}"
+
+
+def _allowed(typ: type, length: int | None, lo, hi, choices=None) -> str:
+    if choices:
+        return choices_text(choices)
     if typ is bool:
         return "true or false"
     if typ is str:
@@ -49,10 +55,15 @@ def coerce(key: str, value: Any, cls: type, f) -> Any:
     """
     typ, length = field_kind(cls, f)
     lo, hi = f.metadata["range"]
+    choices = f.metadata.get("choices")
 
     def bad(why: str) -> ParamError:
-        return ParamError(f"{key} = {shown(value)} {why}: allowed {_allowed(typ, length, lo, hi)}")
+        return ParamError(f"{key} = {shown(value)} {why}: allowed {_allowed(typ, length, lo, hi, choices)}")
 
+    if choices:
+        if value not in choices:
+            raise bad("is not a choice")
+        return value
     if typ is bool:
         if not isinstance(value, bool):
             raise bad("is not a boolean")
@@ -138,7 +149,7 @@ def keyframe_field(scene: Scene, key: str) -> tuple[type, Any]:
         raise ParamError("time cannot be keyframed: it is the clock keyframes follow (set the start with time)")
     typ = field_kind(cls, f)[0]
     if typ in (bool, int, str):
-        what = {bool: "a boolean", int: "an integer", str: "a file path"}[typ]
+        what = {bool: "a boolean", int: "an integer", str: "a choice" if f.metadata.get("choices") else "a file path"}[typ]
         raise ParamError(f"{key} is {what} and cannot be keyframed: allowed float parameters and vectors "
                          f"(set {key} in the scene instead)")
     return cls, f

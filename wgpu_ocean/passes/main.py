@@ -1,10 +1,12 @@
-"""Main pass: the scene objects, lit and fogged, then the water grid into the water G-buffer.
+"""Main pass: the scene objects, lit and fogged, then (water.geometry = grid) the water grid into
+the water G-buffer.
 
 Reads: the frame uniforms, the objects' placements, the surface model. Writes: ``colour`` (the
 objects), ``water_surface`` (the G-buffer: the water's rest position per pixel) and ``depth``
 (reversed-Z, cleared to 0 = infinitely far) of both. Runs: whenever the frame shows the scene (not
 a target view). One render pass because objects and water share the depth test; the sky and the
-water's shading come after, in the composite (composite.py).
+water's shading come after, in the composite (composite.py). Where each pixel solves its water
+(water.geometry = pixel) this pass draws the objects alone, and the composite samples their depth.
 """
 
 from __future__ import annotations
@@ -12,20 +14,21 @@ from __future__ import annotations
 import wgpu
 
 from ..constants import NO_WATER
-from ..targets import ATTACH, DEPTH_FORMAT, TargetSpec
+from ..targets import DEPTH_FORMAT, SAMPLED, TargetSpec
 from .base import COLOUR, SCENE_VIEWS, SURFACE_FORMAT, Pass
 from .water_grid import WaterGrid
 
 
 class MainPass(Pass):
     name = "main"
-    runs = "when the view shows the scene: the objects, then the water grid's rest positions"
+    runs = "when the view shows the scene: the objects, then the water grid's rest positions (grid geometry)"
     shows = SCENE_VIEWS
-    # COPY_SRC: Renderer.read_depth reads the depth back.
+    # COPY_SRC: Renderer.read_depth reads the depth back; TEXTURE_BINDING: the pixel geometry's
+    # composite samples it.
     writes = (
         COLOUR,
         TargetSpec("water_surface", SURFACE_FORMAT, "screen"),
-        TargetSpec("depth", DEPTH_FORMAT, "screen", ATTACH | wgpu.TextureUsage.COPY_SRC),
+        TargetSpec("depth", DEPTH_FORMAT, "screen", SAMPLED | wgpu.TextureUsage.COPY_SRC),
     )
 
     def __init__(self, shared):
@@ -44,5 +47,6 @@ class MainPass(Pass):
             timestamp_writes=timer.writes(self.name),
         )
         self.shared.objects.draw(rpass, "main", frame.wireframe)
-        self.water.draw(rpass, frame, targets, "water" in frame.wireframe)
+        if frame.geometry == "grid":
+            self.water.draw(rpass, frame, targets, "water" in frame.wireframe)
         rpass.end()

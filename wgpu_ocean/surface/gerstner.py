@@ -47,8 +47,9 @@ def _mirrored(index: np.ndarray, size: int) -> np.ndarray:
     return np.where(i < size, i, 2 * size - 1 - i)
 
 
-def _bilinear_mirrored(image: np.ndarray, uv: np.ndarray) -> np.ndarray:
-    """Bilinear sample with mirrored-repeat addressing, texel centres at (i + 0.5) / size, as the GPU's bump sampler."""
+def _bilinear_mirrored(image: np.ndarray, uv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Bilinear sample with mirrored-repeat addressing, texel centres at (i + 0.5) / size, as the
+    GPU's bump sampler; and its exact gradient d/d(u, v) (N, 2), constant along each texel edge."""
     rows, columns = image.shape
     x, y = uv[..., 0] * columns - 0.5, uv[..., 1] * rows - 0.5
     x0, y0 = np.floor(x), np.floor(y)
@@ -56,8 +57,11 @@ def _bilinear_mirrored(image: np.ndarray, uv: np.ndarray) -> np.ndarray:
     i0, j0 = x0.astype(np.int64), y0.astype(np.int64)
     i0, i1 = _mirrored(i0, columns), _mirrored(i0 + 1, columns)
     j0, j1 = _mirrored(j0, rows), _mirrored(j0 + 1, rows)
-    return ((1 - fx) * (1 - fy) * image[j0, i0] + fx * (1 - fy) * image[j0, i1]
-            + (1 - fx) * fy * image[j1, i0] + fx * fy * image[j1, i1])
+    a, b, c, d = image[j0, i0], image[j0, i1], image[j1, i0], image[j1, i1]
+    value = (1 - fx) * (1 - fy) * a + fx * (1 - fy) * b + (1 - fx) * fy * c + fx * fy * d
+    du = ((1 - fy) * (b - a) + fy * (d - c)) * columns
+    dv = ((1 - fx) * (c - a) + fx * (d - b)) * rows
+    return value, np.stack([du, dv], axis=-1)
 
 
 class GerstnerState:
@@ -69,50 +73,94 @@ class GerstnerState:
         self.heights = np.asarray(bump_heightmap() if heights is None else heights, dtype=np.float64)
         self.waves = wavemath.prepare(scene.waves)
         self.bounce = bounce_offset(scene.water, scene.time)
-        self.horizontal_gain = sum(w.q * w.amplitude * w.frequency for w in self.waves)
+        # Each wave's phase at the render origin: the sums below see camera-relative positions only.
+        self.phases = wavemath.phase_offsets(self.waves, scene.time, (self.origin[0], self.origin[2]))
+        active = [w for w in self.waves if w.active]
         water = scene.water
         # The slab |y| <= vertical holds every displaced point; a rest point moves at most
         # horizontal sideways (sum of Q_i A_i with the uploaded Q_i).
         self.vertical = sum(w.amplitude for w in scene.waves) + water.bump_height + water.bounce_amplitude
         self.horizontal = sum(w.q * w.amplitude for w in self.waves)
+        # The largest slope of the horizontal shift over rest positions (1: the looping limit) and
+        # of the height (the waves' A w, the bilinear bumps' steepest texel step along a diagonal).
+        self.horizontal_gain = sum(w.q * w.amplitude * w.frequency for w in active)
+        texel_step = max(np.abs(np.diff(self.heights, axis=1)).max(), np.abs(np.diff(self.heights, axis=0)).max())
+        bump_slope = 2.0 * water.bump_height * water.bump_scale * texel_step * self.heights.shape[0] * math.sqrt(2.0)
+        self.height_slope = sum(w.amplitude * w.frequency for w in active) + bump_slope
+        reach = sum(w.amplitude for w in active) + water.bump_height * float(np.abs(2.0 * self.heights - 1.0).max())
+        self.height_range = (self.bounce - reach, self.bounce + reach)
 
     @property
     def active_waves(self) -> int:
         """The waves the shaders loop over: the active ones, packed first by uniforms()."""
         return sum(w.active for w in self.waves)
 
-    def bump(self, xz: np.ndarray) -> np.ndarray:
+    def _bump(self, xz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Bump height (N,) at camera-relative rest positions and its gradient d/d(x, z) (N, 2)."""
         water = self.scene.water
         if water.bump_height == 0.0:
-            return np.zeros(len(xz))
+            return np.zeros(len(xz)), np.zeros((len(xz), 2))
         world = xz + self.origin[[0, 2]]
         # Reducing the uv by its period first keeps float64 exact far out.
         uv = np.mod(water.bump_scale * np.stack([world[:, 0], -world[:, 1]], axis=1), BUMP_UV_PERIOD)
-        return water.bump_height * (_bilinear_mirrored(self.heights, uv) * 2.0 - 1.0)
+        value, gradient = _bilinear_mirrored(self.heights, uv)
+        scale = 2.0 * water.bump_height
+        return scale * value - water.bump_height, scale * water.bump_scale * gradient * [1.0, -1.0]
+
+    def bump(self, xz: np.ndarray) -> np.ndarray:
+        return self._bump(np.asarray(xz, dtype=np.float64))[0]
+
+    def surface(self, rest_xz) -> tuple[np.ndarray, np.ndarray]:
+        """Camera-relative displaced points (N, 3) of rest positions (N, 2) and their exact
+        tangents d(point)/d(rest x, rest z) (N, 3, 2): what the shader's surface_probe returns."""
+        rest_xz = np.asarray(rest_xz, dtype=np.float64)
+        p, jacobian = wavemath.gerstner(self.waves, self.phases, rest_xz)
+        height, slope = self._bump(rest_xz)
+        p[:, 1] += height + self.bounce
+        jacobian[:, 1, :] += slope
+        return p, jacobian
 
     def positions(self, rest_xz) -> np.ndarray:
         """Camera-relative displaced points (N, 3) of camera-relative rest positions (N, 2)."""
-        rest_xz = np.asarray(rest_xz, dtype=np.float64)
-        p = wavemath.displace(self.scene.waves, rest_xz + self.origin[[0, 2]], self.scene.time)
-        p[:, 0] -= self.origin[0]
-        p[:, 2] -= self.origin[2]
-        p[:, 1] += self.bump(rest_xz) + self.bounce
-        return p
+        return self.surface(rest_xz)[0]
+
+    def normals(self, rest_xz) -> np.ndarray:
+        """Upward unit normals (N, 3) of the surface at rest positions, exact (nothing faded)."""
+        jacobian = self.surface(rest_xz)[1]
+        n = np.cross(jacobian[:, :, 1], jacobian[:, :, 0])
+        return n / np.linalg.norm(n, axis=1, keepdims=True)
+
+    def rest_under(self, xz: np.ndarray, start: np.ndarray | None = None, iterations: int = 40) -> np.ndarray:
+        """The rest positions whose displaced point lies over horizontal positions xz (N, 2):
+        Newton's method on the horizontal shift from ``start`` (else xz; unique while
+        horizontal_gain < 1)."""
+        xz = np.asarray(xz, dtype=np.float64)
+        rest = xz.copy() if start is None else np.array(start, dtype=np.float64)
+        if self.horizontal == 0.0 or not len(xz):
+            return rest
+        tolerance = 1e-13 * (1.0 + np.abs(xz).max())
+        for _ in range(iterations):
+            p, jacobian = wavemath.gerstner(self.waves, self.phases, rest)
+            miss = p[:, [0, 2]] - xz
+            if np.abs(miss).max() <= tolerance:
+                break
+            j = jacobian[:, [0, 2], :]
+            det = j[:, 0, 0] * j[:, 1, 1] - j[:, 0, 1] * j[:, 1, 0]
+            newton = np.stack([j[:, 1, 1] * miss[:, 0] - j[:, 0, 1] * miss[:, 1],
+                               j[:, 0, 0] * miss[:, 1] - j[:, 1, 0] * miss[:, 0]], axis=1) / np.where(det == 0, 1, det)[:, None]
+            # Near a crest at the looping limit the Jacobian is nearly singular: a fixed-point step there.
+            rest -= np.where((np.abs(det) > 1e-6)[:, None], newton, miss)
+        return rest
 
     def height_above(self, xz: np.ndarray, iterations: int = 40) -> np.ndarray:
-        """Surface height over horizontal positions xz: invert the horizontal Gerstner shift by fixed point."""
-        rest = np.array(xz, dtype=np.float64)
-        for _ in range(iterations if self.horizontal_gain > 0.0 else 1):
-            p = self.positions(rest)
-            rest = rest + (xz - p[:, [0, 2]])
-        return self.positions(rest)[:, 1]
+        """Surface height over horizontal positions xz (the horizontal shift inverted)."""
+        return self.positions(self.rest_under(xz, iterations=iterations))[:, 1]
 
     def uniforms(self) -> np.ndarray:
         """The GerstnerSurface block: active waves first, phases and the bump uv at the origin reduced."""
         u = np.zeros((), dtype=struct_dtype("GerstnerSurface", CHUNK))
-        phases = wavemath.phase_offsets(self.waves, self.scene.time, (self.origin[0], self.origin[2]))
         # Inactive waves are left out of the shaders' loops: a zero-amplitude wave costs nothing.
-        active = [(w, p) for w, p in zip(self.waves, phases) if w.active]
+        active = [(w, p) for w, p in zip(self.waves, self.phases) if w.active]
         for i, (w, phase) in enumerate(active):
             u["wave_a"][i] = (w.direction[0], w.direction[1], w.amplitude, w.frequency)
             u["wave_b"][i] = (w.q, phase, 0.0, 0.0)

@@ -125,7 +125,10 @@ class Panel:
             value = value[int(part)] if part.isdigit() else getattr(value, part)
         label = f"{spec.key.rsplit('.', 1)[-1]}##{spec.key}"
         lo, hi = spec.lo, spec.hi
-        if spec.type is bool:
+        if spec.choices:
+            changed, index = imgui.combo(label, spec.choices.index(value), list(spec.choices))
+            new = spec.choices[index]
+        elif spec.type is bool:
             changed, new = imgui.checkbox(label, value)
         elif spec.type is int:
             if lo is not None and hi is not None:
