@@ -53,7 +53,8 @@ def test_bench_geometry_sweep_and_grid_comparison(tmp_path, capsys):
     assert (tmp_path / "sweep_geometry.md").exists() and (tmp_path / "sweep_geometry.png").exists()
     printed = capsys.readouterr().out
     assert "| depth_prepass | - |" in printed and "frame / grid frame" in printed
-    assert "depth_prepass" not in report["passes"] and "depth_prepass" in report["grid"]["passes"] \
+    compared = report["compare_grid"]
+    assert "depth_prepass" not in compared["pixel"]["passes"] and "depth_prepass" in compared["grid"]["passes"] \
         or report["timing"] == "cpu"
 
 

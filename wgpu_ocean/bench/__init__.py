@@ -15,7 +15,7 @@ from pathlib import Path
 from ..arguments import at_least, window_size
 from ..io import check_output, write_text
 from ..params import apply_overrides
-from .harness import CreationCounter, FlatFloor, print_times, time_frames
+from .harness import CreationCounter, FlatFloor, print_times, time_alternating, time_frames
 from .plots import plot_sweeps
 from .savings import SAVINGS, always_running, saving_off
 from .memory import print_soak, soak
@@ -107,17 +107,19 @@ def run(args, scene) -> int:
         print_times(f"preset faithful ({FAITHFUL_LABEL})", f["frame_ms"])
 
     if args.compare_grid:
-        grid = time_frames(renderer, apply_overrides(scene, ["water.geometry=grid"]), args.frames, args.warmup,
-                           "water.geometry = grid", counter=counter)
-        report["grid"] = {"frame_ms": grid["frame_ms"], "passes": grid["passes"]}
-        print_times("water.geometry = grid", grid["frame_ms"])
-        print(f"| pass | {scene.water.geometry}: GPU ms (median) | grid: GPU ms (median) |")
+        # One frame of each in turn: the load of a shared machine moves by 2x within a minute.
+        geometry = scene.water.geometry
+        both = time_alternating(renderer, {geometry: scene, "grid": apply_overrides(scene, ["water.geometry=grid"])},
+                                args.frames, args.warmup, "--compare-grid")
+        mine, grid = both[geometry], both["grid"]
+        report["compare_grid"] = both
+        print(f"alternating frames: | pass | {geometry}: GPU ms (median) | grid: GPU ms (median) |")
         print("| --- | --- | --- |")
-        for name in dict.fromkeys([*grid["passes"], *main["passes"]]):
-            shown = [f"{runs[name]['median']:.1f}" if name in runs else "-" for runs in (main["passes"], grid["passes"])]
+        for name in dict.fromkeys([*grid["passes"], *mine["passes"]]):
+            shown = [f"{runs[name]['median']:.1f}" if name in runs else "-" for runs in (mine["passes"], grid["passes"])]
             print(f"| {name} | {shown[0]} | {shown[1]} |")
-        print(f"| frame (CPU) | {main['frame_ms']['median']:.1f} | {grid['frame_ms']['median']:.1f} |")
-        print(f"frame / grid frame: {main['frame_ms']['median'] / grid['frame_ms']['median']:.2f}")
+        print(f"| frame (CPU) | {mine['frame_ms']['median']:.1f} | {grid['frame_ms']['median']:.1f} |")
+        print(f"frame / grid frame: {mine['frame_ms']['median'] / grid['frame_ms']['median']:.2f}")
 
     if args.sweep:
         results_dir = Path(args.results)

@@ -142,5 +142,25 @@ def time_frames(renderer, scene, frames: int, warmup: int, label: str, per_frame
     return result
 
 
+def time_alternating(renderer, scenes: dict, frames: int, warmup: int, label: str) -> dict:
+    """time_frames for several scenes at once, one frame of each in turn (at the same animated
+    time), so a shared machine's changing load falls on all of them alike: {name: result}."""
+    for name, scene in scenes.items():
+        for _, frame_scene in animated_frames(scene, 0, warmup, f"{label}: warm-up {name}"):
+            render_frame(renderer, frame_scene)
+    frame_ms = {name: [] for name in scenes}
+    pass_ms = {name: {} for name in scenes}
+    runs = {name: animated_frames(scene, frames, 0, f"{label}: {name}") for name, scene in scenes.items()}
+    for _ in range(frames):
+        for name, run in runs.items():
+            _, frame_scene = next(run)
+            ms, passes = render_frame(renderer, frame_scene)
+            frame_ms[name].append(ms)
+            for pass_name, value in passes.items():
+                pass_ms[name].setdefault(pass_name, []).append(value)
+    return {name: {"frame_ms": percentiles(frame_ms[name]), "passes": {k: percentiles(v) for k, v in pass_ms[name].items()}}
+            for name in scenes}
+
+
 def print_times(label: str, stats: dict) -> None:
     print(f"{label:<52} median {stats['median']:8.2f} ms   p10 {stats['p10']:8.2f}   p90 {stats['p90']:8.2f}")

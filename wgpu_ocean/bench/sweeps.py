@@ -17,7 +17,7 @@ import numpy as np
 from ..colour import srgb_to_linear
 from ..params import apply_overrides
 from ..reference import error_stats, first_crossing, pixel_angle, pixel_error, pixel_rays
-from .harness import read_image, render_frame, time_frames
+from .harness import read_image, render_frame, time_alternating, time_frames
 
 SWEEPS = {
     "grid": ("water.grid", [65, 129, 257, 513, 1025]),
@@ -94,9 +94,13 @@ def run_sweep(renderer, scene, name: str, frames: int, warmup: int) -> list[dict
     best = sweep_scene(name, scene, values[-1])
     render_frame(renderer, best)
     reference_image = read_image(renderer)
+    scenes = {value: sweep_scene(name, scene, value) for value in values}
+    # The water's geometry changes no cached target: its settings are timed a frame of each in turn,
+    # so a shared machine's load (it moves by 2x within a minute) falls on all alike.
+    alternated = time_alternating(renderer, scenes, frames, warmup, name) if name in GEOMETRIC else {}
     for value in values:
-        s = sweep_scene(name, scene, value)
-        timing = time_frames(renderer, s, frames, warmup, f"{name} = {value}")
+        s = scenes[value]
+        timing = alternated.get(value) or time_frames(renderer, s, frames, warmup, f"{name} = {value}")
         # Error on one still frame at the scene's own time (time_frames advanced a copy).
         render_frame(renderer, s)
         row = {"value": value, "frame_ms": timing["frame_ms"]["median"], **image_error(read_image(renderer), reference_image)}
