@@ -58,6 +58,11 @@ def _mat(m: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(m.T, dtype=np.float32)
 
 
+def pixel_size(frame: Frame, scale: float = 1.0) -> float:
+    """A pixel's size at unit distance in a target ``scale`` of the screen's height (Frame.pixel_angle)."""
+    return 2.0 * math.tan(math.radians(frame.camera.fov) / 2.0) / (frame.height * scale)
+
+
 def frame_uniforms(frame: Frame) -> np.ndarray:
     """The Frame block of common.wgsl, read by every pass."""
     scene, camera = frame.scene, frame.camera
@@ -75,7 +80,7 @@ def frame_uniforms(frame: Frame) -> np.ndarray:
     u["fog_near"], u["fog_far"] = scene.fog.near, scene.fog.far
     u["sun_strength"], u["sun_shininess"] = scene.sky.sun_strength, scene.sky.sun_shininess
     u["dither"] = DITHER_STEPS
-    u["pixel_angle"] = 2.0 * math.tan(math.radians(camera.fov) / 2.0) / frame.height
+    u["pixel_angle"] = pixel_size(frame)
     state = frame.surface
     u["surface_bounds"] = (*state.height_range, state.height_slope, state.horizontal_gain)
     return u

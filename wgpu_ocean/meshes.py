@@ -28,6 +28,10 @@ TERRAIN_KEY = "terrain"
 OBJ_KEY = "obj"
 MAX_OBJ_BYTES = 2**30  # about 20 million triangles; a larger file (or a device such as /dev/zero) is refused
 SPARE_MESHES = 4  # meshes kept besides the scene's, so switching back (a seed, a file) is free
+# The heightfield's levels of detail: every k-th vertex each way, drawn from the same vertices (an
+# index buffer a level); a level is kept while it has at least MIN_LEVEL_CELLS cells a side.
+LEVEL_STEPS = (1, 2, 4, 8)
+MIN_LEVEL_CELLS = 16
 
 
 @dataclass(frozen=True)
@@ -38,6 +42,8 @@ class Geometry:
     normals: np.ndarray  # (n, 3) float64
     indices: np.ndarray  # (m * 3,) uint32, counter-clockwise from outside
     y_extent: tuple[float, float]  # local y range of the drawn vertices (padding excluded)
+    # Coarser ways to draw it (heightfields): (step, indices, largest local height error), finest first.
+    levels: tuple = ()
 
     def vertex_data(self) -> np.ndarray:
         """Interleaved float32 (position, normal) rows, as the objects pass reads them."""
@@ -73,9 +79,36 @@ def heightfield_geometry(heights: np.ndarray) -> Geometry:
     padding = ((0, 0), (0, stride - n), (0, 0))
     positions = np.pad(positions, padding).reshape(-1, 3)
     normals = np.pad(normals, padding, constant_values=0.0).reshape(-1, 3)
-    a, b, c0, d = grid_cells(n, stride).T  # corners (x0, z0), (x1, z0), (x0, z1), (x1, z1)
-    indices = np.stack([a, c0, b, b, c0, d], axis=1).ravel()
-    return Geometry(positions, normals, indices, (float(h.min()), float(h.max())))
+    levels = tuple((step, level_indices(n, stride, step), level_error(h, step)) for step in LEVEL_STEPS
+                   if (n - 1) % step == 0 and (n - 1) // step >= MIN_LEVEL_CELLS)
+    return Geometry(positions, normals, levels[0][1], (float(h.min()), float(h.max())), levels)
+
+
+def level_indices(n: int, stride: int, step: int) -> np.ndarray:
+    """Triangles of an n x n heightfield (rows ``stride`` ids apart) drawn through every ``step``-th
+    vertex: the cells of the coarse grid, in the vertex-cache order of vertex_order.grid_cells."""
+    m = (n - 1) // step + 1
+    coarse = grid_cells(m, m).astype(np.int64)
+    ids = (coarse // m) * step * stride + (coarse % m) * step
+    a, b, c0, d = ids.T.astype(np.uint32)  # corners (x0, z0), (x1, z0), (x0, z1), (x1, z1)
+    return np.stack([a, c0, b, b, c0, d], axis=1).ravel()
+
+
+def level_error(h: np.ndarray, step: int) -> float:
+    """The largest height difference between the heightfield and its triangles through every
+    ``step``-th vertex (split as level_indices splits them: the diagonal from (x1, z0) to (x0, z1))."""
+    if step == 1:
+        return 0.0
+    n = h.shape[0]
+    i = np.arange(n)
+    cell, f = np.minimum(i // step, (n - 1) // step - 1), (i - np.minimum(i // step, (n - 1) // step - 1) * step) / step
+    r, c = np.meshgrid(cell, cell, indexing="ij")
+    v, u = np.meshgrid(f, f, indexing="ij")  # v along rows (z), u along columns (x)
+    corner = lambda dr, dc: h[(r + dr) * step, (c + dc) * step]  # noqa: E731
+    a, b, c0, d = corner(0, 0), corner(0, 1), corner(1, 0), corner(1, 1)
+    lower = u + v <= 1.0
+    plane = np.where(lower, a + u * (b - a) + v * (c0 - a), d + (1 - u) * (c0 - d) + (1 - v) * (b - d))
+    return float(np.abs(plane - h).max())
 
 
 def terrain_geometry(seed: int, resolution: int) -> Geometry:
@@ -166,7 +199,8 @@ class GeometryCache(LruCache):
 
 def reversed_winding(geometry: Geometry) -> Geometry:
     return Geometry(geometry.positions, geometry.normals, geometry.indices.reshape(-1, 3)[:, ::-1].ravel().copy(),
-                    geometry.y_extent)
+                    geometry.y_extent, tuple((step, indices.reshape(-1, 3)[:, ::-1].ravel().copy(), error)
+                                             for step, indices, error in geometry.levels))
 
 
 def scene_placements(scene, cache: GeometryCache) -> list[Placement]:

@@ -12,6 +12,7 @@ target is the cheap, portable way round.
 
 from __future__ import annotations
 
+from ..frame import pixel_size
 from ..targets import DEPTH_FORMAT, TargetSpec
 from .base import Pass
 
@@ -31,5 +32,6 @@ class DepthPrepass(Pass):
                                       "depth_store_op": "store", "depth_clear_value": 0.0},
             timestamp_writes=timer.writes(self.name),
         )
-        self.shared.objects.draw(rpass, "depth")
+        # The main pass's triangles (the same level), so the depths compare.
+        self.shared.objects.draw(rpass, "depth", pixel=pixel_size(frame))
         rpass.end()

@@ -16,6 +16,7 @@ frame's.
 
 from __future__ import annotations
 
+from ..frame import pixel_size
 from ..targets import ATTACH, DEPTH_FORMAT, TargetSpec
 from .base import Pass
 
@@ -46,5 +47,5 @@ class LocalPass(Pass):
                                       "depth_store_op": "discard", "depth_clear_value": 0.0},
             timestamp_writes=timer.writes(self.name),
         )
-        self.shared.objects.draw(rpass, self.name)
+        self.shared.objects.draw(rpass, self.name, pixel=pixel_size(frame, frame.scene.water.local_scale))
         rpass.end()

@@ -14,6 +14,7 @@ from __future__ import annotations
 import wgpu
 
 from ..constants import NO_WATER
+from ..frame import pixel_size
 from ..targets import DEPTH_FORMAT, SAMPLED, TargetSpec
 from .base import COLOUR, SCENE_VIEWS, SURFACE_FORMAT, Pass
 from .water_grid import WaterGrid
@@ -46,7 +47,7 @@ class MainPass(Pass):
                                       "depth_store_op": "store", "depth_clear_value": 0.0},
             timestamp_writes=timer.writes(self.name),
         )
-        self.shared.objects.draw(rpass, "main", frame.wireframe)
+        self.shared.objects.draw(rpass, "main", frame.wireframe, pixel_size(frame))
         if frame.geometry == "grid":
             self.water.draw(rpass, frame, targets, "water" in frame.wireframe)
         rpass.end()

@@ -1,7 +1,11 @@
 """Scene objects on the GPU: the terrain and OBJ meshes, and the four ways they are drawn.
 
 Reads: meshes.Placement list for this frame, the frame uniforms. Writes nothing by itself: its
-``draw(rpass, variant)`` records into a pass that local.py, depth_prepass.py or main.py begins.
+``draw(rpass, variant, pixel=...)`` records into a pass that local.py, depth_prepass.py or main.py
+begins. A heightfield is drawn at the coarsest of its levels (meshes.LEVEL_STEPS) whose largest
+height error, seen from the eye at the mesh's nearest point, stays under LEVEL_ERROR_PX pixels of
+the target drawn (``pixel``: a pixel's size at unit distance there): the local targets, a fraction
+of the screen, and far terrain take coarser ones.
 One shader (wgsl/objects.wgsl), four pipelines:
 
     main         lit and fogged, depth tested and written
@@ -40,6 +44,8 @@ VERTEX_LAYOUT = {
                    {"format": "float32x3", "offset": 12, "shader_location": 1}],
 }
 UNIFORM = wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST
+# A coarser level of a heightfield is drawn where its height error is under this many pixels.
+LEVEL_ERROR_PX = 0.5
 # Group 0: what a draw variant shares; group 1: one mesh's placement.
 PASS_BINDINGS = Bindings(uniform("frame", "Frame"), uniform("pass_info", "ObjectPass"), visibility=VERTEX | FRAGMENT)
 MODEL_BINDINGS = Bindings(uniform("model", "Model"), group=1, visibility=VERTEX | FRAGMENT)
@@ -58,8 +64,18 @@ def clip_defines(hardware: bool) -> dict[str, str]:
 class _GpuMesh:
     def __init__(self, device, geometry):
         self.vertices = device.create_buffer_with_data(data=geometry.vertex_data(), usage=wgpu.BufferUsage.VERTEX)
-        self.indices = device.create_buffer_with_data(data=geometry.indices, usage=wgpu.BufferUsage.INDEX)
-        self.index_count = len(geometry.indices)
+        # (index buffer, index count, largest local height error), finest first.
+        self.levels = [(device.create_buffer_with_data(data=indices, usage=wgpu.BufferUsage.INDEX), len(indices), error)
+                       for _, indices, error in geometry.levels or ((1, geometry.indices, 0.0),)]
+
+    def level(self, height_scale: float, distance: float, pixel: float | None):
+        """(index buffer, count) of the coarsest level within LEVEL_ERROR_PX at ``distance``."""
+        chosen = self.levels[0]
+        if pixel is not None:
+            for level in self.levels[1:]:
+                if level[2] * abs(height_scale) <= LEVEL_ERROR_PX * distance * pixel:
+                    chosen = level
+        return chosen[:2]
 
 
 class SceneObjects:
@@ -87,6 +103,7 @@ class SceneObjects:
         self.gpu_meshes = LruCache(SPARE_MESHES)  # _GpuMesh by placement key
         self.slots = []  # (placement, gpu mesh, model buffer, model bind group), in draw order
         self.placements = []
+        self.distances = []  # per slot: how near the eye comes to it (level of detail)
 
     def pipeline(self, variant: str, wireframe: bool = False):
         """The pipeline of one draw variant; built on first use, then reused every frame."""
@@ -128,8 +145,11 @@ class SceneObjects:
             self.gpu_meshes.trim(in_use)
             self.cache.trim(in_use)
         self.placements = placements
+        self.distances = []
+        eye = np.array([0.0, scene.camera.position[1], 0.0])
         for p, (_, _, buffer, _) in zip(placements, self.slots):
             self.device.queue.write_buffer(buffer, 0, model_uniforms(p, scene, origin).tobytes())
+            self.distances.append(max(nearest_distance(p, origin, eye), scene.camera.near))
 
     @property
     def any_above_water(self) -> bool:
@@ -139,15 +159,30 @@ class SceneObjects:
     def any_below_water(self) -> bool:
         return any(p.y_range[0] < 0.0 for p in self.placements)
 
-    def draw(self, rpass, variant: str, wireframe: frozenset = frozenset()) -> None:
-        for placement, mesh, _, group in self.slots:
+    def draw(self, rpass, variant: str, wireframe: frozenset = frozenset(), pixel: float | None = None) -> None:
+        """Record every mesh in ``variant``; ``pixel``: a pixel's size at unit distance in the target
+        drawn, which picks each heightfield's level (None: the finest)."""
+        for (placement, mesh, _, group), distance in zip(self.slots, self.distances):
             kind = "terrain" if placement.color is None else "objects"
             rpass.set_pipeline(self.pipeline(variant, variant == "main" and kind in wireframe))
             rpass.set_bind_group(0, self.pass_groups[variant])
             rpass.set_bind_group(1, group)
             rpass.set_vertex_buffer(0, mesh.vertices)
-            rpass.set_index_buffer(mesh.indices, wgpu.IndexFormat.uint32)
-            rpass.draw_indexed(mesh.index_count)
+            indices, count = mesh.level(placement.scale[1], distance, pixel)
+            rpass.set_index_buffer(indices, wgpu.IndexFormat.uint32)
+            rpass.draw_indexed(count)
+
+
+def nearest_distance(placement, origin: np.ndarray, eye: np.ndarray) -> float:
+    """How near the eye (camera-relative) comes to a heightfield's box (its unit square scaled; a
+    mesh with one level never asks), mirrored or squashed copies included (its y range widened to
+    +-its reach)."""
+    anchor = np.asarray(placement.anchor, dtype=np.float64) - origin
+    half = 0.5 * np.abs(np.asarray(placement.scale, dtype=np.float64))
+    reach = max(abs(placement.y_range[0]), abs(placement.y_range[1]))
+    lo = np.array([anchor[0] - half[0], -reach, anchor[2] - half[2]])
+    hi = np.array([anchor[0] + half[0], reach, anchor[2] + half[2]])
+    return float(np.linalg.norm(np.maximum(np.maximum(lo - eye, eye - hi), 0.0)))
 
 
 def model_uniforms(placement, scene, origin: np.ndarray) -> np.ndarray:
