@@ -58,6 +58,17 @@ def test_bench_geometry_sweep_and_grid_comparison(tmp_path, capsys):
         or report["timing"] == "cpu"
 
 
+def test_faithful_preset_draws_the_grid_and_the_sky_every_frame(tmp_path):
+    """--preset faithful: the original's way, whatever the new defaults: the projected grid (with its
+    depth pre-pass) and the 2048 sky cube rendered every frame."""
+    assert bench.FAITHFUL[:3] == ["sky.cubemap_size=2048", "water.geometry=grid", "water.grid=513"]
+    out = tmp_path / "faithful.json"
+    assert cli.main(["bench", "--size", "32x32", "--frames", "2", "--warmup", "0", "--preset", "faithful",
+                     "--json", str(out)]) == 0
+    report = json.loads(out.read_text())
+    assert report["timing"] == "cpu" or {"sky_cubemap", "depth_prepass", "main", "composite"} <= set(report["passes"])
+
+
 def test_bench_bad_size_is_one_line(capsys):
     try:
         code = cli.main(["bench", "--size", "64by64"])
