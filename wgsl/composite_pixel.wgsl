@@ -4,14 +4,13 @@
 // CPU, a scissor), the sky draw the others; a ray that misses, or meets the water behind an
 // object, shows what lies behind (background()).
 
-// Where the water is in front of the objects, as the depth test would keep it: strictly nearer
-// in reversed-Z than what the objects left (0: nothing).
+// The water in front of the objects, as the depth test would keep it: the search ends at the
+// objects' distance along the ray, so any hit it finds is nearer than they are.
 struct WaterInFront {
     hit: SurfaceHit,
     ray: ViewRay,
     depth: f32,             // the hit's reversed-Z depth (0 where it missed)
     object_depth: f32,
-    in_front: bool,
 }
 
 fn water_in_front(pixel: vec2<f32>, to_near: vec3<f32>) -> WaterInFront {
@@ -23,7 +22,6 @@ fn water_in_front(pixel: vec2<f32>, to_near: vec3<f32>) -> WaterInFront {
     out.hit = surface_hit(frame.eye.xyz, out.ray.dir, out.ray.t_near, object_t);
     let point = frame.eye.xyz + out.hit.t * out.ray.dir;
     out.depth = select(0.0, frame.near / max(view_depth(point), 1e-30), out.hit.hit);
-    out.in_front = out.hit.hit && out.depth > out.object_depth;
     return out;
 }
 
@@ -33,7 +31,7 @@ fn fs_water(@builtin(position) position: vec4<f32>, @location(0) to_near: vec3<f
     let point = frame.eye.xyz + water.hit.t * water.ray.dir;
     let n = shading_normal(water.hit.rest, water.hit.t, -water.ray.dir);
     let shaded = finish_water(shade_water(position.xy, water.hit.rest, point, n), position.xy, view_depth(point));
-    return select(background(position.xy, water.ray.dir, water.object_depth), shaded, water.in_front);
+    return select(background(position.xy, water.ray.dir, water.object_depth), shaded, water.hit.hit);
 }
 
 @fragment
@@ -46,5 +44,5 @@ fn fs_sky(@builtin(position) position: vec4<f32>, @location(0) to_near: vec3<f32
 @fragment
 fn fs_depth(@builtin(position) position: vec4<f32>, @location(0) to_near: vec3<f32>) -> @location(0) vec4<f32> {
     let water = water_in_front(position.xy, to_near);
-    return vec4<f32>(select(water.object_depth, water.depth, water.in_front), 0.0, 0.0, 0.0);
+    return vec4<f32>(select(water.object_depth, water.depth, water.hit.hit), 0.0, 0.0, 0.0);
 }
