@@ -37,17 +37,23 @@ def test_bench_sweep_rows_have_errors(tmp_path):
     assert (tmp_path / "sweep_local_scale.md").exists()
 
 
-def test_bench_geometry_sweep_and_grid_comparison(tmp_path, capsys):
+def test_bench_geometry_sweep_and_grid_comparison(tmp_path, capsys, monkeypatch):
     """--sweep geometry: each grid size and probe count with its frame time, image error against
     the most probes and geometric error in pixels, a table and a plot; --compare-grid: the same
-    scene with the projected grid, pass by pass."""
+    scene with the projected grid, pass by pass. (Fewer settings than the real sweep: a 1025 grid
+    costs its triangles at any size.)"""
+    from wgpu_ocean.bench import sweeps
+
+    key, values = sweeps.SWEEPS["geometry"]
+    assert values[-1] == "pixel 64" and {"grid 513", "pixel 32"} <= set(values)
+    monkeypatch.setitem(sweeps.SWEEPS, "geometry", (key, ["grid 65", "grid 129", "pixel 8", "pixel 32", "pixel 64"]))
     out = tmp_path / "sweep.json"
     assert cli.main(["bench", "--size", "48x48", "--frames", "1", "--warmup", "0", "--sweep", "geometry",
                      "--compare-grid", "--results", str(tmp_path), "--json", str(out)]) == 0
     report = json.loads(out.read_text())
     rows = report["sweeps"]["geometry"]
-    assert [r["value"].split()[0] for r in rows] == ["grid"] * 4 + ["pixel"] * 6
-    assert rows[-1]["rmse"] == 0.0 and all(r["rmse"] > 0 for r in rows[:4])
+    assert [r["value"].split()[0] for r in rows] == ["grid"] * 2 + ["pixel"] * 3
+    assert rows[-1]["rmse"] == 0.0 and all(r["rmse"] > 0 for r in rows[:2])
     assert all(r["frame_ms"] > 0 and r["geo_px_max"] >= r["geo_px_p90"] >= r["geo_px_median"] >= 0 for r in rows)
     assert all(r["geo_px_p90"] < 1.0 for r in rows)  # at 48 pixels every setting is within a pixel
     assert (tmp_path / "sweep_geometry.md").exists() and (tmp_path / "sweep_geometry.png").exists()
