@@ -75,6 +75,21 @@ def test_faithful_preset_draws_the_grid_and_the_sky_every_frame(tmp_path):
     assert report["timing"] == "cpu" or {"sky_cubemap", "depth_prepass", "main", "composite"} <= set(report["passes"])
 
 
+def test_bench_layers_times_the_composite_without_each_layer(gpu, capsys):
+    """--layers: one row per water layer left out, each a program of its own; the pass keeps its
+    layers afterwards."""
+    from wgpu_ocean.bench.layers import ALL, layer_costs, print_layer_costs
+
+    renderer = Renderer(32, 32, ctx=gpu)
+    composite = renderer.pass_named("composite")
+    full = composite.layers
+    costs = layer_costs(renderer, default_scene(), frames=1, warmup=1)
+    assert list(costs) == [ALL, *(f"without {layer.name}" for layer in full)] and all(v > 0 for v in costs.values())
+    assert composite.layers == full and len(composite._programs) == len(full) + 1
+    print_layer_costs(costs)
+    assert "| without fresnel |" in capsys.readouterr().out
+
+
 def test_bench_bad_size_is_one_line(capsys):
     try:
         code = cli.main(["bench", "--size", "64by64"])

@@ -16,6 +16,7 @@ from ..arguments import at_least, window_size
 from ..io import check_output, write_text
 from ..params import apply_overrides
 from .harness import CreationCounter, FlatFloor, print_times, time_alternating, time_frames
+from .layers import layer_costs, print_layer_costs
 from .plots import plot_sweeps
 from .savings import SAVINGS, always_running, saving_off
 from .memory import print_soak, soak
@@ -31,8 +32,8 @@ def check_arguments(args) -> None:
     """Everything about the command line that can fail, checked before the first frame."""
     if args.plot and not args.sweep:
         raise ValueError("--plot needs --sweep: it plots the sweeps run")
-    if args.soak and (args.sweep or args.savings or args.compare_faithful or args.compare_grid):
-        raise ValueError("--soak runs alone: leave out --sweep, --savings, --compare-faithful and --compare-grid")
+    if args.soak and (args.sweep or args.savings or args.compare_faithful or args.compare_grid or args.layers):
+        raise ValueError("--soak runs alone: leave out --sweep, --savings, --compare-faithful, --compare-grid and --layers")
     if args.sweep or args.plot:
         try:
             import matplotlib  # noqa: F401  (the sweep plots; checked before minutes of sweeping)
@@ -106,6 +107,9 @@ def run(args, scene) -> int:
         report["faithful_frame_ms"] = f["frame_ms"]
         print_times(f"preset faithful ({FAITHFUL_LABEL})", f["frame_ms"])
 
+    if args.layers:
+        report["layers"] = layer_costs(renderer, scene, args.frames, args.warmup)
+        print_layer_costs(report["layers"])
     if args.compare_grid:
         # One frame of each in turn: the load of a shared machine moves by 2x within a minute.
         geometry = scene.water.geometry
@@ -154,5 +158,7 @@ def add_arguments(parser) -> None:
                         help=f"faithful: the original's costs ({FAITHFUL_LABEL})")
     parser.add_argument("--savings", action="store_true", help="time each saving on and off")
     parser.add_argument("--compare-faithful", action="store_true", help="also time the faithful preset")
+    parser.add_argument("--layers", action="store_true",
+                        help="time the composite with each water layer left out, a frame of each in turn")
     parser.add_argument("--compare-grid", action="store_true",
                         help="also time the scene with water.geometry = grid (the projected grid), pass by pass")

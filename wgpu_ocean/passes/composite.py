@@ -110,7 +110,11 @@ class CompositePass(Pass):
             "VIEW_SWITCH": views.wgsl_view_switch(),
             "WATER_SOURCE": f"composite_{geometry}.wgsl",
             "WATER_SOURCE_CHUNKS": '#include "ray_surface.wgsl"' if geometry == "pixel" else "",
-        }, variant=geometry)
+        }, variant=self._variant(geometry))
+
+    def _variant(self, geometry: str) -> str:
+        # One program per set of layers too (the bench's --layers leaves each out in turn).
+        return geometry if self.layers == LAYERS else f"{geometry} layers {','.join(layer.name for layer in self.layers)}"
 
     def pipelines_for(self, program, constants: dict, geometry: str) -> dict:
         """The sky and water draws (by entry name) for the surface's pipeline constants, built on
