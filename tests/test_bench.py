@@ -37,6 +37,59 @@ def test_bench_sweep_rows_have_errors(tmp_path):
     assert (tmp_path / "sweep_local_scale.md").exists()
 
 
+def test_bench_geometry_sweep_and_grid_comparison(tmp_path, capsys, monkeypatch):
+    """--sweep geometry: each grid size and probe count with its frame time, image error against
+    the most probes and geometric error in pixels, a table and a plot; --compare-grid: the same
+    scene with the projected grid, pass by pass. (Fewer settings than the real sweep: a 1025 grid
+    costs its triangles at any size.)"""
+    from wgpu_ocean.bench import sweeps
+
+    key, values = sweeps.SWEEPS["geometry"]
+    assert values[-1] == "pixel 64" and {"grid 513", "pixel 32"} <= set(values)
+    monkeypatch.setitem(sweeps.SWEEPS, "geometry", (key, ["grid 65", "grid 129", "pixel 8", "pixel 32", "pixel 64"]))
+    out = tmp_path / "sweep.json"
+    assert cli.main(["bench", "--size", "48x48", "--frames", "1", "--warmup", "0", "--sweep", "geometry",
+                     "--compare-grid", "--results", str(tmp_path), "--json", str(out)]) == 0
+    report = json.loads(out.read_text())
+    rows = report["sweeps"]["geometry"]
+    assert [r["value"].split()[0] for r in rows] == ["grid"] * 2 + ["pixel"] * 3
+    assert rows[-1]["rmse"] == 0.0 and all(r["rmse"] > 0 for r in rows[:2])
+    assert all(r["frame_ms"] > 0 and r["geo_px_max"] >= r["geo_px_p90"] >= r["geo_px_median"] >= 0 for r in rows)
+    assert all(r["geo_px_p90"] < 1.0 for r in rows)  # at 48 pixels every setting is within a pixel
+    assert (tmp_path / "sweep_geometry.md").exists() and (tmp_path / "sweep_geometry.png").exists()
+    printed = capsys.readouterr().out
+    assert "| depth_prepass | - |" in printed and "frame / grid frame" in printed
+    compared = report["compare_grid"]
+    assert "depth_prepass" not in compared["pixel"]["passes"] and "depth_prepass" in compared["grid"]["passes"] \
+        or report["timing"] == "cpu"
+
+
+def test_faithful_preset_draws_the_grid_and_the_sky_every_frame(tmp_path):
+    """--preset faithful: the original's way, whatever the new defaults: the projected grid (with its
+    depth pre-pass) and the 2048 sky cube rendered every frame."""
+    assert bench.FAITHFUL[:3] == ["sky.cubemap_size=2048", "water.geometry=grid", "water.grid=513"]
+    out = tmp_path / "faithful.json"
+    assert cli.main(["bench", "--size", "32x32", "--frames", "2", "--warmup", "0", "--preset", "faithful",
+                     "--json", str(out)]) == 0
+    report = json.loads(out.read_text())
+    assert report["timing"] == "cpu" or {"sky_cubemap", "depth_prepass", "main", "composite"} <= set(report["passes"])
+
+
+def test_bench_layers_times_the_composite_without_each_layer(gpu, capsys):
+    """--layers: one row per water layer left out, each a program of its own; the pass keeps its
+    layers afterwards."""
+    from wgpu_ocean.bench.layers import ALL, layer_costs, print_layer_costs
+
+    renderer = Renderer(32, 32, ctx=gpu)
+    composite = renderer.pass_named("composite")
+    full = composite.layers
+    costs = layer_costs(renderer, default_scene(), frames=1, warmup=1)
+    assert list(costs) == [ALL, *(f"without {layer.name}" for layer in full)] and all(v > 0 for v in costs.values())
+    assert composite.layers == full and len(composite._programs) == len(full) + 1
+    print_layer_costs(costs)
+    assert "| without fresnel |" in capsys.readouterr().out
+
+
 def test_bench_bad_size_is_one_line(capsys):
     try:
         code = cli.main(["bench", "--size", "64by64"])

@@ -166,14 +166,19 @@ def test_tint_is_shallow_at_the_shore_and_deep_in_open_water(renderer, shore):
     ("above", {"reflection", "depth_prepass"}, {"refraction"}),
     ("below", {"refraction", "depth_prepass"}, {"reflection"}),
 ])
-def test_passes_run_only_when_the_scene_needs_them(renderer, box_obj, case, present, absent):
+@pytest.mark.parametrize("geometry", ["grid", "pixel"])
+def test_passes_run_only_when_the_scene_needs_them(renderer, box_obj, case, present, absent, geometry):
+    """The depth pre-pass runs only where the grid draws the water: the per-pixel solve reads the
+    main pass's depth instead."""
+    if geometry == "pixel":
+        present, absent = present - {"depth_prepass"}, absent | {"depth_prepass"}
     scene = {
         "default": default_scene(),
         "empty": apply_overrides(default_scene(), ["terrain.enabled=false"]),
         "above": box_scene(box_obj, 3.5, 4.0),  # y 0.5 .. 6.5
         "below": box_scene(box_obj, -3.5, 4.0),  # y -6.5 .. -0.5
     }[case]
-    renderer.render(scene)
+    renderer.render(apply_overrides(scene, [f"water.geometry={geometry}"]))
     passes = set(renderer.stats.passes)
     assert present <= passes and not (absent & passes) and "main" in passes, renderer.stats
     assert set(renderer.stats.pass_ms) <= passes | {"frame"}
@@ -252,3 +257,85 @@ def test_a_flattened_object_is_lit_like_a_nearly_flat_one(renderer, box_obj):
     both = red(flat) & red(thin)
     assert both.sum() > 1000 and (red(flat) ^ red(thin)).sum() < 2 * SIZE  # the same square, to an edge row
     assert np.abs(flat - thin)[both].max() <= 2
+
+
+GRAZING_ROWS = 16  # rows below the horizon where rays graze the crests at this size
+
+
+def objects_depth(renderer):
+    """The main pass's depth of the last pixel-geometry frame: the objects alone (reversed-Z, 0: none)."""
+    import wgpu
+
+    return renderer._read(renderer.targets.textures["depth"], np.float32, 1, wgpu.TextureAspect.depth_only)
+
+
+def test_pixel_and_grid_geometry_put_the_same_things_in_front(renderer, box_obj):
+    """The terrain and two boxes, one through the water: where the float64 water and an object are
+    more than DEPTH_MARGIN apart in depth, both geometries keep the nearer one (the grid by the
+    depth test, the solve by comparing its hit with the objects' depth), and the shading that the
+    depth behind the water steers (tint, clarity, soft edges) agrees."""
+    from wgpu_ocean.reference import first_crossing, pixel_rays
+
+    depth_margin = 0.01  # relative: the 513 grid's geometric error is far below this but for the horizon
+    scene = apply_overrides(default_scene(), ["camera.position=0,3,72", "camera.pitch=-8"])
+    scene.objects = [ObjectParams(path=box_obj, position=(-3.0, 0.5, 62.0), scale=(2.0, 5.0, 2.0), color=(0.8, 0.3, 0.2)),
+                     ObjectParams(path=box_obj, position=(3.0, -2.0, 62.0), scale=(3.0, 3.0, 3.0), color=(0.9, 0.8, 0.2))]
+    shown = {}
+    for geometry in ("grid", "pixel"):
+        shown[geometry] = renderer.render(apply_overrides(scene, [f"water.geometry={geometry}"]))[..., :3].astype(int)
+        shown[geometry + " depth"] = renderer.read_depth()
+    objects = objects_depth(renderer)
+    camera = renderer.camera(scene)
+    ys, xs = np.nonzero(objects > 0.0)
+    dirs = pixel_rays(camera, SIZE, SIZE, xs + 0.5, ys + 0.5)
+    along = dirs @ camera.forward
+    exact, _ = first_crossing(renderer.surface_for(scene).prepare(scene, camera), camera.local_position, dirs,
+                              camera.near / along)
+    water = np.where(np.isfinite(exact), camera.near / (exact * along), 0.0)  # reversed-Z
+    behind = objects[ys, xs]
+    clear = np.abs(water - behind) > depth_margin * behind
+    exact_front = water > behind
+    front = {g: shown[g + " depth"][ys, xs] > behind * (1 + 1e-6) for g in ("grid", "pixel")}
+    assert clear.sum() > 2000 and exact_front[clear].any() and (~exact_front[clear]).any()
+    # Exactly, but for rays that graze a crest near the horizon (measured: 3 pixels 9 to 10 rows
+    # below it for the solve, 1 pixel 13 rows below for the grid, of 11315).
+    near_horizon = ys < camera.horizon_row(SIZE) + GRAZING_ROWS
+    for geometry in ("grid", "pixel"):
+        wrong = clear & (front[geometry] != exact_front)
+        assert not (wrong & ~near_horizon).any() and wrong.sum() <= 8, (geometry, wrong.sum())
+    difference = np.abs(shown["grid"] - shown["pixel"]).max(axis=2)
+    assert difference.mean() < 0.5 and np.mean(difference > 16) < 0.005, (difference.mean(), np.mean(difference > 16))
+
+
+def test_terrain_levels_follow_the_screen_space_error(renderer, monkeypatch):
+    """The terrain's coarser levels: exact on a plane, errors growing with the step, drawn only
+    where the error is under LEVEL_ERROR_PX pixels of the target: in the default view nowhere
+    (identical frame), from 350 units away in the half-size local targets (under 1/255 RMSE)."""
+    from wgpu_ocean.bench.sweeps import image_error
+    from wgpu_ocean.meshes import heightfield_geometry, terrain_geometry
+    from wgpu_ocean.passes import objects
+
+    c = np.linspace(0.0, 1.0, 65)
+    plane = heightfield_geometry(c[None, :] + 2.0 * c[:, None])
+    assert [step for step, _, _ in plane.levels] == [1, 2, 4] and max(e for _, _, e in plane.levels) < 1e-12
+    levels = terrain_geometry(7, 257).levels
+    errors = [e for _, _, e in levels]
+    assert errors[0] == 0.0 and errors == sorted(errors) and [len(i) for _, i, _ in levels] == [6 * 256**2 // 4**k for k in range(4)]
+
+    def frame(scene, error_px):
+        monkeypatch.setattr(objects, "LEVEL_ERROR_PX", error_px)
+        image = renderer.render(scene)[..., :3]
+        drawn = {name: renderer.objects.slots[0][1].level(scene.terrain.height, renderer.objects.distances[0],
+                                                             pixel)[1]
+                 for name, pixel in (("main", 2 * math.tan(math.radians(72) / 2) / SIZE),
+                                     ("local", 2 * math.tan(math.radians(72) / 2) / (SIZE * 0.5)))}
+        return image, drawn
+
+    near = default_scene()
+    image, drawn = frame(near, objects.LEVEL_ERROR_PX)
+    assert drawn == {"main": len(levels[0][1]), "local": len(levels[0][1])}
+    assert (image == frame(near, 0.0)[0]).all()
+    far = apply_overrides(default_scene(), ["camera.position=0,15,400", "camera.pitch=-3"])
+    image, drawn = frame(far, 0.5 * SIZE / 1024)  # the 1024 frame's choice, at this test's size
+    assert drawn["local"] < drawn["main"] <= len(levels[0][1])
+    assert image_error(image, frame(far, 0.0)[0])["rmse"] < 1.0 / 255

@@ -10,6 +10,7 @@ import pytest
 from wgpu_ocean import params as P
 from wgpu_ocean.io import tomllib  # tomllib, or tomli on Python 3.10
 from wgpu_ocean.params import ParamError
+from wgpu_ocean.params.values import keyframe_field
 
 REPO = Path(__file__).resolve().parent.parent
 DEFAULT_TOML = REPO / "scenes" / "default.toml"
@@ -313,3 +314,18 @@ def test_params_markdown_lists_every_key():
     assert "| `sky.time_of_day` | 9 | 0..24 |" in table
     assert "| `water.surface` | gerstner | gerstner / spectrum |" in table
     assert "| `objects.N.float` | false | true / false |" in table
+
+
+def test_a_choice_parameter_takes_only_its_names(tmp_path):
+    """water.geometry: set by --set or the scene file, one of its names, never keyframed."""
+    assert P.apply_overrides(P.default_scene(), ["water.geometry=grid"]).water.geometry == "grid"
+    with pytest.raises(P.ParamError, match=r"water.geometry = 'mesh' is not one of the choices: allowed pixel or grid"):
+        P.apply_overrides(P.default_scene(), ["water.geometry=mesh"])
+    path = tmp_path / "scene.toml"
+    path.write_text('[water]\ngeometry = "grid"\n')
+    assert P.load_scene(path).water.geometry == "grid"
+    path.write_text("[water]\ngeometry = 3\n")
+    with pytest.raises(P.ParamError, match="allowed pixel or grid"):
+        P.load_scene(path)
+    with pytest.raises(P.ParamError, match="a choice and cannot be keyframed"):
+        keyframe_field(P.default_scene(), "water.geometry")

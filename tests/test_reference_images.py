@@ -1,5 +1,8 @@
 """Reference images: small renders of scenes that together show every layer and pass, compared with
-the PNGs stored in tests/reference/ (made on lavapipe, as the wgpu-py and pygfx examples are).
+the PNGs stored in tests/reference/ (made on lavapipe, as the wgpu-py and pygfx examples are), in
+both water geometries: the projected grid's (water.geometry = grid, the original's way) in
+tests/reference/, the per-pixel solve's (the default) in tests/reference/pixel/. The wireframe
+scene is the grid's alone: the per-pixel solve draws no water triangles.
 
 When a change of look is intended, regenerate them, look at them, and say so in the commit:
 
@@ -31,6 +34,7 @@ OUTLIER_LEVELS = 16
 OUTLIER_SHARE = 0.001
 HERE = Path(__file__).resolve().parent
 REFERENCE = HERE / "reference"
+REFERENCE_FOLDERS = {"grid": REFERENCE, "pixel": REFERENCE / "pixel"}
 FAILURES = HERE.parent / "out" / "reference-failures"
 BOX = str(HERE / "data" / "box.obj")
 # A smaller sky cube and grid keep the set fast; each scene is still every layer of the full frame.
@@ -75,9 +79,9 @@ def renderer(gpu):
     return Renderer(SIZE, SIZE, ctx=gpu)
 
 
-def render(renderer, name: str) -> np.ndarray:
+def render(renderer, name: str, geometry: str) -> np.ndarray:
     overrides, objects, view, wireframe = SCENES[name]
-    scene = apply_overrides(default_scene(), [*FAST, *overrides])
+    scene = apply_overrides(default_scene(), [*FAST, f"water.geometry={geometry}", *overrides])
     scene.objects = [ObjectParams(path=BOX, position=p, scale=s, color=c) for p, s, c in objects]
     if wireframe and not renderer.can_wireframe:
         pytest.skip("this adapter has no polygon-mode-line")
@@ -94,12 +98,17 @@ def compare(image: np.ndarray, reference: np.ndarray) -> dict:
             "max": int(difference.max()), "difference": difference}
 
 
-@pytest.mark.parametrize("name", SCENES)
-def test_matches_reference(renderer, update_references, name):
-    image = render(renderer, name)
-    path = REFERENCE / f"{name}.png"
+CASES = [(geometry, name) for geometry in REFERENCE_FOLDERS for name in SCENES
+         if geometry == "grid" or not SCENES[name][3]]
+
+
+@pytest.mark.parametrize("geometry, name", CASES, ids=[f"{g}-{n}" for g, n in CASES])
+def test_matches_reference(renderer, update_references, geometry, name):
+    image = render(renderer, name, geometry)
+    folder = REFERENCE_FOLDERS[geometry]
+    path = folder / f"{name}.png"
     if update_references:
-        REFERENCE.mkdir(exist_ok=True)
+        folder.mkdir(parents=True, exist_ok=True)
         iio.imwrite(path, image)
         return
     assert path.exists(), f"no reference image {path}: run with --update-references (see this file's docstring)"
@@ -107,10 +116,11 @@ def test_matches_reference(renderer, update_references, name):
     result = compare(image, reference)
     if result["mean"] > MEAN_LEVELS or result["outliers"] > OUTLIER_SHARE:
         FAILURES.mkdir(parents=True, exist_ok=True)
-        iio.imwrite(FAILURES / f"{name}-render.png", image)
-        iio.imwrite(FAILURES / f"{name}-reference.png", reference)
-        iio.imwrite(FAILURES / f"{name}-difference.png", np.clip(result["difference"] * 8, 0, 255).astype(np.uint8))
-        pytest.fail(f"{name}: mean difference {result['mean']:.3f} levels (allowed {MEAN_LEVELS}), "
+        iio.imwrite(FAILURES / f"{geometry}-{name}-render.png", image)
+        iio.imwrite(FAILURES / f"{geometry}-{name}-reference.png", reference)
+        iio.imwrite(FAILURES / f"{geometry}-{name}-difference.png",
+                    np.clip(result["difference"] * 8, 0, 255).astype(np.uint8))
+        pytest.fail(f"{geometry} {name}: mean difference {result['mean']:.3f} levels (allowed {MEAN_LEVELS}), "
                     f"{result['outliers']:.2%} of pixels off by more than {OUTLIER_LEVELS} (allowed "
                     f"{OUTLIER_SHARE:.1%}), worst {result['max']}; images in {FAILURES}")
 

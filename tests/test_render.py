@@ -114,7 +114,7 @@ def test_render_is_deterministic_and_finite(renderer, gpu):
     c = Renderer(SIZE, SIZE, ctx=gpu).render(scene)
     assert a.shape == (SIZE, SIZE, 4) and a.dtype == np.uint8
     assert a.tobytes() == b.tobytes() == c.tobytes()
-    frame = renderer.frame(scene)
+    frame = renderer.frame(apply_overrides(scene, ["water.geometry=grid"]))
     assert frame.corners is not None
     for block in (frame_uniforms(frame), frame.surface.uniforms(), shading_uniforms(frame), grid_uniforms(frame, 520)):
         for name in block.dtype.names:

@@ -20,6 +20,7 @@ import pytest
 
 from wgpu_ocean import waves as wavemath
 from wgpu_ocean.camera import Camera
+from wgpu_ocean.constants import RAY_FAR
 from wgpu_ocean.frame import frame_uniforms
 from wgpu_ocean.params import WaveParams, apply_overrides, default_scene, param_specs
 from wgpu_ocean.passes.composite import shading_uniforms
@@ -123,7 +124,8 @@ def check_grid_coverage(frame) -> int:
 
 
 def check_depth_coverage(frame, depth) -> int:
-    """Pixels whose ray crosses the whole slab (from outside it) before the grid ends show water."""
+    """Pixels whose ray crosses the whole slab (from outside it) before the grid ends (the per-pixel
+    solve: also before RAY_FAR along the ray) show water."""
     camera, bound = frame.camera, frame.surface.vertical
     eye = camera.local_position
     if abs(eye[1]) <= bound + camera.near:
@@ -136,21 +138,33 @@ def check_depth_coverage(frame, depth) -> int:
         t = (exit_plane - eye[1]) / dirs[:, 1]
     limit = grid_far(camera, bound, h) / BELOW_HORIZON
     crosses = np.isfinite(t) & (t > 0) & (t * np.linalg.norm(dirs[:, [0, 2]], axis=1) < limit)
+    if frame.geometry == "pixel":
+        crosses &= t < RAY_FAR  # where the solve's search ends
     drawn = depth.ravel() > 0.0
     assert np.all(drawn[crosses]), f"{np.sum(crosses & ~drawn)} of {crosses.sum()} water pixels have no water"
     return int(crosses.sum())
 
 
-def check_case(renderer, scene, width=SIZE, height=SIZE) -> dict:
-    renderer.resize(width, height)
+def render_checked(renderer, scene) -> tuple:
+    """The frame, its float colour (finite) and its depth (finite, >= 0) for ``scene``."""
     frame = renderer.frame(scene)
     check_finite_uniforms(frame)
     image = render_float(renderer, scene)
-    assert np.all(np.isfinite(image)), f"{np.sum(~np.isfinite(image))} non-finite colour values"
+    assert np.all(np.isfinite(image)), f"{np.sum(~np.isfinite(image))} non-finite colour values ({frame.geometry})"
     depth = renderer.read_depth()
-    assert np.all(np.isfinite(depth)) and np.all(depth >= 0.0)
+    assert np.all(np.isfinite(depth)) and np.all(depth >= 0.0), frame.geometry
+    return frame, image, depth
+
+
+def check_case(renderer, scene, width=SIZE, height=SIZE) -> dict:
+    """Both water geometries: the projected grid covering what it must, the per-pixel solve
+    showing water wherever a ray crosses the whole slab."""
+    renderer.resize(width, height)
+    frame, image, depth = render_checked(renderer, apply_overrides(scene, ["water.geometry=grid"]))
+    pixel_frame, pixel_image, pixel_depth = render_checked(renderer, apply_overrides(scene, ["water.geometry=pixel"]))
     return {"corners": frame.corners, "image": image, "depth": depth, "rays": check_grid_coverage(frame),
-            "pixels": check_depth_coverage(frame, depth)}
+            "pixels": check_depth_coverage(frame, depth), "pixel_depth": pixel_depth,
+            "pixel_pixels": check_depth_coverage(pixel_frame, pixel_depth)}
 
 
 # -- huge animation times --------------------------------------------------------------------
@@ -227,16 +241,16 @@ def test_camera(renderer, case):
     result = check_case(renderer, fast(default_scene(), *CAMERAS[case]))
     if case in MISSES:
         # The padded frustum may still reach the slab, but no pixel may show water.
-        assert result["rays"] == 0 and not np.any(result["depth"] > 0.0)
+        assert result["rays"] == 0 and not np.any(result["depth"] > 0.0) and not np.any(result["pixel_depth"] > 0.0)
     else:
         assert result["rays"] > 0
-        assert np.any(result["depth"] > 0.0)
+        assert np.any(result["depth"] > 0.0) and np.any(result["pixel_depth"] > 0.0)
 
 
 def test_depth_coverage_is_checked_for_ordinary_views(renderer):
     """The GPU coverage check really ran for a camera above the band, over most of the water."""
     result = check_case(renderer, fast(default_scene(), "camera.pitch=-20"))
-    assert result["pixels"] > SIZE * SIZE // 2
+    assert result["pixels"] > SIZE * SIZE // 2 and result["pixel_pixels"] > SIZE * SIZE // 2
 
 
 # -- degenerate parameters -------------------------------------------------------------------
@@ -309,7 +323,7 @@ def test_every_parameter_at_both_ends_of_its_range(renderer):
 def test_viewport(renderer, width, height, pitch):
     result = check_case(renderer, fast(default_scene(), f"camera.pitch={pitch}"), width, height)
     if width > 1:
-        assert result["rays"] > 0 and result["pixels"] > 0
+        assert result["rays"] > 0 and result["pixels"] > 0 and result["pixel_pixels"] > 0
     renderer.resize(SIZE, SIZE)
 
 

@@ -27,6 +27,11 @@ from wgpu_ocean.viewer import CameraController, ScriptError, load_script
 
 ROOT = Path(__file__).resolve().parents[1]
 TOLERANCE = 1  # 8-bit levels per channel between a viewer screenshot and render's image
+# Where the per-pixel solve meets the terrain, whether water or shore is in front is decided in
+# shader arithmetic, which lavapipe compiles per colour format (the window's bgra, render's rgba),
+# rounding differently: a few knife-edge shore pixels may flip (4 of 128^2 in the normals view, where
+# the water is opaque; the final view's soft edges hide them).
+KNIFE_EDGE_SHARE = 0.001
 FAST = ["--set", "water.grid=129"]  # a coarser grid keeps lavapipe frames short; same frame in both
 
 
@@ -77,9 +82,11 @@ def rendered(display, tmp_path, width, height, *args):
     return image(out)
 
 
-def assert_same(a, b):
+def assert_same(a, b, flipped: float = 0.0):
+    """Equal to within TOLERANCE levels, but on at most a ``flipped`` share of the pixels."""
     assert a.shape == b.shape
-    assert np.abs(a - b).max() <= TOLERANCE
+    off = np.abs(a - b).max(axis=-1) > TOLERANCE
+    assert off.mean() <= flipped, f"{off.sum()} pixels off by more than {TOLERANCE} levels"
 
 
 # --- the pure camera controller --------------------------------------------------------------
@@ -251,7 +258,7 @@ events = [
   {{ t = 0.05, type = "quit" }},
 ]
 """, "--size", "128x128", *still)
-    assert_same(image(normals), rendered(display, tmp_path, 128, 128, *still, "--view", "normals"))
+    assert_same(image(normals), rendered(display, tmp_path, 128, 128, *still, "--view", "normals"), KNIFE_EDGE_SHARE)
     assert_same(image(lines), rendered(display, tmp_path, 128, 128, *still, "--wireframe", "water"))
     assert np.abs(image(lines) - image(normals)).mean() > 20
 

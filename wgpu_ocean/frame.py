@@ -1,7 +1,7 @@
 """One frame: everything derived from a scene that the passes read, computed once per frame.
 
 The renderer builds a :class:`Frame` (camera, the surface model's float64 state and bounds, the
-projected grid's corners, whether the eye is under the water, which sides of the water the scene
+projected grid's corners or the rows that can see the water, whether the eye is under the water, which sides of the water the scene
 objects reach), then hands it to every pass. Everything here is float64 arithmetic on the CPU; only
 the packed results (camera-relative matrices, phases reduced modulo 2 pi) reach float32.
 """
@@ -43,7 +43,9 @@ class Frame:
     wireframe: frozenset
     surface_model: object  # the surface model drawing the water (surface/)
     surface: object  # its SurfaceState this frame: float64 twin and bounds
-    corners: np.ndarray | None  # the projected grid's homogeneous corners; None: no water in view
+    geometry: str  # how the water's shape is found (water.geometry): "pixel" or "grid"
+    corners: np.ndarray | None  # grid: the projected grid's homogeneous corners; None: no water in view (or pixel)
+    water_rows: tuple[int, int]  # pixel: the screen rows [first, end) whose view rays can meet the water
     underwater: bool
     has_objects: bool
     objects_above_water: bool
@@ -55,6 +57,11 @@ def _mat(m: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(m.T, dtype=np.float32)
 
 
+def pixel_size(frame: Frame, scale: float = 1.0) -> float:
+    """A pixel's size at unit distance in a target ``scale`` of the screen's height (Frame.pixel_angle)."""
+    return frame.camera.pixel_angle(frame.height * scale)
+
+
 def frame_uniforms(frame: Frame) -> np.ndarray:
     """The Frame block of common.wgsl, read by every pass."""
     scene, camera = frame.scene, frame.camera
@@ -62,6 +69,7 @@ def frame_uniforms(frame: Frame) -> np.ndarray:
     vp = camera.view_projection()
     u["view_proj"] = _mat(vp)
     u["inv_view_proj"] = _mat(np.linalg.inv(vp))
+    u["inv_eye_view_proj"] = _mat(np.linalg.inv(camera.eye_view_projection()))
     u["yaw_view"] = _mat(camera.yaw_view())
     u["eye"] = (*camera.local_position, 1.0)
     u["sun_dir"] = (*sun_direction(scene.sky.time_of_day), 0.0)
@@ -71,5 +79,7 @@ def frame_uniforms(frame: Frame) -> np.ndarray:
     u["fog_near"], u["fog_far"] = scene.fog.near, scene.fog.far
     u["sun_strength"], u["sun_shininess"] = scene.sky.sun_strength, scene.sky.sun_shininess
     u["dither"] = DITHER_STEPS
-    u["pixel_angle"] = camera.pixel_angle(frame.height)
+    u["pixel_angle"] = pixel_size(frame)
+    state = frame.surface
+    u["surface_bounds"] = (*state.height_range, state.height_slope, state.horizontal_gain)
     return u

@@ -1,8 +1,9 @@
 """Float64 references for what the GPU drew: view rays against the surface model's float64 twin.
 
-:func:`ray_surface_distance` ray-marches a surface state (surface/: ``height_above``) along view
-rays to its first crossing. The stability tests and the bench's geometric-error sweep compare the
-rendered depth (Renderer.read_depth) with it.
+:func:`first_crossing` finds where view rays first meet a surface state (surface/: its bounds,
+``rest_under`` and ``positions``), :func:`pixel_error` turns a ray distance's error into pixels on
+screen. The per-pixel solver's tests (wgsl/ray_surface.wgsl), the stability tests and the bench's
+geometric error compare the GPU's ray distances with these.
 """
 
 from __future__ import annotations
@@ -13,6 +14,16 @@ import numpy as np
 
 from .camera import Camera
 
+# Below this many world units a step is not shortened further (relative to the distance): a crossing
+# closer than that to a tangency is a sliver of the water thinner than 1e-13 of the distance.
+MIN_STEP = 1e-8
+# With the crests looping (horizontal_gain >= 1) the height over horizontal positions has no slope
+# bound: step this fraction of the surface's own length scale instead, its height range over its
+# steepest slope over rest positions (the shortest run from trough to crest).
+LOOPING_STEP = 1.0 / 64.0
+BISECTIONS = 64
+SLAB_MARGIN = 1e-9
+
 
 def pixel_rays(camera: Camera, width: int, height: int, px: np.ndarray, py: np.ndarray) -> np.ndarray:
     """Unit world directions (N, 3) through pixel coordinates (x right, y down, centres at +0.5)."""
@@ -20,50 +31,95 @@ def pixel_rays(camera: Camera, width: int, height: int, px: np.ndarray, py: np.n
     return camera.ray_directions(ndc)
 
 
-def ray_surface_distance(reference, eye: np.ndarray, dirs: np.ndarray, bound: float,
-                         step: float = 0.05, max_steps: int = 2000) -> np.ndarray:
-    """Distance along each unit ray (N, 3) from ``eye`` to the first crossing of the surface state
-    ``reference`` (its ``height_above``); inf where none.
+def first_crossing(state, eye, dirs, t_near: float | np.ndarray = 0.0,
+                   t_far: float = 1e7) -> tuple[np.ndarray, np.ndarray]:
+    """Distance along each unit ray (N, 3) from ``eye`` to its first crossing of the surface state
+    ``state`` in (t_near, t_far), inf where none, and the rest position there (N, 2; nan where none).
 
-    Marches the part of the ray inside the slab |y| <= bound in steps of at most ``step`` world
-    units (at most ``max_steps`` of them), then bisects the first sign change of
-    (ray height - surface height) to float64 precision.
+    Only the part of the ray inside the surface's height range is searched. The march is
+    conservative: from a point at vertical distance f from the surface, the next |f| / L along
+    the ray cannot reach it, L being the largest rate at which the ray can approach it (its climb
+    plus its horizontal speed times the surface's slope bound over horizontal positions,
+    height_slope / (1 - horizontal_gain)), so no crossing is stepped over, however thin; the
+    crossing found is then bisected to float64 precision.
     """
+    eye = np.asarray(eye, dtype=np.float64)
+    dirs = np.asarray(dirs, dtype=np.float64)
     n = len(dirs)
+    lo, hi = state.height_range
+    # A hair thicker than the surface's range, so flat water is a slab too.
+    margin = SLAB_MARGIN * (1.0 + abs(eye[1] - 0.5 * (lo + hi)))
+    lo, hi = lo - margin, hi + margin
     with np.errstate(divide="ignore", invalid="ignore"):
-        t_top, t_bottom = (bound - eye[1]) / dirs[:, 1], (-bound - eye[1]) / dirs[:, 1]
-    inside = abs(eye[1]) <= bound
-    t0 = np.zeros(n) if inside else np.minimum(t_top, t_bottom)
-    t1 = np.maximum(t_top, t_bottom)
-    valid = np.isfinite(t0) & np.isfinite(t1) & (t0 >= 0.0) & (t1 > 0.0)
-    t0, t1 = np.where(valid, t0, 0.0), np.where(valid, t1, 0.0)
-    steps = np.clip(np.ceil((t1 - t0) / step), 1, max_steps)
-    dt = (t1 - t0) / steps
+        t_lo, t_hi = (lo - eye[1]) / dirs[:, 1], (hi - eye[1]) / dirs[:, 1]
+    level = dirs[:, 1] == 0.0
+    inside = (lo <= eye[1]) & (eye[1] <= hi)
+    t_near = np.broadcast_to(np.asarray(t_near, dtype=np.float64), (n,))
+    t0 = np.where(level, np.where(inside, t_near, np.inf), np.maximum(np.minimum(t_lo, t_hi), t_near))
+    t1 = np.where(level, t_far if inside else -np.inf, np.minimum(np.maximum(t_lo, t_hi), t_far))
+    horizontal = np.linalg.norm(dirs[:, [0, 2]], axis=1)
+    if state.horizontal_gain >= 1.0:
+        scale = (hi - lo) / max(state.height_slope, 1e-12)
+        fixed_step = LOOPING_STEP * scale / np.maximum(horizontal, 1e-12)
+        approach = None
+    else:
+        approach = np.abs(dirs[:, 1]) + horizontal * state.height_slope / (1.0 - state.horizontal_gain)
 
-    def side(t, iterations):
-        p = eye[None] + t[:, None] * dirs
-        return p[:, 1] - reference.height_above(p[:, [0, 2]], iterations)
+    def side(d, t, rest_guess):
+        p = eye[None] + t[:, None] * d
+        rest = state.rest_under(p[:, [0, 2]], rest_guess)
+        return p[:, 1] - state.positions(rest)[:, 1], rest
 
-    start = np.sign(side(t0, 40))
-    hit = np.full(n, np.nan)
-    found = ~valid
-    for k in range(1, int(steps.max()) + 1):
-        t = np.minimum(t0 + dt * k, t1)
-        # A coarse inversion of the horizontal shift is enough to find the bracket.
-        crossed = ~found & (np.sign(side(t, 8)) != start)
-        hit[crossed] = t[crossed]
-        found |= crossed
-    bracketed = valid & np.isfinite(hit)
-    a, b = hit[bracketed] - dt[bracketed], hit[bracketed]
-    sign_a, d = start[bracketed], dirs[bracketed]
-    for _ in range(50):
+    hit_t, hit_rest = np.full(n, np.inf), np.full((n, 2), np.nan)
+    todo = np.flatnonzero(t0 < t1)
+    dirs_now = dirs[todo]
+    t = t0[todo]
+    f, rest = side(dirs_now, t, None)
+    on_surface = f == 0.0
+    hit_t[todo[on_surface]], hit_rest[todo[on_surface]] = t[on_surface], rest[on_surface]
+    start = np.sign(f)
+    while len(todo):
+        step = fixed_step[todo] if approach is None else np.abs(f) / approach[todo]
+        t_next = np.minimum(t + np.maximum(step, MIN_STEP * (1.0 + t)), t1[todo])
+        f_next, rest_next = side(dirs_now, t_next, rest + (t_next - t)[:, None] * dirs_now[:, [0, 2]])
+        crossed = (np.sign(f_next) != start) & ~on_surface
+        if crossed.any():
+            b, r = _bisect(state, eye, dirs_now[crossed], t[crossed], t_next[crossed], start[crossed], rest_next[crossed])
+            hit_t[todo[crossed]], hit_rest[todo[crossed]] = b, r
+        keep = ~(crossed | on_surface | (t_next >= t1[todo]))
+        todo, dirs_now = todo[keep], dirs_now[keep]
+        t, f, rest, start, on_surface = t_next[keep], f_next[keep], rest_next[keep], start[keep], on_surface[keep]
+    return hit_t, hit_rest
+
+
+def _bisect(state, eye, dirs, a, b, start, rest):
+    """Shrink [a, b] (a on the ``start`` side, b past it) to float64 precision: (b, the rest position there)."""
+    for _ in range(BISECTIONS):
         m = 0.5 * (a + b)
-        p = eye[None] + m[:, None] * d
-        same = np.sign(p[:, 1] - reference.height_above(p[:, [0, 2]])) == sign_a
+        p = eye[None] + m[:, None] * dirs
+        rest_m = state.rest_under(p[:, [0, 2]], rest)
+        same = np.sign(p[:, 1] - state.positions(rest_m)[:, 1]) == start
         a, b = np.where(same, m, a), np.where(same, b, m)
-    hit[bracketed] = 0.5 * (a + b)
-    return np.where(bracketed, hit, np.inf)
+        rest = rest_m
+    p = eye[None] + b[:, None] * dirs
+    return b, state.rest_under(p[:, [0, 2]], rest)
+
+
+def pixel_error(state, eye, dirs, t_exact, t_measured, pixel_angle: float) -> np.ndarray:
+    """The error of a ray distance in pixels: |t_measured - t_exact| turned into an offset along
+    the surface normal at the exact hit (times |d.n|), seen on screen (times the sine of the
+    angle between ray and normal) over the pixel footprint at that distance."""
+    eye = np.asarray(eye, dtype=np.float64)
+    points = eye[None] + t_exact[:, None] * dirs
+    rest = state.rest_under(points[:, [0, 2]])
+    cos = np.abs(np.sum(state.normals(rest) * dirs, axis=1))
+    return np.abs(t_measured - t_exact) * cos * np.sqrt(np.maximum(1.0 - cos**2, 0.0)) / (t_exact * pixel_angle)
 
 
 def pixel_angle(camera: Camera, height: int) -> float:
     return math.radians(camera.fov) / height
+
+
+def error_stats(errors: np.ndarray) -> dict:
+    """Median, p90 and max of an array of errors."""
+    return {"median": float(np.median(errors)), "p90": float(np.percentile(errors, 90)), "max": float(np.max(errors))}

@@ -42,6 +42,7 @@ from .frame import Frame, frame_uniforms
 from .gpu import GpuContext, create_context
 from .passes import PASSES
 from .passes.base import Shared
+from .passes.composite import DEPTH_READBACK_FORMAT
 from .passes.objects import SceneObjects
 from .projected_grid import grid_corners
 from .shaders import struct_dtype
@@ -115,6 +116,8 @@ class Renderer:
         self.wireframe: set[str] = set()
         self.always_run: set[str] = set()
         self.stats = FrameStats(timing=self.timer.kind)
+        self._last_frame = None  # (Frame, FrameTargets) of the last encode, for read_depth
+        self._depth_readback = None  # read_depth's target where the composite solves the water
         self.width = self.height = 0
         self.local_scale = 1.0
         self.resize(width, height)
@@ -177,10 +180,13 @@ class Renderer:
         model = self.surface_for(scene)
         state = model.prepare(scene, camera, pixel_angle=camera.pixel_angle(self.height))
         self.objects.update(scene, camera.origin, state)
+        # The water's wireframe is the projected grid's triangles: showing it draws the grid.
+        geometry = "grid" if "water" in self.wireframe else scene.water.geometry
         return Frame(
             scene=scene, camera=camera, width=self.width, height=self.height, view=views.BY_NAME[self.view_mode],
-            wireframe=frozenset(self.wireframe), surface_model=model, surface=state,
-            corners=grid_corners(camera, state.vertical, self.height, state.horizontal),
+            wireframe=frozenset(self.wireframe), surface_model=model, surface=state, geometry=geometry,
+            corners=grid_corners(camera, state.vertical, self.height, state.horizontal) if geometry == "grid" else None,
+            water_rows=camera.rows_meeting_slab(self.height, *state.height_range),
             underwater=self.eye_under_water(scene, camera, state),
             has_objects=bool(self.objects.placements), objects_above_water=self.objects.any_above_water,
             objects_below_water=self.objects.any_below_water,
@@ -205,6 +211,7 @@ class Renderer:
                 targets.ran.add(p.name)
         self.timer.resolve(encoder)
         self.stats = FrameStats(passes=[p.name for p in self.passes if p.name in targets.ran], timing=self.timer.kind)
+        self._last_frame = (frame, targets)
         return encoder.finish()
 
     def collect_stats(self, cpu_ms: float | None = None) -> FrameStats:
@@ -228,8 +235,21 @@ class Renderer:
         return image
 
     def read_depth(self) -> np.ndarray:
-        """The last frame's depth (height, width) float32: reversed-Z, near / view depth, 0 where only sky."""
-        return self._read(self.targets.textures["depth"], np.float32, 1, wgpu.TextureAspect.depth_only)
+        """The last frame's depth (height, width) float32: reversed-Z, near / view depth, 0 where only
+        sky; the objects' and the water's, as the depth test keeps the nearer. Where the composite
+        solved the water per pixel, the main pass's depth holds only the objects: the water's
+        comes from the composite's own solve, run again into a float target (composite.record_depth)."""
+        frame, targets = self._last_frame
+        if frame.geometry == "grid" or "composite" not in targets.ran:
+            return self._read(self.targets.textures["depth"], np.float32, 1, wgpu.TextureAspect.depth_only)
+        if self._depth_readback is None or self._depth_readback.size[:2] != (self.width, self.height):
+            self._depth_readback = self.device.create_texture(
+                label="depth read-back", size=(self.width, self.height, 1), format=DEPTH_READBACK_FORMAT,
+                usage=wgpu.TextureUsage.RENDER_ATTACHMENT | wgpu.TextureUsage.COPY_SRC)
+        encoder = self.device.create_command_encoder(label="depth read-back")
+        self.pass_named("composite").record_depth(encoder, frame, targets, self._depth_readback.create_view())
+        self.device.queue.submit([encoder.finish()])
+        return self._read(self._depth_readback, np.float32, 1)
 
     def _read(self, texture, dtype, channels: int, aspect=wgpu.TextureAspect.all) -> np.ndarray:
         data = self.device.queue.read_texture(

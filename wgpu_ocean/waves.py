@@ -18,9 +18,9 @@ import dataclasses
 import numpy as np
 
 from . import surface
-from .surface.gerstner_waves import Wave, common_period, displace, phase_offsets, prepare
+from .surface.gerstner_waves import Wave, common_period, displace, gerstner, phase_offsets, prepare
 
-__all__ = ["Wave", "common_period", "displace", "height_at", "normal_at", "phase_offsets", "prepare"]
+__all__ = ["Wave", "common_period", "displace", "gerstner", "height_at", "normal_at", "phase_offsets", "prepare"]
 
 
 def _twin(scene, t: float):

@@ -8,8 +8,8 @@
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
-    if (id.x >= arrayLength(&rest)) {
+    if (id.x >= arrayLength(&inputs)) {
         return;
     }
-    displaced[id.x] = vec4<f32>(surface_position(rest[id.x]), 1.0);
+    outputs[id.x] = vec4<f32>(surface_position(inputs[id.x]), 1.0);
 }

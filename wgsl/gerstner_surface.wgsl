@@ -68,6 +68,51 @@ fn bump_height(xz: vec2<f32>) -> f32 {
     return surface.bump.w * (textureSampleLevel(heightmap, bump_sampler, bump_uv(xz), 0.0).r * 2.0 - 1.0);
 }
 
+// The bilinear bump and its slope d/d(rest x, rest z), from the four texels textureGather fetches
+// (the texels and weights of bump_height's filtering sampler), so a Newton step sees the exact
+// derivative of what it samples: (height, slope x, slope z).
+fn bump_with_slope(xz: vec2<f32>) -> vec3<f32> {
+    let size = vec2<f32>(textureDimensions(heightmap));
+    let uv = bump_uv(xz);
+    let f = fract(uv * size - 0.5);
+    // Gather order: (u0, v1), (u1, v1), (u1, v0), (u0, v0).
+    let g = textureGather(0, heightmap, bump_sampler, uv);
+    let top = mix(g.w, g.z, f.x);
+    let bottom = mix(g.x, g.y, f.x);
+    let scale = 2.0 * surface.bump.w;
+    let du = mix(g.z - g.w, g.y - g.x, f.y) * size.x;
+    let dv = (bottom - top) * size.y;
+    // uv = offset + s (x, -z).
+    return vec3<f32>(scale * mix(top, bottom, f.y) - surface.bump.w, scale * surface.bump.z * du,
+                     -scale * surface.bump.z * dv);
+}
+
+// The displaced point of rest position xz and its exact tangents (the contract's surface_probe).
+fn surface_probe(xz: vec2<f32>) -> SurfaceProbe {
+    var out: SurfaceProbe;
+    out.position = vec3<f32>(xz.x, 0.0, xz.y);
+    out.dx = vec3<f32>(1.0, 0.0, 0.0);
+    out.dz = vec3<f32>(0.0, 0.0, 1.0);
+    for (var i = 0u; i < wave_count; i++) {
+        let a = surface.wave_a[i];
+        let theta = wave_theta(i, xz);
+        let s = sin(theta);
+        let c = cos(theta);
+        let qa = surface.wave_b[i].x * a.z;
+        out.position += vec3<f32>(qa * c * a.x, a.z * s, qa * c * a.y);
+        // d(theta)/d(xz) = w D: the shift moves along D by -Q A w sin, the height by A w cos.
+        let shift = -qa * a.w * s;
+        let rise = a.z * a.w * c;
+        out.dx += vec3<f32>(shift * a.x * a.x, rise * a.x, shift * a.x * a.y);
+        out.dz += vec3<f32>(shift * a.x * a.y, rise * a.y, shift * a.y * a.y);
+    }
+    let bump = bump_with_slope(xz);
+    out.position.y += bump.x + surface.bounce;
+    out.dx.y += bump.y;
+    out.dz.y += bump.z;
+    return out;
+}
+
 fn surface_position(xz: vec2<f32>) -> vec3<f32> {
     return gerstner(xz) + vec3<f32>(0.0, bump_height(xz) + surface.bounce, 0.0);
 }

@@ -2,6 +2,8 @@
 // rest positions and footprints, so tests compare the very sampling code the water passes include
 // with the float64 twin (wgpu_ocean/spectrum/readback.py).
 
+#include "common.wgsl"
+
 @group(0) @binding(0) var<uniform> spectrum: SpectrumSurface;
 @group(0) @binding(1) var spectrum_displacement_texture: texture_2d_array<f32>;
 @group(0) @binding(2) var spectrum_derivatives_texture: texture_2d_array<f32>;

@@ -91,15 +91,6 @@ fn spectrum_jacobian(xz: vec2<f32>, footprint: f32) -> f32 {
 
 // -- the surface-model contract (surface/__init__.py) ---------------------------------------------
 
-// A point of the surface and its exact tangents d(position)/d(rest x), d(position)/d(rest z):
-// what a Newton step of the per-pixel solver needs. Declared here until common.wgsl holds it
-// (the per-pixel water declares it there under this name).
-struct SurfaceProbe {
-    position: vec3<f32>,
-    dx: vec3<f32>,
-    dz: vec3<f32>,
-}
-
 fn surface_position(xz: vec2<f32>) -> vec3<f32> {
     let d = spectrum_displacement(xz);
     return vec3<f32>(xz.x + d.x, d.y, xz.y + d.z);

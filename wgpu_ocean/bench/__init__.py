@@ -15,24 +15,25 @@ from pathlib import Path
 from ..arguments import at_least, window_size
 from ..io import check_output, write_text
 from ..params import apply_overrides
-from .harness import CreationCounter, FlatFloor, print_times, time_frames
+from .harness import CreationCounter, FlatFloor, print_times, time_alternating, time_frames
+from .layers import layer_costs, print_layer_costs
 from .plots import plot_sweeps
 from .savings import SAVINGS, always_running, saving_off
 from .memory import print_soak, soak
 from .sweeps import SWEEPS, run_sweep, sweep_markdown
 
 # The original's cost choices; its sky was also re-rendered every frame (see run()).
-FAITHFUL = ["sky.cubemap_size=2048", "water.grid=513", "water.vertex_normals=true"]
+FAITHFUL = ["sky.cubemap_size=2048", "water.geometry=grid", "water.grid=513", "water.vertex_normals=true"]
 EVERY_FRAME_SKY = {"sky_cubemap"}  # the original re-rendered its sky every frame
-FAITHFUL_LABEL = "sky every frame at 2048, 513 grid, finite-difference vertex normals"
+FAITHFUL_LABEL = "sky every frame at 2048, 513 projected grid, finite-difference vertex normals"
 
 
 def check_arguments(args) -> None:
     """Everything about the command line that can fail, checked before the first frame."""
     if args.plot and not args.sweep:
         raise ValueError("--plot needs --sweep: it plots the sweeps run")
-    if args.soak and (args.sweep or args.savings or args.compare_faithful):
-        raise ValueError("--soak runs alone: leave out --sweep, --savings and --compare-faithful")
+    if args.soak and (args.sweep or args.savings or args.compare_faithful or args.compare_grid or args.layers):
+        raise ValueError("--soak runs alone: leave out --sweep, --savings, --compare-faithful, --compare-grid and --layers")
     if args.sweep or args.plot:
         try:
             import matplotlib  # noqa: F401  (the sweep plots; checked before minutes of sweeping)
@@ -106,6 +107,24 @@ def run(args, scene) -> int:
         report["faithful_frame_ms"] = f["frame_ms"]
         print_times(f"preset faithful ({FAITHFUL_LABEL})", f["frame_ms"])
 
+    if args.layers:
+        report["layers"] = layer_costs(renderer, scene, args.frames, args.warmup)
+        print_layer_costs(report["layers"])
+    if args.compare_grid:
+        # One frame of each in turn: the load of a shared machine moves by 2x within a minute.
+        geometry = scene.water.geometry
+        both = time_alternating(renderer, {geometry: scene, "grid": apply_overrides(scene, ["water.geometry=grid"])},
+                                args.frames, args.warmup, "--compare-grid")
+        mine, grid = both[geometry], both["grid"]
+        report["compare_grid"] = both
+        print(f"alternating frames: | pass | {geometry}: GPU ms (median) | grid: GPU ms (median) |")
+        print("| --- | --- | --- |")
+        for name in dict.fromkeys([*grid["passes"], *mine["passes"]]):
+            shown = [f"{runs[name]['median']:.1f}" if name in runs else "-" for runs in (mine["passes"], grid["passes"])]
+            print(f"| {name} | {shown[0]} | {shown[1]} |")
+        print(f"| frame (CPU) | {mine['frame_ms']['median']:.1f} | {grid['frame_ms']['median']:.1f} |")
+        print(f"frame / grid frame: {mine['frame_ms']['median'] / grid['frame_ms']['median']:.2f}")
+
     if args.sweep:
         results_dir = Path(args.results)
         sweeps = {}
@@ -139,3 +158,7 @@ def add_arguments(parser) -> None:
                         help=f"faithful: the original's costs ({FAITHFUL_LABEL})")
     parser.add_argument("--savings", action="store_true", help="time each saving on and off")
     parser.add_argument("--compare-faithful", action="store_true", help="also time the faithful preset")
+    parser.add_argument("--layers", action="store_true",
+                        help="time the composite with each water layer left out, a frame of each in turn")
+    parser.add_argument("--compare-grid", action="store_true",
+                        help="also time the scene with water.geometry = grid (the projected grid), pass by pass")

@@ -1,9 +1,11 @@
-"""Sweeps (``--sweep grid cubemap local_scale waves``): each setting rendered, timed and compared
-with the highest setting.
+"""Sweeps (``--sweep grid cubemap local_scale waves geometry``): each setting rendered, timed and
+compared with the highest setting.
 
-The image error is the RMSE in linear RGB and the PSNR; the grid sweep also measures the
-geometric error: the rendered depth along sampled view rays against a ray-march of the exact
-float64 surface (reference.py), in world units and in pixels.
+The image error is the RMSE in linear RGB and the PSNR; the grid and geometry sweeps also measure
+the geometric error: the rendered depth along sampled view rays against the first crossings of the
+exact float64 surface (reference.py), in world units and in pixels. The geometry sweep sets the
+projected grid's size against the per-pixel solve's probe count (water.geometry and water.grid or
+water.ray_steps), its highest setting being the solve with the most probes.
 """
 
 from __future__ import annotations
@@ -14,11 +16,13 @@ import numpy as np
 
 from ..colour import srgb_to_linear
 from ..params import apply_overrides
-from ..reference import pixel_rays, ray_surface_distance
-from .harness import read_image, render_frame, time_frames
+from ..reference import error_stats, first_crossing, pixel_angle, pixel_error, pixel_rays
+from .harness import read_image, render_frame, time_alternating, time_frames
 
 SWEEPS = {
     "grid": ("water.grid", [65, 129, 257, 513, 1025]),
+    "geometry": ("water.geometry", ["grid 129", "grid 257", "grid 513", "grid 1025",
+                                    "pixel 8", "pixel 12", "pixel 16", "pixel 24", "pixel 32", "pixel 64"]),
     "cubemap": ("sky.cubemap_size", [64, 128, 256, 512, 1024, 2048]),
     "local_scale": ("water.local_scale", [0.25, 0.5, 0.75, 1.0]),
     "waves": ("active waves", [0, 1, 2, 3, 4]),
@@ -30,6 +34,9 @@ FOUR_WAVES = [
     "waves.3.steepness=0.5", "waves.3.direction=0.6,-0.8",
 ]
 GEOMETRY_SAMPLES = 24  # sampled pixels per side for the geometric error
+GEOMETRIC = ("grid", "geometry")  # the sweeps that measure it
+# The geometry sweep's settings: how the water is found, and the grid's size or the solve's probes.
+GEOMETRY_KNOB = {"grid": "water.grid", "pixel": "water.ray_steps"}
 
 
 def image_error(image: np.ndarray, reference: np.ndarray) -> dict:
@@ -39,41 +46,34 @@ def image_error(image: np.ndarray, reference: np.ndarray) -> dict:
     return {"rmse": rmse, "psnr": float(20 * math.log10(1.0 / rmse)) if rmse > 0 else math.inf}
 
 
-def geometric_error(renderer, scene, samples: int = GEOMETRY_SAMPLES) -> dict:
-    """Rendered surface against the exact float64 surface along view rays, over a pixel lattice.
+def lattice_pixels(width: int, height: int, samples: int) -> tuple[np.ndarray, np.ndarray]:
+    """Integer pixel coordinates (x, y) of a ``samples`` x ``samples`` lattice spanning the screen."""
+    gx, gy = np.meshgrid(np.linspace(0, width - 1, samples).astype(int), np.linspace(0, height - 1, samples).astype(int))
+    return gx.ravel(), gy.ravel()
 
-    World error: |rendered distance - exact distance| along the ray. Pixel error: that error
-    turned into the surface's normal offset (times |d.n|) and projected on screen (times the
-    sine of the ray-surface angle over the pixel footprint at that distance).
+
+def geometric_error(renderer, scene, samples: int = GEOMETRY_SAMPLES, pixels=None) -> dict:
+    """Rendered surface against the exact float64 surface along view rays, over a pixel lattice
+    (or at the integer ``pixels`` (x, y) given).
+
+    World error: |rendered distance - exact distance| along the ray (the exact one: the float64
+    first crossing, reference.first_crossing). Pixel error: reference.pixel_error.
     """
     depth = renderer.read_depth()
     camera = renderer.camera(scene)
     h, w = depth.shape
-    xs = np.linspace(0, w - 1, samples).astype(int)
-    ys = np.linspace(0, h - 1, samples).astype(int)
-    gx, gy = np.meshgrid(xs, ys)
-    gx, gy = gx.ravel(), gy.ravel()
+    gx, gy = lattice_pixels(w, h, samples) if pixels is None else pixels
     z = depth[gy, gx].astype(np.float64)
     keep = z > 0.0
     gx, gy, z = gx[keep], gy[keep], z[keep]
     dirs = pixel_rays(camera, w, h, gx + 0.5, gy + 0.5)
     rendered = camera.near / z / (dirs @ camera.forward)
-    reference = renderer.surface_for(scene).prepare(scene, camera)
-    exact = ray_surface_distance(reference, camera.local_position, dirs, reference.vertical)
+    state = renderer.surface_for(scene).prepare(scene, camera)
+    exact, _ = first_crossing(state, camera.local_position, dirs, camera.near / (dirs @ camera.forward))
     ok = np.isfinite(exact)
     err = np.abs(rendered - exact)[ok]
-    points = camera.local_position[None] + exact[ok, None] * dirs[ok]
-    # Surface normal at the exact hit, by central differences of the reference heights.
-    eps = 1e-3
-    xz = points[:, [0, 2]]
-    hx = (reference.height_above(xz + [eps, 0]) - reference.height_above(xz - [eps, 0])) / (2 * eps)
-    hz = (reference.height_above(xz + [0, eps]) - reference.height_above(xz - [0, eps])) / (2 * eps)
-    n = np.stack([-hx, np.ones_like(hx), -hz], axis=1)
-    n /= np.linalg.norm(n, axis=1, keepdims=True)
-    cos = np.abs(np.sum(n * dirs[ok], axis=1))
-    px = err * cos * np.sqrt(np.maximum(1.0 - cos ** 2, 0.0)) / (exact[ok] * math.radians(camera.fov) / h)
-    stat = lambda v: {"median": float(np.median(v)), "p90": float(np.percentile(v, 90)), "max": float(np.max(v))}  # noqa: E731
-    return {"world": stat(err), "pixels": stat(px), "rays": int(ok.sum())}
+    px = pixel_error(state, camera.local_position, dirs[ok], exact[ok], rendered[ok], pixel_angle(camera, h))
+    return {"world": error_stats(err), "pixels": error_stats(px), "rays": int(ok.sum())}
 
 
 def sweep_scene(name: str, scene, value):
@@ -82,6 +82,9 @@ def sweep_scene(name: str, scene, value):
         scene = apply_overrides(scene, FOUR_WAVES)
         order = np.argsort([-w.amplitude for w in scene.waves])
         return apply_overrides(scene, [f"waves.{i}.amplitude=0" for i in order[value:]])
+    if name == "geometry":
+        geometry, count = value.split()
+        return apply_overrides(scene, [f"water.geometry={geometry}", f"{GEOMETRY_KNOB[geometry]}={count}"])
     return apply_overrides(scene, [f"{key}={value}"])
 
 
@@ -91,13 +94,17 @@ def run_sweep(renderer, scene, name: str, frames: int, warmup: int) -> list[dict
     best = sweep_scene(name, scene, values[-1])
     render_frame(renderer, best)
     reference_image = read_image(renderer)
+    scenes = {value: sweep_scene(name, scene, value) for value in values}
+    # The water's geometry changes no cached target: its settings are timed a frame of each in turn,
+    # so a shared machine's load (it moves by 2x within a minute) falls on all alike.
+    alternated = time_alternating(renderer, scenes, frames, warmup, name) if name in GEOMETRIC else {}
     for value in values:
-        s = sweep_scene(name, scene, value)
-        timing = time_frames(renderer, s, frames, warmup, f"{name} = {value}")
+        s = scenes[value]
+        timing = alternated.get(value) or time_frames(renderer, s, frames, warmup, f"{name} = {value}")
         # Error on one still frame at the scene's own time (time_frames advanced a copy).
         render_frame(renderer, s)
         row = {"value": value, "frame_ms": timing["frame_ms"]["median"], **image_error(read_image(renderer), reference_image)}
-        if name == "grid":
+        if name in GEOMETRIC:
             # Water only: terrain pixels hold the terrain's depth, not the surface's.
             water_only = apply_overrides(s, ["terrain.enabled=false"])
             render_frame(renderer, water_only)
@@ -110,7 +117,7 @@ def run_sweep(renderer, scene, name: str, frames: int, warmup: int) -> list[dict
 
 def sweep_markdown(name: str, rows: list[dict], context: str) -> str:
     key, _ = SWEEPS[name]
-    geo = name == "grid"
+    geo = name in GEOMETRIC
     head = f"| {key} | frame ms (median) | RMSE linear | RMSE x 255 | PSNR dB |"
     head += " geo err world median / p90 | geo err px median / p90 / max |" if geo else ""
     lines = [f"### sweep: {name} ({context})", "", head, "|" + " --- |" * (head.count("|") - 1)]

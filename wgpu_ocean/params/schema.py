@@ -90,7 +90,12 @@ class WaterParams:
     bounce_amplitude: float = param(0.1, "height of the whole surface's vertical bounce", 0.0, 10.0)
     bounce_phase: float = param(0.0, "bounce phase in cycles: y += amplitude * sin(2 pi phase)", 0.0, 1.0)
     bounce_period: float = param(3.0, "seconds per bounce cycle; 0 stops the bounce advancing", 0.0, 60.0)
-    grid: int = param(513, "projected-grid vertices per side", 2, 2049)
+    geometry: str = param("pixel", "how the water's shape is found: pixel (each pixel's view ray solved against the "
+                          "surface in the composite) or grid (the projected grid drawn as triangles, the original's way)",
+                          choices=("pixel", "grid"))
+    grid: int = param(513, "projected-grid vertices per side (water.geometry = grid)", 2, 2049)
+    ray_steps: int = param(32, "probes per pixel of the per-pixel solve at most, marching and refining (water.geometry "
+                           "= pixel; 32: see README, Speed and accuracy)", 4, 256)
     animate: bool = param(True, "advance wave time and bounce in the viewer")
     local_scale: float = param(0.5, "resolution scale of the local reflection/refraction targets (0.5: under 1/255 RMSE, see README)", 0.25, 1.0)
     vertex_normals: bool = param(False, "the original's normals: finite differences of neighbouring grid vertices "

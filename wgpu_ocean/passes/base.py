@@ -127,17 +127,20 @@ class Pass:
         resources = {**self.shared.resources(), **own, **targets.resources(self.bindings.names)}
         return self.groups.get(self.device, resources, self.name)
 
-    def program(self, surface, filename: str, bindings: Bindings, defines: dict | None = None) -> Program:
-        """This pass's :class:`Program` for the surface model ``surface``, built on first use."""
+    def program(self, surface, filename: str, bindings: Bindings, defines: dict | None = None,
+                variant: str = "") -> Program:
+        """This pass's :class:`Program` for the surface model ``surface`` (and the pass's own
+        ``variant`` of it, if it has several), built on first use."""
         programs = self.__dict__.setdefault("_programs", {})
-        if surface.name not in programs:
-            module = self.device.create_shader_module(label=f"{self.name} ({surface.name})", code=load_wgsl(
+        key = (surface.name, variant)
+        if key not in programs:
+            label = f"{self.name} ({' '.join(filter(None, (surface.name, variant)))})"
+            module = self.device.create_shader_module(label=label, code=load_wgsl(
                 filename, {"BINDINGS": bindings.wgsl(), "SURFACE_CHUNK": surface.chunk, **(defines or {})}))
             layout = bindings.layout(self.device)
-            programs[surface.name] = Program(bindings, module,
-                                             self.device.create_pipeline_layout(bind_group_layouts=[layout]),
-                                             BindGroupCache(bindings, layout))
-        return programs[surface.name]
+            programs[key] = Program(bindings, module, self.device.create_pipeline_layout(bind_group_layouts=[layout]),
+                                    BindGroupCache(bindings, layout))
+        return programs[key]
 
     def forget_bind_groups(self) -> None:
         """Drop every bind group made so far (the bench's "naive frame": built again each frame)."""
@@ -147,7 +150,8 @@ class Pass:
 
     def surface_group(self, program: Program, frame, targets, **own):
         """The bind group of ``program`` this frame: the frame's surface model's resources, the shared
-        ones, the pass's ``own`` and the targets it reads (or their stand-ins)."""
-        resources = {**self.shared.resources(frame.surface_model), **own,
-                     **targets.resources(program.bindings.names)}
+        ones, the targets it reads (or their stand-ins) and the pass's ``own`` (its buffers, or a
+        target bound under another binding's name)."""
+        resources = {**self.shared.resources(frame.surface_model), **targets.resources(program.bindings.names),
+                     **own}
         return program.groups.get(self.device, resources, self.name)

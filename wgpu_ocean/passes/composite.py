@@ -1,11 +1,17 @@
 """Composite pass: the water's shading layers and the sky, once per pixel.
 
-Reads: ``water_surface`` (the G-buffer), ``depth`` (attached read-only: it selects the pixels),
-``scene_depth``, ``local_reflection`` and ``local_refraction`` (1x1 stand-ins when skipped),
-``sky_cube``, and the surface model's chunk and resources. Writes: ``colour``, blended over the
-objects the main pass drew. Runs: whenever the frame shows the scene. A pass of its own because
-shading once per pixel here costs a fraction of shading the grid's pixel-sized triangles (see
-wgsl/water.wgsl), and because it reads what the main pass wrote.
+Reads: ``local_reflection`` and ``local_refraction`` (1x1 stand-ins when skipped), ``sky_cube``,
+the surface model's chunk and resources, and where the water is, by the frame's geometry:
+
+    grid    ``water_surface`` (the projected grid's G-buffer), ``depth`` (attached read-only: it
+            selects the pixels) and ``scene_depth`` (the depth pre-pass: what lies behind)
+    pixel   ``depth`` (sampled: the main pass drew only the objects); each pixel's view ray is
+            solved against the surface (wgsl/ray_surface.wgsl) in the rows that can see the
+            water (Frame.water_rows, a scissor), the sky drawn in the others
+
+Writes: ``colour``, blended over the objects the main pass drew. Runs: whenever the frame shows
+the scene. A pass of its own because shading once per pixel here costs a fraction of shading the
+grid's pixel-sized triangles (see wgsl/water.wgsl), and because it reads what the main pass wrote.
 
 The water's shading is :data:`LAYERS`, in order: each a WGSL chunk ``wgsl/layers/NAME.wgsl``
 defining ``layer_NAME(w: ptr<function, WaterPixel>)``, which reads what the layers before it
@@ -22,10 +28,12 @@ import numpy as np
 import wgpu
 
 from .. import views
-from ..bindings import Bindings, sampler, texture, uniform
+from ..bindings import FRAGMENT, VERTEX, Bindings, sampler, texture, uniform
 from ..shaders import struct_dtype
 from .base import ALPHA_BLEND, COLOUR, SCENE_VIEWS, Pass, depth_state
 
+# Renderer.read_depth's target where the composite solves the water: one float a pixel.
+DEPTH_READBACK_FORMAT = wgpu.TextureFormat.r32float
 # The original's tint colours (display values, as every colour the shaders see).
 DEEP_TINT = (0.0, 0.341, 0.482)
 SHALLOW_TINT = (0.3, 0.941, 0.903)
@@ -55,6 +63,15 @@ LAYERS = (
 )
 
 
+def pipeline_constants(frame, layers=LAYERS) -> dict:
+    """The composite's pipeline constants this frame: the surface model's, those of ``layers``, and
+    the per-pixel solve's probe count where it runs."""
+    constants = {**frame.surface_model.constants(frame.surface), **layer_constants(frame, layers)}
+    if frame.geometry == "pixel":
+        constants["ray_steps"] = frame.scene.water.ray_steps
+    return constants
+
+
 def shading_uniforms(frame) -> np.ndarray:
     u = np.zeros((), dtype=struct_dtype("Shading", "composite.wgsl"))
     water = frame.scene.water
@@ -71,12 +88,13 @@ def shading_uniforms(frame) -> np.ndarray:
     return u
 
 
-def layer_constants(frame) -> dict:
-    """The foam layers' pipeline constants: on only where they add something, so the water's
-    shading costs nothing more when they do not."""
+def layer_constants(frame, layers=LAYERS) -> dict:
+    """The foam layers' pipeline constants (for those in ``layers``): on only where they add
+    something, so the water's shading costs nothing more when they do not."""
     foam = frame.scene.foam
-    return {"foam_whitecaps": float(foam.whitecaps > 0.0 and frame.surface_model.has_whitecaps),
-            "foam_shore": float(foam.shore > 0.0)}
+    constants = {"whitecaps": ("foam_whitecaps", foam.whitecaps > 0.0 and frame.surface_model.has_whitecaps),
+                 "shore_foam": ("foam_shore", foam.shore > 0.0)}
+    return {constants[layer.name][0]: float(constants[layer.name][1]) for layer in layers if layer.name in constants}
 
 
 class CompositePass(Pass):
@@ -93,50 +111,101 @@ class CompositePass(Pass):
 
     @property
     def reads(self) -> tuple[str, ...]:
-        return ("sky_cube", "scene_depth", "water_surface", *(b.name for layer in self.layers for b in layer.bindings))
+        return ("sky_cube", "scene_depth", "water_surface", "depth", *(b.name for layer in self.layers for b in layer.bindings))
 
-    def program_for(self, surface):
+    def program_for(self, surface, geometry: str):
+        """The composite's shader for a surface model and a water geometry ("grid" or "pixel")."""
+        source = (texture("water_surface", sample="unfilterable-float"),) if geometry == "grid" else ()
         bindings = Bindings(
             uniform("frame", "Frame"), uniform("shading", "Shading"), surface.bindings,
             sampler("sky_sampler"), texture("sky_cube", "cube"), texture("scene_depth", sample="depth"),
-            texture("water_surface", sample="unfilterable-float"), *(layer.bindings for layer in self.layers),
+            *source, *(layer.bindings for layer in self.layers),
+            visibility=VERTEX | FRAGMENT,  # the vertex stage reads the frame's view rays
         )
         return self.program(surface, "composite.wgsl", bindings, {
             "LAYERS": "\n".join(f'#include "layers/{layer.name}.wgsl"' for layer in self.layers),
             "LAYER_CALLS": "\n".join(f"    layer_{layer.name}(w);" for layer in self.layers),
             "VIEW_SWITCH": views.wgsl_view_switch(),
-        })
+            "WATER_SOURCE": f"composite_{geometry}.wgsl",
+            "WATER_SOURCE_CHUNKS": '#include "ray_surface.wgsl"' if geometry == "pixel" else "",
+        }, variant=self._variant(geometry))
 
-    def pipelines_for(self, program, constants: dict) -> list:
-        """The sky and water draws for the surface's pipeline constants, built on first use."""
+    def _variant(self, geometry: str) -> str:
+        # One program per set of layers too (the bench's --layers leaves each out in turn).
+        return geometry if self.layers == LAYERS else f"{geometry} layers {','.join(layer.name for layer in self.layers)}"
+
+    def pipelines_for(self, program, constants: dict, geometry: str) -> dict:
+        """The sky and water draws (by entry name) for the surface's pipeline constants, built on
+        first use. Grid: the full-screen triangle lies at depth 0, "greater-equal" keeps the cleared
+        (empty) pixels, "less" every pixel the main pass drew into. Pixel: no depth attachment."""
         key = tuple(sorted(constants.items()))
         if key not in program.pipelines:
-            # The full-screen triangle lies at depth 0: "greater-equal" keeps the cleared (empty) pixels,
-            # "less" every pixel the main pass drew into.
-            program.pipelines[key] = [
-                self.device.create_render_pipeline(
-                    label=f"composite {entry}", layout=program.layout,
-                    vertex={"module": program.module, "entry_point": "vs_fullscreen"},
+            compares = {"fs_sky": "greater-equal", "fs_water": "less"}
+            program.pipelines[key] = {
+                entry: self.device.create_render_pipeline(
+                    label=f"composite {entry} ({geometry})", layout=program.layout,
+                    vertex={"module": program.module, "entry_point": "vs_view_rays"},
                     fragment={"module": program.module, "entry_point": entry, "constants": constants,
                               "targets": [{"format": self.shared.color_format, "blend": ALPHA_BLEND}]},
                     primitive={"topology": "triangle-list"},
-                    depth_stencil=depth_state(False, compare),
+                    depth_stencil=depth_state(False, compare) if geometry == "grid" else None,
                 )
-                for entry, compare in (("fs_sky", "greater-equal"), ("fs_water", "less"))
-            ]
+                for entry, compare in compares.items()
+            }
         return program.pipelines[key]
 
+    def depth_pipeline(self, program, constants: dict):
+        """Pixel geometry: fs_depth, the depth the frame shows, into an r32float target (read-backs)."""
+        key = ("depth", *sorted(constants.items()))
+        if key not in program.pipelines:
+            program.pipelines[key] = self.device.create_render_pipeline(
+                label="composite fs_depth", layout=program.layout,
+                vertex={"module": program.module, "entry_point": "vs_view_rays"},
+                fragment={"module": program.module, "entry_point": "fs_depth", "constants": constants,
+                          "targets": [{"format": DEPTH_READBACK_FORMAT}]},
+                primitive={"topology": "triangle-list"})
+        return program.pipelines[key]
+
+    def _group(self, program, frame, targets):
+        # Pixel geometry: what lies behind the water is the main pass's depth (objects only).
+        behind = {} if frame.geometry == "grid" else {"scene_depth": targets.read("depth")}
+        return self.surface_group(program, frame, targets, shading=self.buffer, **behind)
+
     def record(self, encoder, frame, targets, timer) -> None:
-        program = self.program_for(frame.surface_model)
+        geometry = frame.geometry
+        program = self.program_for(frame.surface_model, geometry)
         self.device.queue.write_buffer(self.buffer, 0, shading_uniforms(frame).tobytes())
+        depth = {"depth_stencil_attachment": {"view": targets.write("depth"), "depth_read_only": True}} if geometry == "grid" else {}
         rpass = encoder.begin_render_pass(
             color_attachments=[{"view": targets.write("colour"), "load_op": "load", "store_op": "store"}],
-            depth_stencil_attachment={"view": targets.write("depth"), "depth_read_only": True},
-            timestamp_writes=timer.writes(self.name),
+            timestamp_writes=timer.writes(self.name), **depth,
         )
-        rpass.set_bind_group(0, self.surface_group(program, frame, targets, shading=self.buffer))
-        constants = {**frame.surface_model.constants(frame.surface), **layer_constants(frame)}
-        for pipeline in self.pipelines_for(program, constants):
-            rpass.set_pipeline(pipeline)
+        rpass.set_bind_group(0, self._group(program, frame, targets))
+        pipelines = self.pipelines_for(program, pipeline_constants(frame, self.layers), geometry)
+        if geometry == "grid":
+            for pipeline in pipelines.values():
+                rpass.set_pipeline(pipeline)
+                rpass.draw(3)
+        else:
+            first, end = frame.water_rows
+            for entry, rows in (("fs_sky", (0, first)), ("fs_water", (first, end)), ("fs_sky", (end, frame.height))):
+                if rows[1] > rows[0]:
+                    rpass.set_pipeline(pipelines[entry])
+                    rpass.set_scissor_rect(0, rows[0], frame.width, rows[1] - rows[0])
+                    rpass.draw(3)
+        rpass.end()
+
+    def record_depth(self, encoder, frame, targets, view) -> None:
+        """Pixel geometry: the frame's depth (the water's where it is in front, else the objects')
+        into ``view`` (DEPTH_READBACK_FORMAT, screen size), by the very solve fs_water runs, in
+        the same rows (0 elsewhere)."""
+        program = self.program_for(frame.surface_model, "pixel")
+        rpass = encoder.begin_render_pass(color_attachments=[{"view": view, "load_op": "clear", "store_op": "store",
+                                                              "clear_value": (0, 0, 0, 0)}])
+        rpass.set_bind_group(0, self._group(program, frame, targets))
+        rpass.set_pipeline(self.depth_pipeline(program, pipeline_constants(frame, self.layers)))
+        first, end = frame.water_rows
+        if end > first:
+            rpass.set_scissor_rect(0, first, frame.width, end - first)
             rpass.draw(3)
         rpass.end()

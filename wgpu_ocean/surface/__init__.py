@@ -10,7 +10,8 @@ waves, bumps and bounce) and ``spectrum`` (spectrum.py, the FFT sea of the ``spe
                     ``surface_position(rest_xz) -> vec3<f32>`` (the displaced point),
                     ``surface_normal(rest_xz, footprint)`` (unit upward normal, detail finer than
                     ``footprint`` world units faded out), ``surface_probe(rest_xz) -> SurfaceProbe``
-                    (the point and its exact tangents d/d(rest x), d/d(rest z)) and
+                    (the point and its exact tangents d/d(rest x), d/d(rest z), common.wgsl:
+                    what the per-pixel solve's Newton steps need) and
                     ``surface_whitecaps(rest_xz, footprint) -> f32`` (foam coverage 0..1)
     ``bindings``    what the chunk reads (bindings.Bindings); a pass that includes the chunk adds them
     ``has_whitecaps``  whether surface_whitecaps can be above 0 (the whitecaps layer is compiled out if not)
@@ -26,13 +27,15 @@ waves, bumps and bounce) and ``spectrum`` (spectrum.py, the FFT sea of the ``spe
     position whose displaced point lies over xz), ``height_above(xz, iterations)``;
     bounds: ``vertical`` and ``horizontal`` (how far the surface reaches from y = 0 and sideways
     from its rest position), ``height_range`` (lo, hi), ``height_slope`` (max |dh/dx| along any
-    direction) and ``horizontal_gain`` (max |dD/dx|, below 1 unless crests loop);
+    direction) and ``horizontal_gain`` (max |dD/dx|, below 1 unless crests loop): the per-pixel
+    solve's (wgsl/ray_surface.wgsl through Frame.surface_bounds) and the float64 first crossings'
+    (reference.py);
     ``footprint_fields(rest_xz, half_size, transfer)``: the eight fields (spectrum.FIELDS)
     averaged over a rectangle, each oscillation e^{i nu t} they are made of multiplied by
     ``transfer(nu)`` first (floating.py: a floating object's response);
     ``uniforms()``: the model's block.
 
-The projected grid's slab, ``Renderer.eye_under_water``, floating objects, the read-back tests and
+The projected grid's slab, the per-pixel solve, ``Renderer.eye_under_water``, floating objects, the read-back tests and
 the bench's geometric error all go through these, never through a wave type.
 """
 
@@ -51,12 +54,17 @@ from .spectrum import SpectrumState
 class SurfaceState(Protocol):
     vertical: float
     horizontal: float
+    height_range: tuple[float, float]
+    height_slope: float
+    horizontal_gain: float
 
     def positions(self, rest_xz: np.ndarray) -> np.ndarray: ...
 
     def normals(self, rest_xz: np.ndarray) -> np.ndarray: ...
 
-    def rest_under(self, xz: np.ndarray) -> np.ndarray: ...
+    def rest_under(self, xz: np.ndarray, start: np.ndarray | None = None, iterations: int = 40) -> np.ndarray: ...
+
+    def uniforms(self) -> np.ndarray: ...
 
     def height_above(self, xz: np.ndarray, iterations: int = 40) -> np.ndarray: ...
 

@@ -64,11 +64,12 @@ class SpectrumState:
         d = self.model.displacement_at(self._world(rest), self.t)
         return np.stack([rest[:, 0] + d[:, 0], d[:, 1], rest[:, 1] + d[:, 2]], axis=1)
 
-    def rest_under(self, xz, iterations: int = REST_ITERATIONS) -> np.ndarray:
+    def rest_under(self, xz, start=None, iterations: int = REST_ITERATIONS) -> np.ndarray:
         """The rest positions whose displaced points lie over camera-relative xz (N, 2): the sideways
-        shift inverted by fixed point (unique while horizontal_gain < 1, where crests do not fold)."""
+        shift inverted by fixed point from ``start`` (else xz; unique while horizontal_gain < 1,
+        where crests do not fold)."""
         xz = np.atleast_2d(np.asarray(xz, dtype=np.float64))
-        rest = xz.copy()
+        rest = xz.copy() if start is None else np.array(start, dtype=np.float64)
         if self.model.params.choppiness == 0.0:
             return rest
         for _ in range(iterations):
@@ -78,7 +79,7 @@ class SpectrumState:
 
     def height_above(self, xz, iterations: int = REST_ITERATIONS) -> np.ndarray:
         """Surface height over camera-relative horizontal positions xz (N, 2)."""
-        return self.positions(self.rest_under(xz, iterations))[:, 1]
+        return self.positions(self.rest_under(xz, iterations=iterations))[:, 1]
 
     def normals(self, rest_xz) -> np.ndarray:
         """Upward unit normals (N, 3) at camera-relative rest positions, exact."""
