@@ -187,7 +187,10 @@ def test_sigterm_keeps_whole_frames(scene_file, tmp_path):
     assert process.returncode == 130, err
     written = sorted(frames.glob("*.png"))
     assert 3 <= len(written) < 400
-    assert f"{len(written)} of 400 frames are written" in err.strip().splitlines()[-1]
+    # One line says what is left (read among all of stderr: under load a late progress-bar
+    # refresh may follow it).
+    interrupted = [line for line in err.splitlines() if "wgpu-ocean: interrupted:" in line]
+    assert len(interrupted) == 1 and f"{len(written)} of 400 frames are written" in interrupted[0], err
     assert all(iio.imread(p).shape == (64, 64, 3) for p in written)
     assert [p for p in frames.iterdir() if not p.name.endswith(".png")] == [], "no temporary file left"
 
