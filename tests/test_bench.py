@@ -45,7 +45,7 @@ def test_bench_geometry_sweep_and_grid_comparison(tmp_path, capsys, monkeypatch)
     from wgpu_ocean.bench import sweeps
 
     key, values = sweeps.SWEEPS["geometry"]
-    assert values[-1] == "pixel 64" and {"grid 513", "pixel 32"} <= set(values)
+    assert values[-1] == "pixel 128" and {"grid 513", "pixel 64"} <= set(values)
     monkeypatch.setitem(sweeps.SWEEPS, "geometry", (key, ["grid 65", "grid 129", "pixel 8", "pixel 32", "pixel 64"]))
     out = tmp_path / "sweep.json"
     assert cli.main(["bench", "--size", "48x48", "--frames", "1", "--warmup", "0", "--sweep", "geometry",

@@ -107,9 +107,9 @@ class Solve:
 
 
 def test_default_view(renderer, readback):
-    """Default waves with their bumps: p90 0.001 px, max 24 px (a crest tip 16 rows below the horizon)."""
+    """Default waves with their bumps: p90 0.001 px, max 19 px (a crest tip near the horizon)."""
     solve = Solve(renderer, readback, default_scene(), lattice(32))
-    solve.check(max_px=50.0)
+    solve.check(max_px=30.0)
     assert solve.near_max() < NEAR_MAX_PX
     # The rest position is where the surface meets the ray: what the composite shades.
     both = solve.water & solve.hit
@@ -126,17 +126,18 @@ def test_default_view(renderer, readback):
 
 
 def test_rows_below_the_horizon(renderer, readback):
-    """Level camera, 32 to 96 rows below the horizon (rays 40 to 130 units long): p90 0.007 px, max 24 px."""
+    """Level camera, 32 to 96 rows below the horizon (rays 40 to 130 units long): p90 0.005 px, max 6.2 px."""
     scene = default_scene()
     solve = Solve(renderer, readback, scene, below_horizon(Camera.from_params(scene.camera, 1.0), [32, 48, 64, 96]))
-    solve.check(max_px=40.0)
+    solve.check(max_px=12.0)
 
 
 # Nearer the horizon rays graze the waves for hundreds of units and meet them first at crest tips
-# the march steps over: 1 to 16 rows below it, median 1.8 px, p90 11.5 px, max 30 px (32 probes;
-# 16: median 6.5, p90 26). This misses the issue's 0.25 px; the 513 projected grid has p90 21 px there.
-HORIZON_MEDIAN_PX = 2.5
-HORIZON_P90_PX = 15.0
+# the march steps over: 1 to 16 rows below it, median 0.62 px, p90 10.1 px, max 29 px (64 probes;
+# 32: median 2.8, p90 13.9; 16: median 6.5, p90 26). This misses the issue's 0.25 px; the 513
+# projected grid has p90 21 px there.
+HORIZON_MEDIAN_PX = 1.0
+HORIZON_P90_PX = 13.0
 
 
 def test_horizon(renderer, readback):
@@ -158,13 +159,13 @@ def test_straight_down_and_up(renderer, readback, pitch):
 
 @pytest.mark.parametrize("offset", [0.01, -0.01])
 def test_eye_a_hair_above_and_below_the_surface(renderer, readback, offset):
-    """The eye inside the slab, 0.01 above or below the surface: p90 0.002 px both, max 168 and 188 px.
-    0.5 % of the rays, rising slowly from the eye, pass through a crest tip the march steps over."""
+    """The eye inside the slab, 0.01 above or below the surface: p90 0.001 and 0.002 px, max 91 and 16 px.
+    0.6 and 0.4 % of the rays, rising slowly from the eye, pass through a crest tip the march steps over."""
     scene = default_scene()
     height = surface_height_at_camera(renderer, scene) + offset
     scene = apply_overrides(scene, [f"camera.position=0,{height},70"])
     solve = Solve(renderer, readback, scene, lattice(32))
-    solve.check(max_px=250.0, agree=0.98)
+    solve.check(max_px=150.0, agree=0.98)
     assert solve.water.any() and (~solve.water).any()
 
 
@@ -174,10 +175,9 @@ def test_eye_a_hair_above_and_below_the_surface(renderer, readback, offset):
     ["time=10000000"],
 ], ids=["eye at y 1e4", "x 1e6", "t 1e7"])
 def test_far_eye_far_position_late_time(renderer, readback, overrides):
-    """p90 0.010, 0.001 and 0.001 px; max 0.03, 44 and 7 px (at x = 1e6 a ray 10 degrees down
-    steps over a bump's crest 3 units long: the march's ray_slope is below that bump's slope)."""
+    """p90 0.009, 0.001 and 0.001 px; max 0.02, 0.12 and 4.1 px."""
     solve = Solve(renderer, readback, apply_overrides(default_scene(), overrides), lattice())
-    solve.check(max_px=60.0)
+    solve.check(max_px=10.0)
 
 
 def test_high_eye_at_the_horizon(renderer, readback):
@@ -188,9 +188,9 @@ def test_high_eye_at_the_horizon(renderer, readback):
 
 
 def test_waves_at_the_looping_limit(renderer, readback):
-    """Four waves at steepness 1 (sum Q / N = 1: cusps), looking 60 degrees down: p90 0.0004 px,
-    max 4.5 px; near the cusps Newton's inversion of the horizontal shift is poor and 1.6 % of the
-    rays stop up to a few hundredths of a unit off the crossing."""
+    """Four waves at steepness 1 (sum Q / N = 1: cusps), looking 60 degrees down: p90 0.0000 px,
+    max 0.06 px, bounded at 10 (near the cusps Newton's inversion of the horizontal shift is poor:
+    at 32 probes and a bolder march, 4.5 px)."""
     assert sum(w.q * w.amplitude * w.frequency for w in wavemath.prepare(apply_overrides(default_scene(), LOOPING).waves)) \
         == pytest.approx(1.0)
     scene = apply_overrides(default_scene(), LOOPING + ["camera.pitch=-60"])
@@ -298,5 +298,6 @@ def test_an_object_in_front_ends_the_search(renderer, readback):
     free = readback.hits(scene, camera.local_position, dirs, t_near, height=HEIGHT)
     beyond = readback.hits(scene, camera.local_position, dirs, t_near, height=HEIGHT, t_far=np.maximum(exact, free[1]) * 1.05)
     short = readback.hits(scene, camera.local_position, dirs, t_near, height=HEIGHT, t_far=np.minimum(exact, free[1]) * 0.95)
-    assert free[0].all() and beyond[0].all() and np.allclose(beyond[1], exact, rtol=1e-4)
+    # The solve stops within ray_tolerance (0.8) pixel footprints: 1.1e-3 of the distance at 1024.
+    assert free[0].all() and beyond[0].all() and np.allclose(beyond[1], exact, rtol=1.5e-3)
     assert not short[0].any()

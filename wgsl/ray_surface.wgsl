@@ -23,14 +23,14 @@
 // in lock step (blocks 4 pixels wide, measured), and runs both sides of an `if` for all of them.
 
 // Probes in all, marching and refining (the composite sets water.ray_steps).
-override ray_steps: u32 = 32u;
+override ray_steps: u32 = 64u;
 // Probes kept for refining: the march gives up and jumps to the slab's far side this many probes
 // before the end.
 override ray_refine_steps: u32 = 4u;
 // The march's optimism: it steps as if the surface rose towards the ray no faster than this slope,
 // the clearance over that rate (sphere tracing with a guessed bound). Lower steps farther and
 // risks stepping over a crest tip the ray grazes.
-override ray_slope: f32 = 0.1;
+override ray_slope: f32 = 0.2;
 // Rays steeper than this (down over across) start where they meet the surface's mean level, near
 // their one crossing, instead of where they enter the slab.
 override ray_steep: f32 = 0.4;

@@ -22,7 +22,7 @@ from .harness import read_image, render_frame, time_alternating, time_frames
 SWEEPS = {
     "grid": ("water.grid", [65, 129, 257, 513, 1025]),
     "geometry": ("water.geometry", ["grid 129", "grid 257", "grid 513", "grid 1025",
-                                    "pixel 8", "pixel 12", "pixel 16", "pixel 24", "pixel 32", "pixel 64"]),
+                                    "pixel 8", "pixel 12", "pixel 16", "pixel 24", "pixel 32", "pixel 64", "pixel 128"]),
     "cubemap": ("sky.cubemap_size", [64, 128, 256, 512, 1024, 2048]),
     "local_scale": ("water.local_scale", [0.25, 0.5, 0.75, 1.0]),
     "waves": ("active waves", [0, 1, 2, 3, 4]),

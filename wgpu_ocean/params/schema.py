@@ -86,8 +86,8 @@ class WaterParams:
                           "surface in the composite) or grid (the projected grid drawn as triangles, the original's way)",
                           choices=("pixel", "grid"))
     grid: int = param(513, "projected-grid vertices per side (water.geometry = grid)", 2, 2049)
-    ray_steps: int = param(32, "probes per pixel of the per-pixel solve at most, marching and refining (water.geometry "
-                           "= pixel; 32: see README, Speed and accuracy)", 4, 256)
+    ray_steps: int = param(64, "probes per pixel of the per-pixel solve at most, marching and refining (water.geometry "
+                           "= pixel; 64: see README, Speed and accuracy)", 4, 256)
     animate: bool = param(True, "advance wave time and bounce in the viewer")
     local_scale: float = param(0.5, "resolution scale of the local reflection/refraction targets (0.5: under 1/255 RMSE, see README)", 0.25, 1.0)
     vertex_normals: bool = param(False, "the original's normals: finite differences of neighbouring grid vertices "
