@@ -17,8 +17,8 @@ PASSES = (
     SkyCubePass,                              # sky_cube          when the sky or fog changed
     LocalPass.variant("reflection"),          # local_reflection  when an object rises above the water
     LocalPass.variant("refraction"),          # local_refraction  when an object reaches below it
-    DepthPrepass,                             # scene_depth       when there are objects
-    MainPass,                                 # colour, water_surface, depth: the objects and the water grid
+    DepthPrepass,                             # scene_depth       when there are objects and the grid draws the water
+    MainPass,                                 # colour, water_surface, depth: the objects (and the water grid)
     CompositePass,                            # colour: the water's layers and the sky, once per pixel
     TargetViewPass,                           # colour: a target instead of the frame (target views)
 )
