@@ -306,36 +306,3 @@ def test_pixel_and_grid_geometry_put_the_same_things_in_front(renderer, box_obj)
     difference = np.abs(shown["grid"] - shown["pixel"]).max(axis=2)
     assert difference.mean() < 0.5 and np.mean(difference > 16) < 0.005, (difference.mean(), np.mean(difference > 16))
 
-
-def test_terrain_levels_follow_the_screen_space_error(renderer, monkeypatch):
-    """The terrain's coarser levels: exact on a plane, errors growing with the step, drawn only
-    where the error is under LEVEL_ERROR_PX pixels of the target: in the default view nowhere
-    (identical frame), from 350 units away in the half-size local targets (under 1/255 RMSE)."""
-    from wgpu_ocean.bench.sweeps import image_error
-    from wgpu_ocean.meshes import heightfield_geometry, terrain_geometry
-    from wgpu_ocean.passes import objects
-
-    c = np.linspace(0.0, 1.0, 65)
-    plane = heightfield_geometry(c[None, :] + 2.0 * c[:, None])
-    assert [step for step, _, _ in plane.levels] == [1, 2, 4] and max(e for _, _, e in plane.levels) < 1e-12
-    levels = terrain_geometry(7, 257).levels
-    errors = [e for _, _, e in levels]
-    assert errors[0] == 0.0 and errors == sorted(errors) and [len(i) for _, i, _ in levels] == [6 * 256**2 // 4**k for k in range(4)]
-
-    def frame(scene, error_px):
-        monkeypatch.setattr(objects, "LEVEL_ERROR_PX", error_px)
-        image = renderer.render(scene)[..., :3]
-        drawn = {name: renderer.objects.slots[0][1].level(scene.terrain.height, renderer.objects.distances[0],
-                                                             pixel)[1]
-                 for name, pixel in (("main", 2 * math.tan(math.radians(72) / 2) / SIZE),
-                                     ("local", 2 * math.tan(math.radians(72) / 2) / (SIZE * 0.5)))}
-        return image, drawn
-
-    near = default_scene()
-    image, drawn = frame(near, objects.LEVEL_ERROR_PX)
-    assert drawn == {"main": len(levels[0][1]), "local": len(levels[0][1])}
-    assert (image == frame(near, 0.0)[0]).all()
-    far = apply_overrides(default_scene(), ["camera.position=0,15,400", "camera.pitch=-3"])
-    image, drawn = frame(far, 0.5 * SIZE / 1024)  # the 1024 frame's choice, at this test's size
-    assert drawn["local"] < drawn["main"] <= len(levels[0][1])
-    assert image_error(image, frame(far, 0.0)[0])["rmse"] < 1.0 / 255

@@ -13,6 +13,7 @@ back faces stays right.
 from __future__ import annotations
 
 import collections
+import dataclasses
 import os
 import stat
 from dataclasses import dataclass
@@ -23,16 +24,21 @@ from . import assets
 from .floating import float_pose
 from .obj import ObjError, read_obj
 from .params import ParamError
-from .vertex_order import grid_cells, grid_stride
+from .vertex_order import grid_stride
 
 TERRAIN_KEY = "terrain"
 OBJ_KEY = "obj"
 MAX_OBJ_BYTES = 2**30  # about 20 million triangles; a larger file (or a device such as /dev/zero) is refused
 SPARE_MESHES = 4  # meshes kept besides the scene's, so switching back (a seed, a file) is free
 # The heightfield's levels of detail: every k-th vertex each way, drawn from the same vertices (an
-# index buffer a level); a level is kept while it has at least MIN_LEVEL_CELLS cells a side.
+# index buffer a level).
 LEVEL_STEPS = (1, 2, 4, 8)
-MIN_LEVEL_CELLS = 16
+# The heightfield is drawn in square tiles of this many cells a side (the last row and column of
+# tiles take what is left), so that each pass draws only the tiles it can see, on its side of the
+# water, each at the level its distance allows (passes/objects.py). A tile keeps every vertex of its
+# border at every level (border cells are fans around their centre vertex), so neighbours drawn at
+# different levels meet without cracks. 33 vertices a row: two rows fit lavapipe's vertex cache.
+TILE_CELLS = 32
 
 
 @dataclass(frozen=True)
@@ -43,8 +49,10 @@ class Geometry:
     normals: np.ndarray  # (n, 3) float64
     indices: np.ndarray  # (m * 3,) uint32, counter-clockwise from outside
     y_extent: tuple[float, float]  # local y range of the drawn vertices (padding excluded)
-    # Coarser ways to draw it (heightfields): (step, indices, largest local height error), finest first.
-    levels: tuple = ()
+    # The ways to draw it, finest first (a mesh from a file: one level of one tile).
+    levels: tuple = ()  # of Level
+    # (tiles, 2, 3): each tile's local box (lowest, highest corner); a mesh from a file is one tile.
+    tiles: np.ndarray | None = None
 
     @property
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
@@ -54,6 +62,22 @@ class Geometry:
     def vertex_data(self) -> np.ndarray:
         """Interleaved float32 (position, normal) rows, as the objects pass reads them."""
         return np.ascontiguousarray(np.hstack([self.positions, self.normals]), dtype=np.float32)
+
+
+@dataclass(frozen=True)
+class Level:
+    """One way to draw a mesh: its triangles tile after tile, each tile's run of them and error."""
+
+    step: int  # every step-th vertex each way (1: all)
+    indices: np.ndarray  # uint32, counter-clockwise from outside
+    runs: np.ndarray  # (tiles, 2) first index and index count of each tile's triangles
+    errors: np.ndarray  # (tiles,) each tile's largest local height error at this level
+
+
+def single_tile(geometry_indices: np.ndarray, positions: np.ndarray) -> tuple[tuple[Level], np.ndarray]:
+    """The one level and one tile (its box) of a mesh that has no coarser ways to be drawn."""
+    level = Level(1, geometry_indices, np.array([[0, len(geometry_indices)]]), np.zeros(1))
+    return (level,), np.stack([positions.min(axis=0), positions.max(axis=0)])[None]
 
 
 IDENTITY = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
@@ -73,7 +97,8 @@ class Placement:
 
 
 def heightfield_geometry(heights: np.ndarray) -> Geometry:
-    """A unit-square grid (x, z in [-0.5, 0.5]) with y = heights; row = z, column = x.
+    """A unit-square grid (x, z in [-0.5, 0.5]) with y = heights; row = z, column = x, in tiles of
+    TILE_CELLS cells at each of LEVEL_STEPS that divides every tile's sides.
 
     Vertex rows are padded to vertex_order.grid_stride (the padding is never drawn)."""
     n = heights.shape[0]
@@ -90,31 +115,74 @@ def heightfield_geometry(heights: np.ndarray) -> Geometry:
     padding = ((0, 0), (0, stride - n), (0, 0))
     positions = np.pad(positions, padding).reshape(-1, 3)
     normals = np.pad(normals, padding, constant_values=0.0).reshape(-1, 3)
-    levels = tuple((step, level_indices(n, stride, step), level_error(h, step)) for step in LEVEL_STEPS
-                   if (n - 1) % step == 0 and (n - 1) // step >= MIN_LEVEL_CELLS)
-    return Geometry(positions, normals, levels[0][1], (float(h.min()), float(h.max())), levels)
+    edges = [*range(0, n - 1, TILE_CELLS), n - 1]
+    spans = [(r0, r1, c0, c1) for r0, r1 in zip(edges, edges[1:]) for c0, c1 in zip(edges, edges[1:])]
+    tiles = np.array([[[c[c0], h[r0:r1 + 1, c0:c1 + 1].min(), c[r0]], [c[c1], h[r0:r1 + 1, c0:c1 + 1].max(), c[r1]]]
+                      for r0, r1, c0, c1 in spans])
+    levels = tuple(tiled_level(h, stride, spans, step) for step in LEVEL_STEPS
+                   if all((r1 - r0) % step == 0 and (c1 - c0) % step == 0 for r0, r1, c0, c1 in spans))
+    return Geometry(positions, normals, levels[0].indices, (float(h.min()), float(h.max())), levels, tiles)
 
 
-def level_indices(n: int, stride: int, step: int) -> np.ndarray:
-    """Triangles of an n x n heightfield (rows ``stride`` ids apart) drawn through every ``step``-th
-    vertex: the cells of the coarse grid, in the vertex-cache order of vertex_order.grid_cells."""
-    m = (n - 1) // step + 1
-    coarse = grid_cells(m, m).astype(np.int64)
-    ids = (coarse // m) * step * stride + (coarse % m) * step
-    a, b, c0, d = ids.T.astype(np.uint32)  # corners (x0, z0), (x1, z0), (x0, z1), (x1, z1)
-    return np.stack([a, c0, b, b, c0, d], axis=1).ravel()
+def tiled_level(h: np.ndarray, stride: int, spans: list, step: int) -> Level:
+    """The level through every ``step``-th vertex of the tiles ``spans`` (first and end row, first
+    and end column of each), tile after tile."""
+    parts = [tile_triangles(stride, span, step) for span in spans]
+    counts = np.array([len(part) for part in parts])
+    errors = np.array([level_error(h[r0:r1 + 1, c0:c1 + 1], step) for r0, r1, c0, c1 in spans])
+    return Level(step, np.concatenate(parts), np.stack([np.cumsum(counts) - counts, counts], axis=1), errors)
+
+
+def tile_triangles(stride: int, span: tuple, step: int) -> np.ndarray:
+    """One tile's triangles through every ``step``-th vertex (rows ``stride`` ids apart), row by row:
+    inner cells split by the diagonal from (x1, z0) to (x0, z1); with step > 1, the cells along the
+    tile's border are fans around their centre vertex through every vertex on that border."""
+    r0, r1, c0, c1 = span
+    rows, cols = (r1 - r0) // step, (c1 - c0) // step
+    triangles = []
+    for i in range(rows):
+        z0, z1 = r0 + i * step, r0 + (i + 1) * step
+        if step == 1:
+            inner = np.arange(cols)
+        else:  # the border fans take the first and last cell, or the whole first and last row
+            inner = np.arange(1, cols - 1) if 0 < i < rows - 1 else np.arange(0)
+        x0 = c0 + inner * step
+        a, b, c, d = z0 * stride + x0, z0 * stride + x0 + step, z1 * stride + x0, z1 * stride + x0 + step
+        triangles.append(np.stack([a, c, b, b, c, d], axis=1).reshape(-1, 3))
+        if step > 1:
+            border = range(cols) if i in (0, rows - 1) else (0, cols - 1)
+            for j in dict.fromkeys(border):
+                triangles.append(border_fan(stride, z0, z1, c0 + j * step, c0 + (j + 1) * step,
+                                            (j == 0, i == rows - 1, j == cols - 1, i == 0)))
+    return np.concatenate(triangles).astype(np.uint32).ravel()
+
+
+def border_fan(stride: int, z0: int, z1: int, x0: int, x1: int, on_border: tuple) -> np.ndarray:
+    """A cell's triangles around its centre vertex, counter-clockwise from +Y, through its corners
+    and every vertex of those of its sides (x0, z1, x1, z0, in that order) on the tile's border."""
+    fine = [1 if edge else x1 - x0 for edge in on_border]
+    ring = ([(z, x0) for z in range(z0, z1, fine[0])] + [(z1, x) for x in range(x0, x1, fine[1])]
+            + [(z, x1) for z in range(z1, z0, -fine[2])] + [(z0, x) for x in range(x1, x0, -fine[3])])
+    ids = np.array([z * stride + x for z, x in ring])
+    centre = np.full(len(ids), (z0 + z1) // 2 * stride + (x0 + x1) // 2)
+    return np.stack([centre, ids, np.roll(ids, -1)], axis=1)
 
 
 def level_error(h: np.ndarray, step: int) -> float:
-    """The largest height difference between the heightfield and its triangles through every
-    ``step``-th vertex (split as level_indices splits them: the diagonal from (x1, z0) to (x0, z1))."""
+    """The largest height difference between the heightfield ``h`` (rows x columns) and its triangles
+    through every ``step``-th vertex, split as tile_triangles splits inner cells (its border fans
+    pass through more of the true heights)."""
     if step == 1:
         return 0.0
-    n = h.shape[0]
-    i = np.arange(n)
-    cell, f = np.minimum(i // step, (n - 1) // step - 1), (i - np.minimum(i // step, (n - 1) // step - 1) * step) / step
-    r, c = np.meshgrid(cell, cell, indexing="ij")
-    v, u = np.meshgrid(f, f, indexing="ij")  # v along rows (z), u along columns (x)
+
+    def cells(count: int):
+        i = np.arange(count)
+        cell = np.minimum(i // step, (count - 1) // step - 1)
+        return cell, (i - cell * step) / step
+
+    (rc, fv), (cc, fu) = cells(h.shape[0]), cells(h.shape[1])
+    r, c = np.meshgrid(rc, cc, indexing="ij")
+    v, u = np.meshgrid(fv, fu, indexing="ij")  # v along rows (z), u along columns (x)
     corner = lambda dr, dc: h[(r + dr) * step, (c + dc) * step]  # noqa: E731
     a, b, c0, d = corner(0, 0), corner(0, 1), corner(1, 0), corner(1, 1)
     lower = u + v <= 1.0
@@ -178,8 +246,9 @@ def load_obj(path: str, where: str = "object") -> Geometry:
         positions, normals, triangles = read_obj(data)
     except ObjError as e:
         raise ParamError(f"{where} = {path!r}: malformed OBJ file ({e})") from e
-    return Geometry(positions, normals, triangles.astype(np.uint32).ravel(),
-                    (float(positions[:, 1].min()), float(positions[:, 1].max())))
+    indices = triangles.astype(np.uint32).ravel()
+    return Geometry(positions, normals, indices, (float(positions[:, 1].min()), float(positions[:, 1].max())),
+                    *single_tile(indices, positions))
 
 
 class LruCache:
@@ -226,9 +295,9 @@ class GeometryCache(LruCache):
 
 
 def reversed_winding(geometry: Geometry) -> Geometry:
-    return Geometry(geometry.positions, geometry.normals, geometry.indices.reshape(-1, 3)[:, ::-1].ravel().copy(),
-                    geometry.y_extent, tuple((step, indices.reshape(-1, 3)[:, ::-1].ravel().copy(), error)
-                                             for step, indices, error in geometry.levels))
+    flip = lambda indices: indices.reshape(-1, 3)[:, ::-1].ravel().copy()  # noqa: E731
+    return dataclasses.replace(geometry, indices=flip(geometry.indices), levels=tuple(
+        dataclasses.replace(level, indices=flip(level.indices)) for level in geometry.levels))
 
 
 def scene_placements(scene, cache: GeometryCache, surface=None, origin=None) -> list[Placement]:

@@ -179,7 +179,9 @@ class Renderer:
         camera = self.camera(scene)
         model = self.surface_for(scene)
         state = model.prepare(scene, camera, pixel_angle=camera.pixel_angle(self.height))
-        self.objects.update(scene, camera.origin, state)
+        underwater = self.eye_under_water(scene, camera, state)
+        # From above, what lies below the water's lowest point is seen only through the water.
+        self.objects.update(scene, camera, state, None if underwater else state.height_range[0])
         # The water's wireframe is the projected grid's triangles: showing it draws the grid.
         geometry = "grid" if "water" in self.wireframe else scene.water.geometry
         return Frame(
@@ -187,7 +189,7 @@ class Renderer:
             wireframe=frozenset(self.wireframe), surface_model=model, surface=state, geometry=geometry,
             corners=grid_corners(camera, state.vertical, self.height, state.horizontal) if geometry == "grid" else None,
             water_rows=camera.rows_meeting_slab(self.height, *state.height_range),
-            underwater=self.eye_under_water(scene, camera, state),
+            underwater=underwater,
             has_objects=bool(self.objects.placements), objects_above_water=self.objects.any_above_water,
             objects_below_water=self.objects.any_below_water,
         )

@@ -2,7 +2,7 @@
 the water G-buffer.
 
 Reads: the frame uniforms, the objects' placements, the surface model. Writes: ``colour`` (the
-objects), ``water_surface`` (the G-buffer: the water's rest position per pixel) and ``depth``
+objects), ``water_surface`` (grid geometry: the G-buffer, the water's rest position per pixel) and ``depth``
 (reversed-Z, cleared to 0 = infinitely far) of both. Runs: whenever the frame shows the scene (not
 a target view). One render pass because objects and water share the depth test; the sky and the
 water's shading come after, in the composite (composite.py). Where each pixel solves its water
@@ -37,17 +37,18 @@ class MainPass(Pass):
         self.water = WaterGrid(shared)
 
     def record(self, encoder, frame, targets, timer) -> None:
+        grid = frame.geometry == "grid"
+        colour = {"view": targets.write("colour"), "load_op": "clear", "store_op": "store", "clear_value": (0, 0, 0, 1)}
+        # Only the grid writes the G-buffer: per-pixel water leaves it out (clearing 16 bytes a pixel for nothing).
+        surface = {"view": targets.write("water_surface"), "load_op": "clear", "store_op": "store",
+                   "clear_value": (NO_WATER, 0, 0, 0)}
         rpass = encoder.begin_render_pass(
-            color_attachments=[
-                {"view": targets.write("colour"), "load_op": "clear", "store_op": "store", "clear_value": (0, 0, 0, 1)},
-                {"view": targets.write("water_surface"), "load_op": "clear", "store_op": "store",
-                 "clear_value": (NO_WATER, 0, 0, 0)},
-            ],
+            color_attachments=[colour, surface] if grid else [colour],
             depth_stencil_attachment={"view": targets.write("depth"), "depth_load_op": "clear",
                                       "depth_store_op": "store", "depth_clear_value": 0.0},
             timestamp_writes=timer.writes(self.name),
         )
-        self.shared.objects.draw(rpass, "main", frame.wireframe, pixel_size(frame))
-        if frame.geometry == "grid":
+        self.shared.objects.draw(rpass, "main", frame.wireframe, pixel_size(frame), water_surface=grid)
+        if grid:
             self.water.draw(rpass, frame, targets, "water" in frame.wireframe)
         rpass.end()

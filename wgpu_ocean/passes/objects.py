@@ -2,10 +2,12 @@
 
 Reads: meshes.Placement list for this frame, the frame uniforms. Writes nothing by itself: its
 ``draw(rpass, variant, pixel=...)`` records into a pass that local.py, depth_prepass.py or main.py
-begins. A heightfield is drawn at the coarsest of its levels (meshes.LEVEL_STEPS) whose largest
-height error, seen from the eye at the mesh's nearest point, stays under LEVEL_ERROR_PX pixels of
-the target drawn (``pixel``: a pixel's size at unit distance there): the local targets, a fraction
-of the screen, and far terrain take coarser ones.
+begins. A mesh is drawn tile by tile (meshes.TILE_CELLS; a mesh from a file is one tile): only the
+tiles inside the view and, for the local passes, on their side of the water (lavapipe shades and
+sets up every triangle it is given, on one thread, visible or not), each at the coarsest of its
+levels (meshes.LEVEL_STEPS) whose largest height error, seen from the eye at the tile's nearest
+point, stays under LEVEL_ERROR_PX pixels of the target drawn (``pixel``: a pixel's size at unit
+distance there): the local targets, a fraction of the screen, and far tiles take coarser ones.
 One shader (wgsl/objects.wgsl), four pipelines:
 
     main         lit and fogged, depth tested and written
@@ -46,6 +48,10 @@ VERTEX_LAYOUT = {
 UNIFORM = wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST
 # A coarser level of a heightfield is drawn where its height error is under this many pixels.
 LEVEL_ERROR_PX = 0.5
+# Where the eye sees a tile only through the water (the refraction target; in the main pass the
+# tiles below the water's lowest point, seen from above) terrain.through_water_error pixels are
+# allowed instead: the water shows them under its tint, by the depth behind it, mixed by clarity,
+# so their error shows far less (`wgpu-ocean bench --sweep terrain`, bench/results/sweep_terrain.md).
 # Group 0: what a draw variant shares; group 1: one mesh's placement.
 PASS_BINDINGS = Bindings(uniform("frame", "Frame"), uniform("pass_info", "ObjectPass"), visibility=VERTEX | FRAGMENT)
 MODEL_BINDINGS = Bindings(uniform("model", "Model"), group=1, visibility=VERTEX | FRAGMENT)
@@ -64,18 +70,13 @@ def clip_defines(hardware: bool) -> dict[str, str]:
 class _GpuMesh:
     def __init__(self, device, geometry):
         self.vertices = device.create_buffer_with_data(data=geometry.vertex_data(), usage=wgpu.BufferUsage.VERTEX)
-        # (index buffer, index count, largest local height error), finest first.
-        self.levels = [(device.create_buffer_with_data(data=indices, usage=wgpu.BufferUsage.INDEX), len(indices), error)
-                       for _, indices, error in geometry.levels or ((1, geometry.indices, 0.0),)]
-
-    def level(self, height_scale: float, distance: float, pixel: float | None):
-        """(index buffer, count) of the coarsest level within LEVEL_ERROR_PX at ``distance``."""
-        chosen = self.levels[0]
-        if pixel is not None:
-            for level in self.levels[1:]:
-                if level[2] * abs(height_scale) <= LEVEL_ERROR_PX * distance * pixel:
-                    chosen = level
-        return chosen[:2]
+        self.index_buffers = [device.create_buffer_with_data(data=level.indices, usage=wgpu.BufferUsage.INDEX)
+                              for level in geometry.levels]
+        self.levels = geometry.levels
+        lo, hi = geometry.tiles[:, 0], geometry.tiles[:, 1]
+        # (tiles, 8, 3): each tile's box corners, local.
+        self.corners = np.stack([np.where(np.array(bits, dtype=bool), hi, lo)
+                                 for bits in np.ndindex(2, 2, 2)], axis=1)
 
 
 class SceneObjects:
@@ -103,11 +104,15 @@ class SceneObjects:
         self.gpu_meshes = LruCache(SPARE_MESHES)  # _GpuMesh by placement key
         self.slots = []  # (placement, gpu mesh, model buffer, model bind group), in draw order
         self.placements = []
-        self.distances = []  # per slot: how near the eye comes to it (level of detail)
+        self.tile_corners = []
+        self.view_proj, self.eye, self.near = np.eye(4), np.zeros(3), 1.0
+        self.water_below, self.through_water_px = None, LEVEL_ERROR_PX
+        self.triangles = {}  # by variant: how many the last draw of it recorded (the bench's sweep)
 
-    def pipeline(self, variant: str, wireframe: bool = False):
-        """The pipeline of one draw variant; built on first use, then reused every frame."""
-        key = (variant, wireframe)
+    def pipeline(self, variant: str, wireframe: bool = False, water_surface: bool = False):
+        """The pipeline of one draw variant (``water_surface``: the main pass has the water grid's
+        G-buffer attached too); built on first use, then reused every frame."""
+        key = (variant, wireframe, water_surface)
         if key not in self.pipelines:
             _, side, front_face = VARIANTS[variant]
             primitive = {"topology": "triangle-list", "cull_mode": "back", "front_face": front_face}
@@ -115,7 +120,7 @@ class SceneObjects:
                 primitive = {**primitive, "cull_mode": "none", "polygon_mode": "Line"}  # "Line", as wgpu-py maps it
             fragment = None
             if variant != "depth":
-                fragment = {"module": self.module, "entry_point": "fs_main", "targets": self._targets(variant),
+                fragment = {"module": self.module, "entry_point": "fs_main", "targets": self._targets(variant, water_surface),
                             "constants": {"discard_clip": float(side != 0.0 and not self.hardware_clip)}}
             self.pipelines[key] = self.device.create_render_pipeline(
                 label=f"objects {variant}", layout=self.layout,
@@ -124,16 +129,18 @@ class SceneObjects:
             )
         return self.pipelines[key]
 
-    def _targets(self, variant: str) -> list[dict]:
+    def _targets(self, variant: str, water_surface: bool) -> list[dict]:
         if variant == "main":
-            return main_targets(self.color_format, "color")
+            return main_targets(self.color_format, "color") if water_surface else [{"format": self.color_format}]
         return [{"format": LOCAL_COLOR_FORMAT}]
 
     # -- per frame -----------------------------------------------------------------------------
 
-    def update(self, scene, origin: np.ndarray, surface=None) -> None:
+    def update(self, scene, camera, surface=None, water_below: float | None = None) -> None:
         """Sync the mesh list with the scene (new buffers only when it changed), write placements;
-        floating objects ride ``surface`` (the frame's SurfaceState)."""
+        floating objects ride ``surface`` (the frame's SurfaceState). ``water_below``: the height
+        under which everything is seen only through the water (None: the eye is in it)."""
+        origin = camera.origin
         placements = scene_placements(scene, self.cache, surface, origin)
         if [p.key for p in placements] != [p.key for p, *_ in self.slots]:
             self.slots = []
@@ -146,11 +153,15 @@ class SceneObjects:
             self.gpu_meshes.trim(in_use)
             self.cache.trim(in_use)
         self.placements = placements
-        self.distances = []
-        eye = np.array([0.0, scene.camera.position[1], 0.0])
-        for p, (_, _, buffer, _) in zip(placements, self.slots):
+        self.view_proj = camera.view_projection()
+        self.eye = camera.local_position
+        self.near = camera.near
+        self.water_below = water_below
+        self.through_water_px = scene.terrain.through_water_error
+        self.tile_corners = []  # per slot: its tiles' box corners, camera-relative world
+        for p, (_, mesh, buffer, _) in zip(placements, self.slots):
             self.device.queue.write_buffer(buffer, 0, model_uniforms(p, scene, origin).tobytes())
-            self.distances.append(max(nearest_distance(p, origin, eye), scene.camera.near))
+            self.tile_corners.append(world_corners(p, mesh.corners, origin))
 
     @property
     def any_above_water(self) -> bool:
@@ -160,30 +171,76 @@ class SceneObjects:
     def any_below_water(self) -> bool:
         return any(p.y_range[0] < 0.0 for p in self.placements)
 
-    def draw(self, rpass, variant: str, wireframe: frozenset = frozenset(), pixel: float | None = None) -> None:
-        """Record every mesh in ``variant``; ``pixel``: a pixel's size at unit distance in the target
-        drawn, which picks each heightfield's level (None: the finest)."""
-        for (placement, mesh, _, group), distance in zip(self.slots, self.distances):
+    def draw(self, rpass, variant: str, wireframe: frozenset = frozenset(), pixel: float | None = None,
+             water_surface: bool = False) -> None:
+        """Record every mesh in ``variant``: the tiles in its view, on its side of the water, each at
+        its level; ``pixel``: a pixel's size at unit distance in the target drawn (None: the finest);
+        ``water_surface``: the main pass has the water G-buffer attached."""
+        self.triangles[variant] = 0
+        for (placement, mesh, _, group), corners in zip(self.slots, self.tile_corners):
+            runs = self.runs(placement, mesh, corners, variant, pixel)
+            self.triangles[variant] += sum(count for _, _, count in runs) // 3
+            if not runs:
+                continue
             kind = "terrain" if placement.color is None else "objects"
-            rpass.set_pipeline(self.pipeline(variant, variant == "main" and kind in wireframe))
+            rpass.set_pipeline(self.pipeline(variant, variant == "main" and kind in wireframe, water_surface))
             rpass.set_bind_group(0, self.pass_groups[variant])
             rpass.set_bind_group(1, group)
             rpass.set_vertex_buffer(0, mesh.vertices)
-            indices, count = mesh.level(placement.scale[1], distance, pixel)
-            rpass.set_index_buffer(indices, wgpu.IndexFormat.uint32)
-            rpass.draw_indexed(count)
+            bound = None
+            for level, first, count in runs:
+                if level != bound:
+                    rpass.set_index_buffer(mesh.index_buffers[level], wgpu.IndexFormat.uint32)
+                    bound = level
+                rpass.draw_indexed(count, 1, first)
+
+    def runs(self, placement, mesh, corners: np.ndarray, variant: str, pixel: float | None) -> list[tuple[int, int, int]]:
+        """(level, first index, index count) of the draws of one mesh in ``variant``: its tiles in
+        view, each at the coarsest level whose height error, at the tile's nearest point to the eye,
+        stays under LEVEL_ERROR_PX pixels (terrain.through_water_error where only the water shows it);
+        neighbouring tiles of one level in one draw."""
+        scale, side, _ = VARIANTS[variant]
+        world = corners * np.asarray(scale)
+        shown = in_view(world, self.view_proj)
+        if side:
+            shown &= (corners[..., 1] * side).max(axis=1) > 0.0
+        level = np.zeros(len(corners), dtype=int)
+        if pixel is not None and len(mesh.levels) > 1:
+            lo, hi = world.min(axis=1), world.max(axis=1)
+            distance = np.maximum(np.linalg.norm(np.maximum(np.maximum(lo - self.eye, self.eye - hi), 0.0), axis=1),
+                                  self.near)
+            through_water = np.zeros(len(corners), dtype=bool)
+            if self.water_below is not None:
+                through_water |= variant == "refraction"
+                through_water |= (variant in ("main", "depth")) & (corners[..., 1].max(axis=1) < self.water_below)
+            tolerance = np.where(through_water, self.through_water_px, LEVEL_ERROR_PX)
+            allowed = tolerance * distance * pixel / abs(placement.scale[1] * scale[1])
+            for k, coarser in enumerate(mesh.levels[1:], start=1):
+                level = np.where(coarser.errors <= allowed, k, level)
+        runs = []
+        for tile in np.flatnonzero(shown):
+            first, count = mesh.levels[level[tile]].runs[tile]
+            if runs and runs[-1][0] == level[tile] and runs[-1][1] + runs[-1][2] == first:
+                runs[-1] = (runs[-1][0], runs[-1][1], runs[-1][2] + count)
+            else:
+                runs.append((int(level[tile]), int(first), int(count)))
+        return runs
 
 
-def nearest_distance(placement, origin: np.ndarray, eye: np.ndarray) -> float:
-    """How near the eye (camera-relative) comes to a heightfield's box (its unit square scaled; a
-    mesh with one level never asks), mirrored or squashed copies included (its y range widened to
-    +-its reach)."""
+def world_corners(placement, corners: np.ndarray, origin: np.ndarray) -> np.ndarray:
+    """A mesh's tile corners (tiles, 8, 3) in camera-relative world space, as vs_main places them."""
     anchor = np.asarray(placement.anchor, dtype=np.float64) - origin
-    half = 0.5 * np.abs(np.asarray(placement.scale, dtype=np.float64))
-    reach = max(abs(placement.y_range[0]), abs(placement.y_range[1]))
-    lo = np.array([anchor[0] - half[0], -reach, anchor[2] - half[2]])
-    hi = np.array([anchor[0] + half[0], reach, anchor[2] + half[2]])
-    return float(np.linalg.norm(np.maximum(np.maximum(lo - eye, eye - hi), 0.0)))
+    rotation = np.asarray(placement.rotation, dtype=np.float64)
+    return anchor + (corners * np.asarray(placement.scale, dtype=np.float64)) @ rotation.T
+
+
+def in_view(corners: np.ndarray, view_proj: np.ndarray) -> np.ndarray:
+    """Per box (corners (boxes, 8, 3), camera-relative): False where all its corners lie outside
+    one plane of the view (the four sides, or nearer than the near plane: reversed-Z has no far)."""
+    clip = np.concatenate([corners, np.ones(corners.shape[:-1] + (1,))], axis=-1) @ view_proj.T
+    x, y, z, w = np.moveaxis(clip, -1, 0)
+    outside = [x < -w, x > w, y < -w, y > w, z > w]
+    return ~np.any([o.all(axis=1) for o in outside], axis=0)
 
 
 def model_uniforms(placement, scene, origin: np.ndarray) -> np.ndarray:

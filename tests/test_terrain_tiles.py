@@ -1,0 +1,116 @@
+"""The terrain drawn in tiles (meshes.TILE_CELLS): levels that meet without cracks, only the tiles a
+pass can see, each at the level its screen-space error allows, coarser where only the water shows
+it, and the pictures that follow."""
+
+from __future__ import annotations
+
+import collections
+import numpy as np
+import pytest
+
+from wgpu_ocean.bench.sweeps import image_error
+from wgpu_ocean.gpu import create_context
+from wgpu_ocean.meshes import TILE_CELLS, heightfield_geometry, terrain_geometry
+from wgpu_ocean.params import apply_overrides, default_scene
+from wgpu_ocean.renderer import Renderer
+
+SIZE = 192
+
+
+@pytest.fixture(scope="module")
+def renderer():
+    return Renderer(SIZE, SIZE, ctx=create_context("cpu"))
+
+
+def edge_counts(triangles: np.ndarray) -> collections.Counter:
+    edges = np.sort(np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]]), axis=1)
+    return collections.Counter(map(tuple, edges))
+
+
+def test_levels_are_exact_on_a_plane_and_err_more_with_the_step():
+    c = np.linspace(0.0, 1.0, 65)
+    plane = heightfield_geometry(c[None, :] + 2.0 * c[:, None])
+    assert [level.step for level in plane.levels] == [1, 2, 4, 8]
+    assert max(level.errors.max() for level in plane.levels) < 1e-12
+    levels = terrain_geometry(7, 257).levels
+    assert len(levels[0].runs) == (256 // TILE_CELLS) ** 2
+    worst = [level.errors.max() for level in levels]
+    assert worst[0] == 0.0 and worst == sorted(worst) and worst[1] > 0.0
+    assert [len(level.indices) for level in levels] == sorted((len(level.indices) for level in levels), reverse=True)
+    assert len(levels[0].indices) == 6 * 256**2
+
+
+@pytest.mark.parametrize("resolution", [257, 129, 100])
+def test_tiles_at_any_mix_of_levels_meet_without_cracks(resolution):
+    """Every tile at a different level than its neighbours: each edge inside the heightfield is
+    shared by exactly two triangles, all face up, and they cover the unit square once."""
+    rng = np.random.default_rng(resolution)
+    heights = rng.random((resolution, resolution))
+    geometry = heightfield_geometry(heights)
+    levels = geometry.levels
+    choice = rng.integers(0, len(levels), len(levels[0].runs))
+    triangles = np.concatenate([levels[k].indices[first:first + count] for k, (first, count) in
+                                zip(choice, (levels[k].runs[t] for t, k in enumerate(choice)))]).reshape(-1, 3)
+    p = geometry.positions
+    normal = np.cross(p[triangles[:, 1]] - p[triangles[:, 0]], p[triangles[:, 2]] - p[triangles[:, 0]])
+    assert (normal[:, 1] > 0).all()
+    assert abs(0.5 * normal[:, 1].sum() - 1.0) < 1e-9
+    counts = edge_counts(triangles)
+    on_border = lambda i: np.isclose(np.abs(p[i, [0, 2]]), 0.5).any()  # noqa: E731
+    for (i, j), n in counts.items():
+        assert n == 2 or (n == 1 and on_border(i) and on_border(j)), ((i, j), n)
+
+
+def test_passes_draw_only_the_tiles_they_can_see(renderer):
+    scene = default_scene()
+    renderer.render(scene)
+    drawn = dict(renderer.objects.triangles)
+    geometry = terrain_geometry(scene.terrain.seed, scene.terrain.resolution)
+    tiles = geometry.tiles * np.array([scene.terrain.size, scene.terrain.height, scene.terrain.size])
+    all_finest = len(geometry.levels[0].indices) // 3
+    per_tile = all_finest // len(tiles)
+    # The mirror keeps only tiles rising above the water, the refraction only those reaching below.
+    assert drawn["reflection"] <= per_tile * int((tiles[:, 1, 1] > 0).sum())
+    assert 0 < drawn["refraction"] < drawn["main"] <= all_finest
+    # Looking away from the island, nothing of it is drawn (the local passes do not even run).
+    renderer.render(apply_overrides(default_scene(), ["camera.yaw=90"]))
+    assert renderer.objects.triangles["main"] == 0
+
+
+def test_through_water_levels_cost_little_error_and_not_under_water(renderer):
+    """Where only the water shows the terrain it is drawn coarser, at a small image error; with
+    the eye under the water the seabed is seen directly, so nothing is coarsened there."""
+    fine_scene = apply_overrides(default_scene(), ["terrain.through_water_error=0.5"])
+    fine = renderer.render(fine_scene)[..., :3]
+    fine_drawn = dict(renderer.objects.triangles)
+    coarse = renderer.render(default_scene())[..., :3]
+    coarse_drawn = dict(renderer.objects.triangles)
+    assert coarse_drawn["refraction"] < 0.7 * fine_drawn["refraction"]
+    assert coarse_drawn["main"] < fine_drawn["main"]
+    assert coarse_drawn["reflection"] == fine_drawn["reflection"]
+    assert 0.0 < image_error(coarse, fine)["rmse"] < 0.5 / 255
+    below = ["camera.position=0,-2,70", "camera.pitch=-10"]
+    renderer.render(apply_overrides(fine_scene, below))
+    seen = dict(renderer.objects.triangles)
+    renderer.render(apply_overrides(default_scene(), below))
+    assert renderer.objects.triangles == seen
+
+
+def test_far_terrain_takes_coarser_levels_within_the_screen_space_error(renderer, monkeypatch):
+    """From 350 units away the tiles take coarser levels, more so in the half-size local targets,
+    at an image error under 1/255 (with the error a 1024 frame allows, at this test's size)."""
+    from wgpu_ocean.passes import objects
+
+    far = apply_overrides(default_scene(), ["camera.position=0,15,400", "camera.pitch=-3",
+                                            "terrain.through_water_error=0.5"])
+    finest = len(terrain_geometry(7, 257).levels[0].indices) // 3
+
+    def frame(error_px):
+        monkeypatch.setattr(objects, "LEVEL_ERROR_PX", error_px)
+        return renderer.render(far)[..., :3], dict(renderer.objects.triangles)
+
+    image, drawn = frame(0.5 * SIZE / 1024)
+    assert drawn["reflection"] < drawn["main"] < finest
+    exact, exact_drawn = frame(0.0)
+    assert exact_drawn["main"] > drawn["main"]
+    assert image_error(image, exact)["rmse"] < 1.0 / 255
