@@ -23,9 +23,11 @@ from .memory import print_soak, soak
 from .sweeps import SWEEPS, run_sweep, sweep_markdown
 
 # The original's cost choices; its sky was also re-rendered every frame (see run()).
-FAITHFUL = ["sky.cubemap_size=2048", "water.geometry=grid", "water.grid=513", "water.vertex_normals=true"]
+FAITHFUL = ["sky.cubemap_size=2048", "water.geometry=grid", "water.grid=513", "water.vertex_normals=true",
+            "terrain.through_water_error=0.5"]
 EVERY_FRAME_SKY = {"sky_cubemap"}  # the original re-rendered its sky every frame
-FAITHFUL_LABEL = "sky every frame at 2048, 513 projected grid, finite-difference vertex normals"
+FAITHFUL_LABEL = ("sky every frame at 2048, 513 projected grid, finite-difference vertex normals, "
+                  "the terrain as fine under the water as above")
 
 
 def check_arguments(args) -> None:
