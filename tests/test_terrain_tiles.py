@@ -114,3 +114,17 @@ def test_far_terrain_takes_coarser_levels_within_the_screen_space_error(renderer
     exact, exact_drawn = frame(0.0)
     assert exact_drawn["main"] > drawn["main"]
     assert image_error(image, exact)["rmse"] < 1.0 / 255
+
+
+def test_each_pass_keeps_exactly_the_tiles_on_its_side_of_the_water(renderer):
+    """Seen from high above, every tile is in view: the main pass keeps them all, the mirror those
+    rising above the water, the refraction those reaching below it (finest level: ``pixel`` None)."""
+    scene = apply_overrides(default_scene(), ["camera.position=0,200,20", "camera.pitch=-89"])
+    renderer.render(scene)
+    objects = renderer.objects
+    (placement, mesh, _, _), corners = objects.slots[0], objects.tile_corners[0]
+    tiles = {variant: sum(count for _, _, count in objects.runs(placement, mesh, corners, variant, None))
+             // mesh.levels[0].runs[0, 1] for variant in ("main", "reflection", "refraction")}
+    top, bottom = corners[..., 1].max(axis=1), corners[..., 1].min(axis=1)
+    assert tiles == {"main": len(corners), "reflection": int((top > 0).sum()), "refraction": int((bottom < 0).sum())}
+    assert 0 < tiles["reflection"] < len(corners) and 0 < tiles["refraction"] < len(corners)
