@@ -48,10 +48,12 @@ struct WaterPixel {
     daylight: f32,                  // clamp(sun.y, 0, 1)
     flat_uv: vec2<f32>,             // screen uv of the rest point at height 0
     strength: f32,                  // the local targets' distortion strength
+    r: vec3<f32>,                   // the direction the pixel's one sky sample looks along: the
+                                    // reflected view ray, or where no water is, the view ray
+    sky: vec3<f32>,                 // the sky cube along r
     tint: vec3<f32>,
     refraction: vec4<f32>,
     transmission: vec3<f32>,        // what comes through the water
-    r: vec3<f32>,                   // reflected view direction
     reflection: vec3<f32>,          // what the water mirrors
     fresnel: f32,
     color: vec3<f32>,
@@ -82,11 +84,6 @@ fn scene_depth_at(pixel: vec2<f32>) -> f32 {
     return textureLoad(scene_depth, texel, 0);
 }
 
-// View distance of whatever object lies behind this pixel.
-fn scene_distance(pixel: vec2<f32>) -> f32 {
-    return view_distance(frame, scene_depth_at(pixel));
-}
-
 fn sky(direction: vec3<f32>) -> vec3<f32> {
     return textureSampleLevel(sky_cube, sky_sampler, direction, 0.0).rgb;
 }
@@ -109,23 +106,28 @@ fn shading_normal(xz: vec2<f32>, distance: f32, v: vec3<f32>) -> vec3<f32> {
     return surface_normal(xz, water_footprint(distance, v));
 }
 
-// What every layer starts from: the surface point (rest position and displaced point), the view,
-// the upward normal `n`, what lies behind.
-fn water_pixel(pixel: vec2<f32>, rest: vec2<f32>, position: vec3<f32>, n: vec3<f32>) -> WaterPixel {
+// What every layer starts from: the surface point (rest position and displaced point) at
+// `distance` from the eye along `v` (unit, towards the eye), the upward normal `n`, the objects'
+// depth behind (as the callers have them already: each costs a pixel something on lavapipe).
+// `water` says whether the water is there at all: the pixel's one sky sample looks along the
+// reflected ray where it is, along the view ray where it is not (what the caller then shows).
+fn water_pixel(pixel: vec2<f32>, rest: vec2<f32>, position: vec3<f32>, distance: f32, v: vec3<f32>, n: vec3<f32>,
+               object_depth: f32, water: bool) -> WaterPixel {
     var w: WaterPixel;
     w.pixel = pixel;
     w.rest = rest;
     w.position = position;
-    let to_eye = frame.eye.xyz - w.position;
-    w.distance = length(to_eye);
-    w.v = to_eye / max(w.distance, 1e-6);
+    w.distance = distance;
+    w.v = v;
     w.footprint = water_footprint(w.distance, w.v);
     // Seen from below, the surface faces the eye downwards. Above the water a normal facing away
     // from the eye is a slope seen edge-on (the Fresnel term takes it as grazing): not flipped.
     w.n = select(n, -n, shading.underwater == 1u);
+    w.r = select(-v, reflect(-v, w.n), water);
+    w.sky = sky(w.r);
     w.daylight = clamp(frame.sun_dir.y, 0.0, 1.0);
     // Depth behind the water, as view depth along the camera axis, in fractions of far.
-    w.depth_delta = max(scene_distance(pixel) - view_depth(position), 0.0) / frame.far;
+    w.depth_delta = max(view_distance(frame, object_depth) - view_depth(position), 0.0) / frame.far;
     // The local targets are sampled at the point at height 0 below the surface point, bent by the
     // yaw-space normal, less with distance.
     w.n_yaw = (frame.yaw_view * vec4<f32>(w.n, 0.0)).xyz;
@@ -141,9 +143,7 @@ fn view_depth(position: vec3<f32>) -> f32 {
 }
 
 // The layers, mixing display values as the original did; then what this pixel shows.
-fn shade_water(pixel: vec2<f32>, rest: vec2<f32>, position: vec3<f32>, n: vec3<f32>) -> vec4<f32> {
-    var pixel_state = water_pixel(pixel, rest, position, n);
-    let w = &pixel_state;
+fn shade_water(w: ptr<function, WaterPixel>) -> vec4<f32> {
 {{LAYER_CALLS}}
 {{VIEW_SWITCH}}
 }
@@ -192,12 +192,12 @@ fn view_ray(to_near: vec3<f32>) -> ViewRay {
     return ray;
 }
 
-// What a pixel shows where no water is in front: the sky along `direction` (any length; deep water
-// from below), or an object the main pass drew (alpha 0 keeps it; from below, veiled by the water
-// in front of it).
-fn background(pixel: vec2<f32>, direction: vec3<f32>, object_depth: f32) -> vec4<f32> {
+// What a pixel shows where no water is in front: the sky (`sky_color`, sampled along the view ray;
+// deep water from below), or an object the main pass drew (alpha 0 keeps it; from below, veiled by
+// the water in front of it).
+fn background(pixel: vec2<f32>, sky_color: vec3<f32>, object_depth: f32) -> vec4<f32> {
     let underwater = shading.underwater == 1u;
-    let open = vec4<f32>(dithered(select(sky(direction), underwater_color(), underwater), pixel, frame.dither), 1.0);
+    let open = vec4<f32>(dithered(select(sky_color, underwater_color(), underwater), pixel, frame.dither), 1.0);
     let veil = select(vec4<f32>(0.0), vec4<f32>(underwater_color(), underwater_amount(view_distance(frame, object_depth))),
                       underwater);
     return select(open, veil, object_depth > 0.0);

@@ -29,14 +29,16 @@ fn water_in_front(pixel: vec2<f32>, to_near: vec3<f32>) -> WaterInFront {
 fn fs_water(@builtin(position) position: vec4<f32>, @location(0) to_near: vec3<f32>) -> @location(0) vec4<f32> {
     let water = water_in_front(position.xy, to_near);
     let point = frame.eye.xyz + water.hit.t * water.ray.dir;
-    let n = shading_normal(water.hit.rest, water.hit.t, -water.ray.dir);
-    let shaded = finish_water(shade_water(position.xy, water.hit.rest, point, n), position.xy, view_depth(point));
-    return select(background(position.xy, water.ray.dir, water.object_depth), shaded, water.hit.hit);
+    let v = -water.ray.dir;
+    let n = shading_normal(water.hit.rest, water.hit.t, v);
+    var pixel_state = water_pixel(position.xy, water.hit.rest, point, water.hit.t, v, n, water.object_depth, water.hit.hit);
+    let shaded = finish_water(shade_water(&pixel_state), position.xy, view_depth(point));
+    return select(background(position.xy, pixel_state.sky, water.object_depth), shaded, water.hit.hit);
 }
 
 @fragment
 fn fs_sky(@builtin(position) position: vec4<f32>, @location(0) to_near: vec3<f32>) -> @location(0) vec4<f32> {
-    return background(position.xy, to_near, scene_depth_at(position.xy));
+    return background(position.xy, sky(to_near), scene_depth_at(position.xy));
 }
 
 // The depth the frame shows, for Renderer.read_depth: the water's where it is in front, else the

@@ -1,5 +1,5 @@
-// Layer 4, global reflection: the sky cube in the reflected view direction.
+// Layer 4, global reflection: the sky cube in the reflected view direction (water_pixel samples it:
+// the one sky sample a pixel takes, along the view ray where no water is).
 fn layer_sky_reflection(w: ptr<function, WaterPixel>) {
-    (*w).r = reflect(-(*w).v, (*w).n);
-    (*w).reflection = sky((*w).r);
+    (*w).reflection = (*w).sky;
 }
