@@ -21,17 +21,23 @@ struct Shading {
     visibility: f32,                // under water: distance light falls to 1/e
     view: u32,                      // 0 shades the water; k shows the k-th water view (views.py)
     vertex_normals: u32,            // 1: the original's per-vertex normals, packed in the G-buffer
-    underwater: u32,                // 1: the eye is below the surface
     pad0: u32,
+    pad1: u32,
     foam_color: vec4<f32>,          // foam in full sunlight (display values)
     foam_origin: vec2<f32>,         // the render origin modulo the shore foam pattern's period
     whitecaps: f32,                 // opacity of the whitecaps
     shore: f32,                     // opacity of the shoreline foam
     shore_depth: f32,               // depth difference over which the shoreline foam fades out
-    pad1: f32,
     pad2: f32,
     pad3: f32,
+    pad4: f32,
 }
+
+// Whether the eye is below the surface: a pipeline constant, not a uniform, so that the view from
+// above carries none of the fades and veils of the view from below (a select would pay for both
+// on every pixel: about 2 ms at 1024x1024 on lavapipe). The composite compiles once more the first
+// time the eye goes under.
+override eye_underwater: bool;
 
 // One water pixel as the layers see it: what the composite worked out first, and what each layer
 // adds for the ones after it (in the order of composite.LAYERS).
@@ -122,7 +128,7 @@ fn water_pixel(pixel: vec2<f32>, rest: vec2<f32>, position: vec3<f32>, distance:
     w.footprint = water_footprint(w.distance, w.v);
     // Seen from below, the surface faces the eye downwards. Above the water a normal facing away
     // from the eye is a slope seen edge-on (the Fresnel term takes it as grazing): not flipped.
-    w.n = select(n, -n, shading.underwater == 1u);
+    w.n = select(n, -n, eye_underwater);
     w.r = select(-v, reflect(-v, w.n), water);
     w.sky = sky(w.r);
     w.daylight = clamp(frame.sun_dir.y, 0.0, 1.0);
@@ -196,16 +202,15 @@ fn view_ray(to_near: vec3<f32>) -> ViewRay {
 // deep water from below), or an object the main pass drew (alpha 0 keeps it; from below, veiled by
 // the water in front of it).
 fn background(pixel: vec2<f32>, sky_color: vec3<f32>, object_depth: f32) -> vec4<f32> {
-    let underwater = shading.underwater == 1u;
-    let open = vec4<f32>(dithered(select(sky_color, underwater_color(), underwater), pixel, frame.dither), 1.0);
+    let open = vec4<f32>(dithered(select(sky_color, underwater_color(), eye_underwater), pixel, frame.dither), 1.0);
     let veil = select(vec4<f32>(0.0), vec4<f32>(underwater_color(), underwater_amount(view_distance(frame, object_depth))),
-                      underwater);
+                      eye_underwater);
     return select(open, veil, object_depth > 0.0);
 }
 
 // The shaded water as the frame shows it: dithered, and from below faded with its distance.
 fn finish_water(shaded: vec4<f32>, pixel: vec2<f32>, distance: f32) -> vec4<f32> {
-    let faded = select(shaded.rgb, mix(shaded.rgb, underwater_color(), underwater_amount(distance)), shading.underwater == 1u);
+    let faded = select(shaded.rgb, mix(shaded.rgb, underwater_color(), underwater_amount(distance)), eye_underwater);
     return select(vec4<f32>(dithered(faded, pixel, frame.dither), shaded.a), shaded, shading.view != VIEW_SHADED);
 }
 

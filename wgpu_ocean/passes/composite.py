@@ -64,9 +64,10 @@ LAYERS = (
 
 
 def pipeline_constants(frame, layers=LAYERS) -> dict:
-    """The composite's pipeline constants this frame: the surface model's, those of ``layers``, and
-    the per-pixel solve's probe count where it runs."""
-    constants = {**frame.surface_model.constants(frame.surface), **layer_constants(frame, layers)}
+    """The composite's pipeline constants this frame: the surface model's, those of ``layers``,
+    whether the eye is under the water, and the per-pixel solve's probe count where it runs."""
+    constants = {**frame.surface_model.constants(frame.surface), **layer_constants(frame, layers),
+                 "eye_underwater": float(frame.underwater)}
     if frame.geometry == "pixel":
         constants["ray_steps"] = frame.scene.water.ray_steps
     return constants
@@ -80,7 +81,6 @@ def shading_uniforms(frame) -> np.ndarray:
     u["visibility"] = water.visibility
     u["view"] = views.water_view_id(frame.view.name)
     u["vertex_normals"] = int(water.vertex_normals)
-    u["underwater"] = int(frame.underwater)
     foam = frame.scene.foam
     u["foam_color"] = (*foam.color, 1.0)
     u["foam_origin"] = [math.fmod(o, SHORE_LACE_PERIOD) for o in frame.camera.origin[[0, 2]]]
