@@ -34,9 +34,9 @@ struct Shading {
 }
 
 // Whether the eye is below the surface: a pipeline constant, not a uniform, so that the view from
-// above carries none of the fades and veils of the view from below (a select would pay for both
-// on every pixel: about 2 ms at 1024x1024 on lavapipe). The composite compiles once more the first
-// time the eye goes under.
+// above carries none of the fades and veils of the view from below (a select pays for both on
+// every pixel: 2 to 3 ms of lavapipe's CPU time a 1024x1024 frame). The composite compiles once
+// more the first time the eye goes under.
 override eye_underwater: bool;
 
 // One water pixel as the layers see it: what the composite worked out first, and what each layer
