@@ -244,3 +244,15 @@ def test_shoreline_foam_where_the_water_is_shallow_over_the_island(renderer, mod
     foam = shore.astype(int) - none
     assert foam.min() >= 0 and np.mean(foam > 40) > 0.002
     assert foam[open_water].max() == 0
+
+
+def test_the_per_pixel_solve_meets_the_waves_a_pixel_can_show(gpu):
+    """The storm solved per pixel against its projected grid (192x192): the solve's probes filtered
+    to the ray's footprint keep the distant sea from a field of speckles (measured: 0.41 % of the
+    pixels more than 16 levels off, RMSE 2.5 levels; at full detail 1.14 % and 3.7)."""
+    storm = Renderer(192, 192, ctx=gpu)
+    shown = {geometry: storm.render(apply_overrides(load_scene(SCENES / "storm.toml"), [f"water.geometry={geometry}"]))
+             [..., :3].astype(float) for geometry in ("pixel", "grid")}
+    difference = np.abs(shown["pixel"] - shown["grid"])
+    assert np.sqrt(np.mean(difference ** 2)) < 3.0
+    assert np.mean(difference.max(axis=-1) > 16) < 0.007

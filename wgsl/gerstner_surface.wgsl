@@ -87,8 +87,10 @@ fn bump_with_slope(xz: vec2<f32>) -> vec3<f32> {
                      -scale * surface.bump.z * dv);
 }
 
-// The displaced point of rest position xz and its exact tangents (the contract's surface_probe).
-fn surface_probe(xz: vec2<f32>) -> SurfaceProbe {
+// The displaced point of rest position xz and its exact tangents (the contract's surface_probe), at
+// full detail whatever the footprint: the tests hold the solve to the exact float64 surface, and the
+// waves' and bumps' detail does not speckle at a pixel's size (their normals are faded instead).
+fn surface_probe(xz: vec2<f32>, footprint: f32) -> SurfaceProbe {
     var out: SurfaceProbe;
     out.position = vec3<f32>(xz.x, 0.0, xz.y);
     out.dx = vec3<f32>(1.0, 0.0, 0.0);

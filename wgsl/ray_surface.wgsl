@@ -1,7 +1,10 @@
 // Where a view ray first meets the displaced water surface: the per-pixel solve that stands in for
 // the projected grid. Include after the surface model's chunk; it asks only the contract every
-// model keeps (surface/__init__.py): surface_probe(rest), and the Frame's surface_bounds and
-// pixel_angle.
+// model keeps (surface/__init__.py): surface_probe(rest, footprint), and the Frame's surface_bounds
+// and pixel_angle. Each probe passes the ray's footprint on the water where it is (a pixel at that
+// distance, stretched by the grazing angle, as the shading's), so a model whose detail goes below a
+// pixel in the distance (the spectrum sea) is met at the detail the pixel can show: solved at full
+// detail, neighbouring rays there met crests finer than a pixel at random, a field of speckles.
 //
 // The surface lies between surface_bounds.x and .y (camera-relative heights), so only the ray's
 // stretch inside that slab is searched. One loop of probes: each evaluates the surface once at a
@@ -116,8 +119,9 @@ fn surface_hit(eye: vec3<f32>, dir: vec3<f32>, t_near: f32, t_far: f32) -> Surfa
     var converged = false;
     var n = vec3<f32>(0.0, 1.0, 0.0);
     let trust = RAY_TRUST * frame.surface_bounds.z;
+    let footprint_per_t = frame.pixel_angle / max(abs(dir.y), 1e-3);
     for (var k = 0u; k < ray_steps; k++) {
-        let s = surface_probe(rest);
+        let s = surface_probe(rest, t * footprint_per_t);
         let point = eye + t * dir;
         // The rest position under the ray point, and the clearance there, to first order.
         let slide = rest_step(s.dx, s.dz, point.xz - s.position.xz);

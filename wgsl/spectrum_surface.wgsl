@@ -101,10 +101,12 @@ fn surface_normal(xz: vec2<f32>, footprint: f32) -> vec3<f32> {
 }
 
 // The tangents are the derivative fields (sampled as the displacement is), not differences of
-// the interpolated displacement: bilinear filtering makes those piecewise constant.
-fn surface_probe(xz: vec2<f32>) -> SurfaceProbe {
-    let t = spectrum_tangents(spectrum_derivatives(xz, 0.0));
-    return SurfaceProbe(surface_position(xz), t[0], t[1]);
+// the interpolated displacement: bilinear filtering makes those piecewise constant. Both are
+// filtered to the ray's footprint: waves shorter than a pixel are not there to be met.
+fn surface_probe(xz: vec2<f32>, footprint: f32) -> SurfaceProbe {
+    let d = spectrum_displacement_filtered(xz, footprint);
+    let t = spectrum_tangents(spectrum_derivatives(xz, footprint));
+    return SurfaceProbe(vec3<f32>(xz.x + d.x, d.y, xz.y + d.z), t[0], t[1]);
 }
 
 // Whitecap coverage 0..1 at rest position xz for a pixel of `footprint` world units: each

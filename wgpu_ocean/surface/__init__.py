@@ -9,9 +9,11 @@ waves, bumps and bounce) and ``spectrum`` (spectrum.py, the FFT sea of the ``spe
     ``chunk``       the WGSL file defining, for camera-relative rest positions:
                     ``surface_position(rest_xz) -> vec3<f32>`` (the displaced point),
                     ``surface_normal(rest_xz, footprint)`` (unit upward normal, detail finer than
-                    ``footprint`` world units faded out), ``surface_probe(rest_xz) -> SurfaceProbe``
+                    ``footprint`` world units faded out), ``surface_probe(rest_xz, footprint) -> SurfaceProbe``
                     (the point and its exact tangents d/d(rest x), d/d(rest z), common.wgsl:
-                    what the per-pixel solve's Newton steps need) and
+                    what the per-pixel solve's Newton steps need; a model may leave out detail
+                    finer than ``footprint``, the ray's footprint on the water there, so that a
+                    pixel meets the surface it can show rather than a sub-pixel crest) and
                     ``surface_whitecaps(rest_xz, footprint) -> f32`` (foam coverage 0..1)
     ``bindings``    what the chunk reads (bindings.Bindings); a pass that includes the chunk adds them
     ``has_whitecaps``  whether surface_whitecaps can be above 0 (the whitecaps layer is compiled out if not)
