@@ -1,8 +1,15 @@
 // The spectrum sea's per-frame update (wgpu_ocean/passes/spectrum_fft.py): evolve the initial
-// spectrum h0 to the frame's time, inverse-FFT it along x (evolve_rows), then along z
-// (transform_columns), which writes mip level 0 of the displacement and derivatives texels into
+// spectrum h0 to the frame's time, inverse-FFT it along z (evolve_columns), then along x
+// (transform_rows), which writes mip level 0 of the displacement and derivatives texels into
 // buffers laid out as the textures (copied into them afterwards: on lavapipe a textureStore costs
 // several times a buffer store).
+//
+// Why z first: the second transform runs over every line of the patch, the first only over the
+// lines that hold waves, and a line read or written across rows (N points apart) costs more than
+// one along a row. Going along z first over wavenumber columns (the modes table is laid out
+// [cascade][kx][kz] for it) leaves the strided stores to the fewer live columns, and the
+// transform over all N rows reads and writes contiguous rows, as the texels lie. At 3 cascades of
+// 256^2 this made the pass 9 to 12 % faster than rows first (same-run medians, storm and breeze).
 //
 // Eight real fields come out of four complex transforms, two per transform: a real field's
 // spectrum is Hermitian, so IDFT(A + i B) = a + i b with a = IDFT(A) and b = IDFT(B) both real.
@@ -49,20 +56,22 @@ struct Mode {
     wave: vec4<f32>,
 }
 
-// The rows of one cascade that hold waves (its band reaches only so far in z): evolve_rows runs
-// one dispatch per cascade over them; the other rows of `rows` stay zero.
-struct SpectrumRows {
+// The wavenumber columns (fixed kx) of one cascade that hold waves (its band reaches only so far
+// in x): evolve_columns runs one dispatch per cascade over them; the other columns of `along_z`
+// stay zero.
+struct SpectrumColumns {
     cascade: u32,
-    first: u32,          // index of the cascade's first entry in live_rows
+    first: u32,          // index of the cascade's first entry in live_columns
     pad0: u32,
     pad1: u32,
 }
 
 @group(0) @binding(0) var<uniform> evolve: SpectrumEvolve;
-@group(0) @binding(1) var<storage, read> modes: array<Mode>;
-@group(0) @binding(5) var<uniform> rows_of: SpectrumRows;
-@group(0) @binding(6) var<storage, read> live_rows: array<u32>;  // row indices z, padded to whole workgroups
-@group(0) @binding(2) var<storage, read_write> rows: array<vec4<f32>>;  // two vec4 per point: (C1, C2), (C3, C4)
+@group(0) @binding(1) var<storage, read> modes: array<Mode>;  // [cascade][kx][kz]
+@group(0) @binding(5) var<uniform> columns_of: SpectrumColumns;
+@group(0) @binding(6) var<storage, read> live_columns: array<u32>;  // kx indices, padded to whole workgroups
+// The spectra transformed along z, [cascade][z][kx], two vec4 per point: (C1, C2), (C3, C4).
+@group(0) @binding(2) var<storage, read_write> along_z: array<vec4<f32>>;
 {{TEXEL_CODEC}}
 
 // Texels [cascade][z][x] of mip level 0, then the further levels (spectrum_mips.wgsl).
@@ -133,17 +142,17 @@ fn dft_points_16(p: Points16) -> Points16 {
     return Points16(dft_16(p.a), dft_16(p.b));
 }
 
-// Row z of a cascade starts at mode `row`; step one of column n2 takes modes row + M i + n2, evolved.
-fn evolve_points(row: u32, n2: u32) -> Points16 {
+// Wavenumber column kx of a cascade starts at mode `first`; step one of n2 takes modes first + M i + n2, evolved.
+fn evolve_points(first: u32, n2: u32) -> Points16 {
     var p: Points16;
-    //unroll 16: let e{i} = evolve_mode(modes[row + {i} * M + n2]); p.a[{i}] = e{i}[0]; p.b[{i}] = e{i}[1];
+    //unroll 16: let e{i} = evolve_mode(modes[first + {i} * M + n2]); p.a[{i}] = e{i}[0]; p.b[{i}] = e{i}[1];
     return p;
 }
 
-// Column x of a cascade starts at point `first` of `rows`; step one of n2 takes rows M i + n2.
+// Row z of a cascade starts at point `first` of `along_z`; step one of n2 takes points M i + n2.
 fn load_points(first: u32, n2: u32) -> Points16 {
     var p: Points16;
-    //unroll 16: let r{i} = 2u * (first + ({i} * M + n2) * N); p.a[{i}] = rows[r{i}]; p.b[{i}] = rows[r{i} + 1u];
+    //unroll 16: let r{i} = 2u * (first + {i} * M + n2); p.a[{i}] = along_z[r{i}]; p.b[{i}] = along_z[r{i} + 1u];
     return p;
 }
 
@@ -166,42 +175,43 @@ fn second_step(line: u32, k1: u32) -> PointsM {
     return PointsM(dft_m(p.a), dft_m(p.b));
 }
 
-fn store_row(first: u32, k1: u32, x: PointsM) {
-    //unroll M: rows[2u * (first + k1 + 16 * {i})] = x.a[{i}]; rows[2u * (first + k1 + 16 * {i}) + 1u] = x.b[{i}];
+// Point z of the column starting at `first` of along_z lies at first + z N.
+fn store_column(first: u32, k1: u32, x: PointsM) {
+    //unroll M: along_z[2u * (first + (k1 + 16 * {i}) * N)] = x.a[{i}]; along_z[2u * (first + (k1 + 16 * {i}) * N) + 1u] = x.b[{i}];
 }
 
 fn store_texels(first: u32, k1: u32, v: PointsM) {
-    //unroll M: displacement[first + (k1 + 16 * {i}) * N] = pack_texel(v.a[{i}]); derivatives[first + (k1 + 16 * {i}) * N] = pack_texel(v.b[{i}]);
+    //unroll M: displacement[first + k1 + 16 * {i}] = pack_texel(v.a[{i}]); derivatives[first + k1 + 16 * {i}] = pack_texel(v.b[{i}]);
 }
 
-// Workgroup: LINES live rows (fixed z) of cascade rows_of.cascade; evolve each mode and transform along x.
+// Workgroup: LINES live wavenumber columns (fixed kx) of cascade columns_of.cascade; evolve each
+// mode and transform along z.
 @compute @workgroup_size(THREADS, LINES)
-fn evolve_rows(@builtin(local_invocation_id) local: vec3<u32>, @builtin(workgroup_id) group: vec3<u32>) {
-    let z = live_rows[rows_of.first + group.x * LINES + local.y];
-    let row = (rows_of.cascade * N + z) * N;
+fn evolve_columns(@builtin(local_invocation_id) local: vec3<u32>, @builtin(workgroup_id) group: vec3<u32>) {
+    let kx = live_columns[columns_of.first + group.x * LINES + local.y];
+    let column = (columns_of.cascade * N + kx) * N;
     for (var a = 0u; a < A_PER_THREAD; a++) {
         let n2 = local.x + a * THREADS;
-        store_twiddled(local.y, n2, dft_points_16(evolve_points(row, n2)));
+        store_twiddled(local.y, n2, dft_points_16(evolve_points(column, n2)));
     }
     workgroupBarrier();
     for (var b = 0u; b < B_PER_THREAD; b++) {
         let k1 = local.x + b * THREADS;
-        store_row(row, k1, second_step(local.y, k1));
+        store_column(columns_of.cascade * N * N + kx, k1, second_step(local.y, k1));
     }
 }
 
-// Workgroup: LINES columns (fixed x) of one cascade; transform along z and write the texels.
+// Workgroup: LINES rows (fixed z) of one cascade; transform along x and write the texels.
 @compute @workgroup_size(THREADS, LINES)
-fn transform_columns(@builtin(local_invocation_id) local: vec3<u32>, @builtin(workgroup_id) group: vec3<u32>) {
-    let x = group.x * LINES + local.y;
-    let cascade = group.y;
+fn transform_rows(@builtin(local_invocation_id) local: vec3<u32>, @builtin(workgroup_id) group: vec3<u32>) {
+    let first = (group.y * N + group.x * LINES + local.y) * N;
     for (var a = 0u; a < A_PER_THREAD; a++) {
         let n2 = local.x + a * THREADS;
-        store_twiddled(local.y, n2, dft_points_16(load_points(cascade * N * N + x, n2)));
+        store_twiddled(local.y, n2, dft_points_16(load_points(first, n2)));
     }
     workgroupBarrier();
     for (var b = 0u; b < B_PER_THREAD; b++) {
         let k1 = local.x + b * THREADS;
-        store_texels(cascade * N * N + x, k1, second_step(local.y, k1));
+        store_texels(first, k1, second_step(local.y, k1));
     }
 }

@@ -7,8 +7,8 @@ dDx/dx, dDz/dz), the choppiness lambda already applied, foam texel (whitecap cov
 texel (i, j) of layer c is the field at x = i L_c / N, z = j L_c / N, repeating with period L_c.
 wgsl/spectrum_surface.wgsl samples them.
 Runs: when the time, the spectrum, the cascades drawn or the foam changed since the last call: one
-compute pass (evolve + FFT along x, one dispatch per cascade over its rows that hold waves; FFT
-along z; with foam, the same at the foam history's new lattice times, each folded into the history
+compute pass (evolve + FFT along z, one dispatch per cascade over its wavenumber columns that hold
+waves; FFT along x; with foam, the same at the foam history's new lattice times, each folded into the history
 (spectrum/foam.py), then the frame's foam; one dispatch per mip level) into buffers laid out as the
 textures, then a copy per mip level into them. Only the leading cascades the frame draws are
 updated. The initial spectrum h0 is made (on the CPU, float64, by spectrum.SpectrumModel) and
@@ -50,9 +50,9 @@ COPY_ROW_ALIGNMENT = 256  # bytes_per_row of a buffer-to-texture copy
 UNIFORM_OFFSET_ALIGNMENT = 256
 TEXEL_BYTES = {wgpu.TextureFormat.rgba32float: 16, wgpu.TextureFormat.rgba16float: 8}
 FOAM_WORKGROUP = 64  # spectrum_foam.wgsl's workgroup size
-# evolve_rows's bindings (spectrum_fft.wgsl): the evolve block is bound at a dynamic offset, one
+# evolve_columns's bindings (spectrum_fft.wgsl): the evolve block is bound at a dynamic offset, one
 # slot per time the pass transforms (the frame's and the foam history's).
-ROWS_LAYOUT = [
+COLUMNS_LAYOUT = [
     {"binding": 0, "visibility": COMPUTE, "buffer": {"type": "uniform", "has_dynamic_offset": True}},
     {"binding": 1, "visibility": COMPUTE, "buffer": {"type": "read-only-storage"}},
     {"binding": 2, "visibility": COMPUTE, "buffer": {"type": "storage"}},
@@ -155,7 +155,8 @@ def mip_levels(n: int, cascades: int, texel_bytes: int) -> list[MipLevel]:
 
 
 def mode_table(model: SpectrumModel) -> np.ndarray:
-    """(cascades, N, N, 8) float32 per mode: h0(k), conj(h0(-k)), kx, kz, 1/|k|, frequency index (bits)."""
+    """(cascades, N, N, 8) float32 per mode, [cascade][kx index][kz index] (the first transform runs
+    along kz): h0(k), conj(h0(-k)), kx, kz, 1/|k|, frequency index (bits)."""
     n = model.params.resolution
     table = np.zeros((len(model.cascades), n, n, 8), dtype=np.float32)
     for c in model.cascades:
@@ -165,7 +166,7 @@ def mode_table(model: SpectrumModel) -> np.ndarray:
         table[c.index, ..., 4], table[c.index, ..., 5] = c.kx, c.kz
         table[c.index, ..., 6] = np.divide(1.0, k, out=np.zeros_like(k), where=k > 0.0)
         table[c.index, ..., 7] = c.frequency_index.astype(np.uint32).view(np.float32)
-    return table
+    return np.ascontiguousarray(table.transpose(0, 2, 1, 3))  # the cascades' arrays are [kz][kx]
 
 
 def _h0_key(params):
@@ -231,7 +232,7 @@ class SpectrumFFT:
             device.create_compute_pipeline(label=f"spectrum {entry}", layout="auto",
                                            compute={"module": foam, "entry_point": entry})
             for entry in ("fold_step", "compose"))
-        self._rows_layout = device.create_bind_group_layout(entries=ROWS_LAYOUT)
+        self._columns_layout = device.create_bind_group_layout(entries=COLUMNS_LAYOUT)
         self._pipelines: dict[int, tuple] = {}
         self._shape = None  # (N, cascades) of the current textures
         self._h0_params = None
@@ -276,7 +277,7 @@ class SpectrumFFT:
             self._build(*shape)
         self.model = model
         self.device.queue.write_buffer(self.modes, 0, mode_table(model).tobytes())
-        self._upload_live_rows()
+        self._upload_live_columns()
         self._h0_params = _h0_key(params)
         self._recorded_state = None
         self._history = None
@@ -343,16 +344,16 @@ class SpectrumFFT:
         return True
 
     def _transform(self, cpass, slot: int, cascades: int) -> None:
-        """Evolve + FFT along x (rows that hold waves), then along z, of the first ``cascades``, to
-        the time of evolve slot ``slot``: level 0 of the texel buffers."""
+        """Evolve + FFT along z (wavenumber columns that hold waves), then along x, of the first
+        ``cascades``, to the time of evolve slot ``slot``: level 0 of the texel buffers."""
         n = self.resolution
-        rows_pipeline, columns_pipeline = self._pipelines[n]
-        cpass.set_pipeline(rows_pipeline)
-        for group, count in list(zip(self._rows_groups, self._live_row_groups))[:cascades]:
+        columns_pipeline, rows_pipeline = self._pipelines[n]
+        cpass.set_pipeline(columns_pipeline)
+        for group, count in list(zip(self._columns_groups, self._live_column_groups))[:cascades]:
             cpass.set_bind_group(0, group, [slot * UNIFORM_OFFSET_ALIGNMENT])
             cpass.dispatch_workgroups(count)
-        cpass.set_pipeline(columns_pipeline)
-        cpass.set_bind_group(0, self._columns_group)
+        cpass.set_pipeline(rows_pipeline)
+        cpass.set_bind_group(0, self._rows_group)
         cpass.dispatch_workgroups(n // fft_layout(n)["LINES"], cascades)
 
     def _advance_history(self, encoder, params, t: float, cascades: int, foam: Foam) -> list[int]:
@@ -379,12 +380,12 @@ class SpectrumFFT:
         device = self.device
         if n not in self._pipelines:
             module = device.create_shader_module(label=f"spectrum fft {n}", code=fft_source(n, self.format))
-            rows_layout = device.create_pipeline_layout(bind_group_layouts=[self._rows_layout])
+            columns_layout = device.create_pipeline_layout(bind_group_layouts=[self._columns_layout])
             self._pipelines[n] = (
-                device.create_compute_pipeline(label=f"spectrum evolve_rows {n}", layout=rows_layout,
-                                               compute={"module": module, "entry_point": "evolve_rows"}),
-                device.create_compute_pipeline(label=f"spectrum transform_columns {n}", layout="auto",
-                                               compute={"module": module, "entry_point": "transform_columns"}))
+                device.create_compute_pipeline(label=f"spectrum evolve_columns {n}", layout=columns_layout,
+                                               compute={"module": module, "entry_point": "evolve_columns"}),
+                device.create_compute_pipeline(label=f"spectrum transform_rows {n}", layout="auto",
+                                               compute={"module": module, "entry_point": "transform_rows"}))
         self._levels = mip_levels(n, cascades, TEXEL_BYTES[self.format])
         usage = wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_DST | wgpu.TextureUsage.COPY_SRC
         self.displacement, self.derivatives, self.foam = (
@@ -398,10 +399,10 @@ class SpectrumFFT:
         storage = wgpu.BufferUsage.STORAGE
         self.modes = device.create_buffer(label="spectrum modes", size=points * 32,
                                           usage=storage | wgpu.BufferUsage.COPY_DST)
-        rows = self._rows = device.create_buffer(label="spectrum rows", size=points * 32,
-                                                 usage=storage | wgpu.BufferUsage.COPY_DST)
-        self._live_rows = device.create_buffer(label="spectrum live rows", size=cascades * n * 4,
-                                               usage=storage | wgpu.BufferUsage.COPY_DST)
+        along_z = self._along_z = device.create_buffer(label="spectrum along z", size=points * 32,
+                                                       usage=storage | wgpu.BufferUsage.COPY_DST)
+        self._live_columns = device.create_buffer(label="spectrum live columns", size=cascades * n * 4,
+                                                  usage=storage | wgpu.BufferUsage.COPY_DST)
         texel_bytes = self._levels[-1].offset + self._levels[-1].pitch * cascades
         self._texels = [device.create_buffer(label=f"spectrum {name} texels", size=texel_bytes,
                                              usage=storage | wgpu.BufferUsage.COPY_SRC)
@@ -410,23 +411,23 @@ class SpectrumFFT:
                                                  usage=storage | wgpu.BufferUsage.COPY_SRC)
         self._history_buffer = device.create_buffer(label="spectrum foam history", size=points * 4,
                                                     usage=storage | wgpu.BufferUsage.COPY_DST)
-        _, columns_pipeline = self._pipelines[n]
-        rows_dtype = struct_dtype("SpectrumRows", "spectrum_fft.wgsl")
-        per_cascade = np.zeros(cascades, dtype=np.dtype({"names": ["block"], "formats": [rows_dtype],
+        _, rows_pipeline = self._pipelines[n]
+        columns_dtype = struct_dtype("SpectrumColumns", "spectrum_fft.wgsl")
+        per_cascade = np.zeros(cascades, dtype=np.dtype({"names": ["block"], "formats": [columns_dtype],
                                                           "itemsize": UNIFORM_OFFSET_ALIGNMENT}))
         per_cascade["block"]["cascade"] = np.arange(cascades)
         per_cascade["block"]["first"] = np.arange(cascades) * n
-        rows_of = device.create_buffer_with_data(data=per_cascade.tobytes(), usage=wgpu.BufferUsage.UNIFORM)
-        self._rows_groups = [device.create_bind_group(layout=self._rows_layout, entries=[
+        columns_of = device.create_buffer_with_data(data=per_cascade.tobytes(), usage=wgpu.BufferUsage.UNIFORM)
+        self._columns_groups = [device.create_bind_group(layout=self._columns_layout, entries=[
             {"binding": 0, "resource": {"buffer": self.evolve_uniforms, "offset": 0, "size": self._evolve_dtype.itemsize}},
             {"binding": 1, "resource": {"buffer": self.modes}},
-            {"binding": 2, "resource": {"buffer": rows}},
-            {"binding": 5, "resource": {"buffer": rows_of, "offset": c * UNIFORM_OFFSET_ALIGNMENT,
-                                        "size": rows_dtype.itemsize}},
-            {"binding": 6, "resource": {"buffer": self._live_rows}},
+            {"binding": 2, "resource": {"buffer": along_z}},
+            {"binding": 5, "resource": {"buffer": columns_of, "offset": c * UNIFORM_OFFSET_ALIGNMENT,
+                                        "size": columns_dtype.itemsize}},
+            {"binding": 6, "resource": {"buffer": self._live_columns}},
         ]) for c in range(cascades)]
-        self._columns_group = device.create_bind_group(layout=columns_pipeline.get_bind_group_layout(0), entries=[
-            {"binding": 2, "resource": {"buffer": rows}},
+        self._rows_group = device.create_bind_group(layout=rows_pipeline.get_bind_group_layout(0), entries=[
+            {"binding": 2, "resource": {"buffer": along_z}},
             {"binding": 3, "resource": {"buffer": self._texels[0]}},
             {"binding": 4, "resource": {"buffer": self._texels[1]}},
         ])
@@ -446,24 +447,25 @@ class SpectrumFFT:
         self._foam_mip_groups = self._make_mip_groups(self._levels, self.foam_mip_pipeline, {3: self._foam_texels})
         self._shape = (n, cascades)
 
-    def _upload_live_rows(self) -> None:
-        """Each cascade's rows that hold a wave, padded to whole workgroups by repeating the last
-        (recomputed to the same values); the rows buffer is cleared so that the others read zero."""
+    def _upload_live_columns(self) -> None:
+        """Each cascade's wavenumber columns (kx) that hold a wave, padded to whole workgroups by
+        repeating the last (recomputed to the same values); the along-z buffer is cleared so that
+        the others read zero."""
         n = self.model.params.resolution
         lines = fft_layout(n)["LINES"]
         table = np.zeros((len(self.model.cascades), n), dtype=np.uint32)
-        self._live_row_groups = []
+        self._live_column_groups = []
         for c in self.model.cascades:
-            live = np.flatnonzero(c.live.any(axis=1))
+            live = np.flatnonzero(c.live.any(axis=0))  # c.live is [kz][kx]
             if len(live) == 0:
                 live = np.array([0])
             groups = -(-len(live) // lines)
             padded = np.concatenate([live, np.full(groups * lines - len(live), live[-1])])
             table[c.index, :len(padded)] = padded
-            self._live_row_groups.append(groups)
-        self.device.queue.write_buffer(self._live_rows, 0, table.tobytes())
+            self._live_column_groups.append(groups)
+        self.device.queue.write_buffer(self._live_columns, 0, table.tobytes())
         encoder = self.device.create_command_encoder()
-        encoder.clear_buffer(self._rows)
+        encoder.clear_buffer(self._along_z)
         self.device.queue.submit([encoder.finish()])
 
     def _make_mip_groups(self, levels: list[MipLevel], pipeline, buffers: dict) -> list:
