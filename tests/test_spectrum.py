@@ -14,8 +14,8 @@ import math
 import numpy as np
 import pytest
 
-from wgpu_ocean.params import ParamError, SpectrumParams, apply_overrides, default_scene, param_specs
-from wgpu_ocean.passes.spectrum_fft import SpectrumFFT, expand_unrolled
+from wgpu_ocean.params import FoamParams, ParamError, SpectrumParams, apply_overrides, default_scene, param_specs
+from wgpu_ocean.passes.spectrum_fft import Foam, SpectrumFFT, expand_unrolled
 from wgpu_ocean.spectrum import SpectrumModel, band_edges, jacobian, surface_normals, tick
 from wgpu_ocean.spectrum import bench as spectrum_bench
 from wgpu_ocean.spectrum import physics
@@ -341,6 +341,27 @@ def test_mip_levels_are_block_means(fft):
         assert np.abs(gpu_fields(fft, level) - block_means(twin, level)).max() <= 1e-6 * scale, f"level {level}"
 
 
+def level_means(level: np.ndarray) -> np.ndarray:
+    """Means of the 2x2 blocks of (cascades, s, s, 4), added in the shader's order."""
+    return 0.25 * (((level[:, 0::2, 0::2] + level[:, 0::2, 1::2]) + level[:, 1::2, 0::2]) + level[:, 1::2, 1::2])
+
+
+def test_every_mip_level_of_every_texture_is_the_mean_of_the_level_above(fft):
+    # The foam's levels are made in the same dispatches as the displacement's and derivatives'.
+    resolution = 64
+    params = spectrum(resolution=resolution, cascades=2, wind_speed=20.0, choppiness=1.5)
+    fft.record(encoder := fft.device.create_command_encoder(), params, 3.0,
+               foam=Foam.of(FoamParams(threshold=0.9), params.loop_period))
+    fft.device.queue.submit([encoder.finish()])
+    for texture in (fft.displacement, fft.derivatives, fft.foam):
+        above = read_level(fft, texture, 0).astype(np.float32)
+        assert np.abs(above).max() > 0.0, texture.label
+        for level in range(1, resolution.bit_length()):
+            stored = read_level(fft, texture, level).astype(np.float32)
+            assert np.array_equal(stored, level_means(above)), f"{texture.label} level {level}"
+            above = stored
+
+
 def test_half_float_fallback_matches_within_its_precision(gpu):
     half = SpectrumFFT(gpu.device, fmt="rgba16float")
     params = spectrum(cascades=2)
@@ -403,7 +424,7 @@ def test_a_still_frame_records_nothing_and_h0_is_made_only_on_change(fft):
         fft.record(encoder, p, t)
         fft.device.queue.submit([encoder.finish()])
         counts.append((encoder.passes, encoder.dispatches, encoder.copies))
-    moving = (1, 3 + 1 + 6, 2 * 7)  # rows per cascade, columns, 6 mip levels; 7 levels per texture
+    moving = (1, 3 + 1 + 6, 2 * 7)  # live columns per cascade, rows, 6 mip levels; 7 levels per texture
     assert counts == [moving, (0, 0, 0), moving, moving, (0, 0, 0)]
     assert fft.update(dataclasses.replace(params, choppiness=0.9)) is False, "choppiness is a uniform, not a new h0"
     assert fft.update(dataclasses.replace(params, wind_speed=7.0)) is True

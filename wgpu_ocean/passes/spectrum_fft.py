@@ -46,6 +46,11 @@ FIRST_RADIX = 16  # step one of each line's transform; step two has N / 16 point
 MAX_THREADS_PER_LINE = 8
 INVOCATIONS_PER_WORKGROUP = 8  # lines are packed until a workgroup has this many
 MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side
+# downsample's bindings (spectrum_mips.wgsl): all three texel buffers, with or without foam.
+MIPS_LAYOUT = [
+    {"binding": 0, "visibility": COMPUTE, "buffer": {"type": "uniform"}},
+    *({"binding": b, "visibility": COMPUTE, "buffer": {"type": "storage"}} for b in (1, 2, 3)),
+]
 COPY_ROW_ALIGNMENT = 256  # bytes_per_row of a buffer-to-texture copy
 UNIFORM_OFFSET_ALIGNMENT = 256
 TEXEL_BYTES = {wgpu.TextureFormat.rgba32float: 16, wgpu.TextureFormat.rgba16float: 8}
@@ -223,10 +228,13 @@ class SpectrumFFT:
             usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
         codec = {"TEXEL_CODEC": _codec(self.format)}
         mips = device.create_shader_module(label="spectrum mips", code=load_wgsl("spectrum_mips.wgsl", codec))
+        self._mips_layout = device.create_bind_group_layout(entries=MIPS_LAYOUT)
+        mips_layout = device.create_pipeline_layout(bind_group_layouts=[self._mips_layout])
         self.mip_pipeline, self.foam_mip_pipeline = (
-            device.create_compute_pipeline(label=f"spectrum {entry}", layout="auto",
-                                           compute={"module": mips, "entry_point": entry})
-            for entry in ("downsample", "downsample_foam"))
+            device.create_compute_pipeline(label=f"spectrum mips (foam: {with_foam})", layout=mips_layout,
+                                           compute={"module": mips, "entry_point": "downsample",
+                                                    "constants": {"with_foam": with_foam}})
+            for with_foam in (0, 1))
         foam = device.create_shader_module(label="spectrum foam", code=load_wgsl("spectrum_foam.wgsl", codec))
         self.fold_pipeline, self.compose_pipeline = (
             device.create_compute_pipeline(label=f"spectrum {entry}", layout="auto",
@@ -322,15 +330,11 @@ class SpectrumFFT:
             cpass.set_pipeline(self.compose_pipeline)
             cpass.set_bind_group(0, self._compose_group)
             cpass.dispatch_workgroups(fold_groups)
-        mip_chains = [(self.mip_pipeline, self._mip_groups)]
-        if foam is not None:
-            mip_chains.append((self.foam_mip_pipeline, self._foam_mip_groups))
-        for pipeline, groups in mip_chains:
-            cpass.set_pipeline(pipeline)
-            for level, group in zip(self._levels[1:], groups):
-                size = -(-level.size // MIP_WORKGROUP)
-                cpass.set_bind_group(0, group)
-                cpass.dispatch_workgroups(size, size, cascades)
+        cpass.set_pipeline(self.mip_pipeline if foam is None else self.foam_mip_pipeline)
+        for level, group in zip(self._levels[1:], self._mip_groups):
+            size = -(-level.size // MIP_WORKGROUP)
+            cpass.set_bind_group(0, group)
+            cpass.dispatch_workgroups(size, size, cascades)
         cpass.end()
         copies = [(self._texels[0], self.displacement), (self._texels[1], self.derivatives)]
         if foam is not None:
@@ -442,9 +446,7 @@ class SpectrumFFT:
         self._compose_group = device.create_bind_group(
             layout=self.compose_pipeline.get_bind_group_layout(0),
             entries=[*foam_entries, {"binding": 4, "resource": {"buffer": self._foam_texels}}])
-        self._mip_groups = self._make_mip_groups(self._levels, self.mip_pipeline,
-                                                 {1: self._texels[0], 2: self._texels[1]})
-        self._foam_mip_groups = self._make_mip_groups(self._levels, self.foam_mip_pipeline, {3: self._foam_texels})
+        self._mip_groups = self._make_mip_groups(self._levels)
         self._shape = (n, cascades)
 
     def _upload_live_columns(self) -> None:
@@ -468,9 +470,9 @@ class SpectrumFFT:
         encoder.clear_buffer(self._along_z)
         self.device.queue.submit([encoder.finish()])
 
-    def _make_mip_groups(self, levels: list[MipLevel], pipeline, buffers: dict) -> list:
-        """One bind group of ``pipeline`` per level past 0, each with its SpectrumMipLevel block (offsets
-        in texels) and the texel ``buffers`` by binding."""
+    def _make_mip_groups(self, levels: list[MipLevel]) -> list:
+        """One bind group per level past 0, each with its SpectrumMipLevel block (offsets in texels)
+        and the three texel buffers."""
         dtype = struct_dtype("SpectrumMipLevel", "spectrum_mips.wgsl")
         texel = TEXEL_BYTES[self.format]
         blocks = np.zeros(len(levels) - 1, dtype=np.dtype({"names": ["block"], "formats": [dtype],
@@ -480,8 +482,8 @@ class SpectrumFFT:
             b["source_offset"], b["source_pitch"] = source.offset // texel, source.pitch // texel
             b["target_offset"], b["target_pitch"], b["size"] = target.offset // texel, target.pitch // texel, target.size
         uniforms = self.device.create_buffer_with_data(data=blocks.tobytes(), usage=wgpu.BufferUsage.UNIFORM)
-        layout = pipeline.get_bind_group_layout(0)
-        return [self.device.create_bind_group(layout=layout, entries=[
+        buffers = (self._texels[0], self._texels[1], self._foam_texels)
+        return [self.device.create_bind_group(layout=self._mips_layout, entries=[
             {"binding": 0, "resource": {"buffer": uniforms, "offset": i * UNIFORM_OFFSET_ALIGNMENT, "size": dtype.itemsize}},
-            *({"binding": b, "resource": {"buffer": buffer}} for b, buffer in buffers.items()),
+            *({"binding": b, "resource": {"buffer": buffer}} for b, buffer in enumerate(buffers, 1)),
         ]) for i in range(len(levels) - 1)]
