@@ -78,6 +78,15 @@ struct SpectrumColumns {
 @group(0) @binding(3) var<storage, read_write> displacement: array<Texel>;
 @group(0) @binding(4) var<storage, read_write> derivatives: array<Texel>;
 
+#include "spectrum_foam.wgsl"
+
+// What transform_rows does with each texel it makes (spectrum_fft.FOAM_STEPS); a pipeline
+// constant: a uniform in a branch would make lavapipe compile a new shader at every dispatch.
+const TEXELS_ONLY: u32 = 0u;        // the frame without whitecaps
+const TEXELS_AND_FOAM: u32 = 1u;    // the frame: texels, and its foam from the history and the folding now
+const FOLD_ONLY: u32 = 2u;          // a foam lattice time: fold into the history, no texels
+override foam_step: u32;
+
 // The workgroup's lines between the two steps: fa holds (C1, C2), fb holds (C3, C4) of each point.
 var<workgroup> fa: array<vec4<f32>, LINES * N>;
 var<workgroup> fb: array<vec4<f32>, LINES * N>;
@@ -180,8 +189,26 @@ fn store_column(first: u32, k1: u32, x: PointsM) {
     //unroll M: along_z[2u * (first + (k1 + 16 * {i}) * N)] = x.a[{i}]; along_z[2u * (first + (k1 + 16 * {i}) * N) + 1u] = x.b[{i}];
 }
 
+// Level-0 texel i (also its index in the foam history) from its two vec4 of fields.
+fn store_texel(i: u32, a: vec4<f32>, b: vec4<f32>) {
+    let d = pack_texel(a);
+    let g = pack_texel(b);
+    if (foam_step != FOLD_ONLY) {
+        displacement[i] = d;
+        derivatives[i] = g;
+    }
+    if (foam_step != TEXELS_ONLY) {
+        let f = fold(unpack_texel(d), unpack_texel(g));  // as the texels hold them
+        if (foam_step == FOLD_ONLY) {
+            advance_history(i, f);
+        } else {
+            compose_foam(i, f);
+        }
+    }
+}
+
 fn store_texels(first: u32, k1: u32, v: PointsM) {
-    //unroll M: displacement[first + k1 + 16 * {i}] = pack_texel(v.a[{i}]); derivatives[first + k1 + 16 * {i}] = pack_texel(v.b[{i}]);
+    //unroll M: store_texel(first + k1 + 16 * {i}, v.a[{i}], v.b[{i}]);
 }
 
 // Workgroup: LINES live wavenumber columns (fixed kx) of cascade columns_of.cascade; evolve each
@@ -201,7 +228,7 @@ fn evolve_columns(@builtin(local_invocation_id) local: vec3<u32>, @builtin(workg
     }
 }
 
-// Workgroup: LINES rows (fixed z) of one cascade; transform along x and write the texels.
+// Workgroup: LINES rows (fixed z) of one cascade; transform along x and write the texels (foam_step).
 @compute @workgroup_size(THREADS, LINES)
 fn transform_rows(@builtin(local_invocation_id) local: vec3<u32>, @builtin(workgroup_id) group: vec3<u32>) {
     let first = (group.y * N + group.x * LINES + local.y) * N;

@@ -8,9 +8,10 @@ texel (i, j) of layer c is the field at x = i L_c / N, z = j L_c / N, repeating 
 wgsl/spectrum_surface.wgsl samples them.
 Runs: when the time, the spectrum, the cascades drawn or the foam changed since the last call: one
 compute pass (evolve + FFT along z, one dispatch per cascade over its wavenumber columns that hold
-waves; FFT along x; with foam, the same at the foam history's new lattice times, each folded into the history
-(spectrum/foam.py), then the frame's foam; one dispatch per mip level) into buffers laid out as the
-textures, then a copy per mip level into them. Only the leading cascades the frame draws are
+waves; FFT along x, which writes the texels and, with foam, the frame's foam; before that, with
+foam, the same transforms at the foam history's new lattice times, each folded into the history
+(spectrum/foam.py) by the FFT along x itself; one dispatch per mip level) into buffers laid out as
+the textures, then a copy per mip level into them. Only the leading cascades the frame draws are
 updated. The initial spectrum h0 is made (on the CPU, float64, by spectrum.SpectrumModel) and
 uploaded only when a parameter other than the choppiness changes; a new size or cascade count also
 remakes the textures.
@@ -54,7 +55,8 @@ MIPS_LAYOUT = [
 COPY_ROW_ALIGNMENT = 256  # bytes_per_row of a buffer-to-texture copy
 UNIFORM_OFFSET_ALIGNMENT = 256
 TEXEL_BYTES = {wgpu.TextureFormat.rgba32float: 16, wgpu.TextureFormat.rgba16float: 8}
-FOAM_WORKGROUP = 64  # spectrum_foam.wgsl's workgroup size
+# transform_rows's foam_step (spectrum_fft.wgsl): the frame without foam, the frame with it, a lattice time.
+FOAM_STEPS = {"texels only": 0, "texels and foam": 1, "fold only": 2}
 # evolve_columns's bindings (spectrum_fft.wgsl): the evolve block is bound at a dynamic offset, one
 # slot per time the pass transforms (the frame's and the foam history's).
 COLUMNS_LAYOUT = [
@@ -63,6 +65,11 @@ COLUMNS_LAYOUT = [
     {"binding": 2, "visibility": COMPUTE, "buffer": {"type": "storage"}},
     {"binding": 5, "visibility": COMPUTE, "buffer": {"type": "uniform"}},
     {"binding": 6, "visibility": COMPUTE, "buffer": {"type": "read-only-storage"}},
+]
+# transform_rows's bindings, the same for each foam_step (so one bind group serves them all).
+ROWS_LAYOUT = [
+    *({"binding": b, "visibility": COMPUTE, "buffer": {"type": "storage"}} for b in (2, 3, 4, 8, 9)),
+    {"binding": 7, "visibility": COMPUTE, "buffer": {"type": "uniform"}},
 ]
 
 
@@ -235,12 +242,8 @@ class SpectrumFFT:
                                            compute={"module": mips, "entry_point": "downsample",
                                                     "constants": {"with_foam": with_foam}})
             for with_foam in (0, 1))
-        foam = device.create_shader_module(label="spectrum foam", code=load_wgsl("spectrum_foam.wgsl", codec))
-        self.fold_pipeline, self.compose_pipeline = (
-            device.create_compute_pipeline(label=f"spectrum {entry}", layout="auto",
-                                           compute={"module": foam, "entry_point": entry})
-            for entry in ("fold_step", "compose"))
         self._columns_layout = device.create_bind_group_layout(entries=COLUMNS_LAYOUT)
+        self._rows_layout = device.create_bind_group_layout(entries=ROWS_LAYOUT)
         self._pipelines: dict[int, tuple] = {}
         self._shape = None  # (N, cascades) of the current textures
         self._h0_params = None
@@ -316,20 +319,11 @@ class SpectrumFFT:
         slots["block"]["tick"] = [tick, *lattice_ticks]
         slots["block"]["choppiness"] = choppiness
         self.device.queue.write_buffer(self.evolve_uniforms, 0, slots.tobytes())
-        texels = cascades * self.resolution ** 2
-        fold_groups = -(-texels // FOAM_WORKGROUP)
         writes = timer.writes(self.name) if timer is not None else None
         cpass = encoder.begin_compute_pass(label=self.name, timestamp_writes=writes)
         for slot in range(1, len(slots)):
-            self._transform(cpass, slot, cascades)
-            cpass.set_pipeline(self.fold_pipeline)
-            cpass.set_bind_group(0, self._fold_group)
-            cpass.dispatch_workgroups(fold_groups)
-        self._transform(cpass, 0, cascades)
-        if foam is not None:
-            cpass.set_pipeline(self.compose_pipeline)
-            cpass.set_bind_group(0, self._compose_group)
-            cpass.dispatch_workgroups(fold_groups)
+            self._transform(cpass, slot, cascades, "fold only")
+        self._transform(cpass, 0, cascades, "texels only" if foam is None else "texels and foam")
         cpass.set_pipeline(self.mip_pipeline if foam is None else self.foam_mip_pipeline)
         for level, group in zip(self._levels[1:], self._mip_groups):
             size = -(-level.size // MIP_WORKGROUP)
@@ -347,11 +341,13 @@ class SpectrumFFT:
         self._recorded_state = state
         return True
 
-    def _transform(self, cpass, slot: int, cascades: int) -> None:
+    def _transform(self, cpass, slot: int, cascades: int, foam_step: str) -> None:
         """Evolve + FFT along z (wavenumber columns that hold waves), then along x, of the first
-        ``cascades``, to the time of evolve slot ``slot``: level 0 of the texel buffers."""
+        ``cascades``, to the time of evolve slot ``slot``: level 0 of the texel buffers and the foam
+        as ``foam_step`` (a FOAM_STEPS key) says."""
         n = self.resolution
-        columns_pipeline, rows_pipeline = self._pipelines[n]
+        columns_pipeline, rows_pipelines = self._pipelines[n]
+        rows_pipeline = rows_pipelines[foam_step]
         cpass.set_pipeline(columns_pipeline)
         for group, count in list(zip(self._columns_groups, self._live_column_groups))[:cascades]:
             cpass.set_bind_group(0, group, [slot * UNIFORM_OFFSET_ALIGNMENT])
@@ -372,7 +368,6 @@ class SpectrumFFT:
         u = np.zeros((), dtype=struct_dtype("SpectrumFoam", "spectrum_foam.wgsl"))
         u["threshold"], u["ramp"] = foam.threshold, FOLD_RAMP
         u["decay_now"], u["decay_step"] = lattice.decay_since(t), lattice.decay
-        u["texels"] = cascades * self.resolution ** 2
         self.device.queue.write_buffer(self.foam_uniforms, 0, u.tobytes())
         self._history = (key, lattice.index(t))
         return [lattice.tick_of(i) for i in indices]
@@ -385,11 +380,14 @@ class SpectrumFFT:
         if n not in self._pipelines:
             module = device.create_shader_module(label=f"spectrum fft {n}", code=fft_source(n, self.format))
             columns_layout = device.create_pipeline_layout(bind_group_layouts=[self._columns_layout])
+            rows_layout = device.create_pipeline_layout(bind_group_layouts=[self._rows_layout])
             self._pipelines[n] = (
                 device.create_compute_pipeline(label=f"spectrum evolve_columns {n}", layout=columns_layout,
                                                compute={"module": module, "entry_point": "evolve_columns"}),
-                device.create_compute_pipeline(label=f"spectrum transform_rows {n}", layout="auto",
-                                               compute={"module": module, "entry_point": "transform_rows"}))
+                {step: device.create_compute_pipeline(label=f"spectrum transform_rows {n} ({step})", layout=rows_layout,
+                                                      compute={"module": module, "entry_point": "transform_rows",
+                                                               "constants": {"foam_step": value}})
+                 for step, value in FOAM_STEPS.items()})
         self._levels = mip_levels(n, cascades, TEXEL_BYTES[self.format])
         usage = wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_DST | wgpu.TextureUsage.COPY_SRC
         self.displacement, self.derivatives, self.foam = (
@@ -415,7 +413,6 @@ class SpectrumFFT:
                                                  usage=storage | wgpu.BufferUsage.COPY_SRC)
         self._history_buffer = device.create_buffer(label="spectrum foam history", size=points * 4,
                                                     usage=storage | wgpu.BufferUsage.COPY_DST)
-        _, rows_pipeline = self._pipelines[n]
         columns_dtype = struct_dtype("SpectrumColumns", "spectrum_fft.wgsl")
         per_cascade = np.zeros(cascades, dtype=np.dtype({"names": ["block"], "formats": [columns_dtype],
                                                           "itemsize": UNIFORM_OFFSET_ALIGNMENT}))
@@ -430,22 +427,14 @@ class SpectrumFFT:
                                         "size": columns_dtype.itemsize}},
             {"binding": 6, "resource": {"buffer": self._live_columns}},
         ]) for c in range(cascades)]
-        self._rows_group = device.create_bind_group(layout=rows_pipeline.get_bind_group_layout(0), entries=[
+        self._rows_group = device.create_bind_group(layout=self._rows_layout, entries=[
             {"binding": 2, "resource": {"buffer": along_z}},
             {"binding": 3, "resource": {"buffer": self._texels[0]}},
             {"binding": 4, "resource": {"buffer": self._texels[1]}},
+            {"binding": 7, "resource": {"buffer": self.foam_uniforms}},
+            {"binding": 8, "resource": {"buffer": self._history_buffer}},
+            {"binding": 9, "resource": {"buffer": self._foam_texels}},
         ])
-        foam_entries = [
-            {"binding": 0, "resource": {"buffer": self.foam_uniforms}},
-            {"binding": 1, "resource": {"buffer": self._texels[0]}},
-            {"binding": 2, "resource": {"buffer": self._texels[1]}},
-            {"binding": 3, "resource": {"buffer": self._history_buffer}},
-        ]
-        self._fold_group = device.create_bind_group(layout=self.fold_pipeline.get_bind_group_layout(0),
-                                                    entries=foam_entries)
-        self._compose_group = device.create_bind_group(
-            layout=self.compose_pipeline.get_bind_group_layout(0),
-            entries=[*foam_entries, {"binding": 4, "resource": {"buffer": self._foam_texels}}])
         self._mip_groups = self._make_mip_groups(self._levels)
         self._shape = (n, cascades)
 
