@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from wgpu_ocean.params import FoamParams, ParamError, SpectrumParams, apply_overrides, default_scene, param_specs
-from wgpu_ocean.passes.spectrum_fft import Foam, SpectrumFFT, expand_unrolled
+from wgpu_ocean.passes.spectrum_fft import Foam, SpectrumFFT, expand_unrolled, live_blocks
 from wgpu_ocean.spectrum import SpectrumModel, band_edges, jacobian, surface_normals, tick
 from wgpu_ocean.spectrum import bench as spectrum_bench
 from wgpu_ocean.spectrum import physics
@@ -341,6 +341,23 @@ def test_mip_levels_are_block_means(fft):
         assert np.abs(gpu_fields(fft, level) - block_means(twin, level)).max() <= 1e-6 * scale, f"level {level}"
 
 
+@pytest.mark.parametrize("resolution", [64, 128, 256, 512])
+def test_the_blocks_the_transforms_skip_hold_no_mode(resolution):
+    # spectrum_fft.wgsl neither evolves nor loads a block of M wavenumbers past live_blocks from
+    # either end of a line: every mode of the band must lie in the blocks it keeps.
+    m = resolution // 16
+    for lengths in [(250.0, 35.0, 5.0, 0.75), (700.0, 110.0, 18.0, 3.0), (120.0, 18.0, 3.0, 0.5)]:
+        model = SpectrumModel(spectrum(resolution=resolution, cascades=4, patch_lengths=lengths))
+        blocks = [live_blocks(c, resolution) for c in model.cascades]
+        for c, kept in zip(model.cascades, blocks):
+            rows, columns = np.nonzero(c.live)
+            for block in (rows // m, columns // m):
+                assert np.all((block < kept) | (block >= 16 - kept)), (lengths, c.index)
+        assert blocks[-1] == 8, "the finest patch reaches its Nyquist circle: nothing to skip"
+        if resolution >= 128:
+            assert max(blocks[:-1]) <= 4, "the coarser patches' bands end well inside their lines"
+
+
 def level_means(level: np.ndarray) -> np.ndarray:
     """Means of the 2x2 blocks of (cascades, s, s, 4), added in the shader's order."""
     return 0.25 * (((level[:, 0::2, 0::2] + level[:, 0::2, 1::2]) + level[:, 1::2, 0::2]) + level[:, 1::2, 1::2])
@@ -424,7 +441,7 @@ def test_a_still_frame_records_nothing_and_h0_is_made_only_on_change(fft):
         fft.record(encoder, p, t)
         fft.device.queue.submit([encoder.finish()])
         counts.append((encoder.passes, encoder.dispatches, encoder.copies))
-    moving = (1, 3 + 1 + 6, 2 * 7)  # live columns per cascade, rows, 6 mip levels; 7 levels per texture
+    moving = (1, 3 + 3 + 6, 2 * 7)  # both transforms per cascade, 6 mip levels; 7 levels per texture
     assert counts == [moving, (0, 0, 0), moving, moving, (0, 0, 0)]
     assert fft.update(dataclasses.replace(params, choppiness=0.9)) is False, "choppiness is a uniform, not a new h0"
     assert fft.update(dataclasses.replace(params, wind_speed=7.0)) is True

@@ -56,19 +56,31 @@ struct Mode {
     wave: vec4<f32>,
 }
 
-// The wavenumber columns (fixed kx) of one cascade that hold waves (its band reaches only so far
-// in x): evolve_columns runs one dispatch per cascade over them; the other columns of `along_z`
-// stay zero.
-struct SpectrumColumns {
+// One cascade: both transforms run one dispatch per cascade. evolve_columns runs over the
+// wavenumber columns (fixed kx) that hold waves (its band reaches only so far in x); the other
+// columns of `along_z` stay zero.
+struct SpectrumCascade {
     cascade: u32,
     first: u32,          // index of the cascade's first entry in live_columns
     pad0: u32,
     pad1: u32,
 }
 
+// A cascade's band reaches only so far from k = 0, along either axis: a line's wavenumbers, in
+// FFT order, are zero but for the first and the last few (spectrum_fft.live_blocks). Step one of
+// both transforms takes the points M i + n2, i = 0..15, so block i (indices M i .. M i + M - 1)
+// is all zero unless block_live(i): its points are neither evolved nor loaded, and with the
+// block number a constant the compiler drops them and folds the zeros out of the DFT. A pipeline
+// constant per cascade (a uniform in a branch would make lavapipe compile a shader per dispatch).
+override live_blocks: u32;
+
+fn block_live(i: u32) -> bool {
+    return i < live_blocks || i >= 16u - live_blocks;
+}
+
 @group(0) @binding(0) var<uniform> evolve: SpectrumEvolve;
 @group(0) @binding(1) var<storage, read> modes: array<Mode>;  // [cascade][kx][kz]
-@group(0) @binding(5) var<uniform> columns_of: SpectrumColumns;
+@group(0) @binding(5) var<uniform> of_cascade: SpectrumCascade;
 @group(0) @binding(6) var<storage, read> live_columns: array<u32>;  // kx indices, padded to whole workgroups
 // The spectra transformed along z, [cascade][z][kx], two vec4 per point: (C1, C2), (C3, C4).
 @group(0) @binding(2) var<storage, read_write> along_z: array<vec4<f32>>;
@@ -154,14 +166,14 @@ fn dft_points_16(p: Points16) -> Points16 {
 // Wavenumber column kx of a cascade starts at mode `first`; step one of n2 takes modes first + M i + n2, evolved.
 fn evolve_points(first: u32, n2: u32) -> Points16 {
     var p: Points16;
-    //unroll 16: let e{i} = evolve_mode(modes[first + {i} * M + n2]); p.a[{i}] = e{i}[0]; p.b[{i}] = e{i}[1];
+    //unroll 16: if (block_live({i}u)) { let e = evolve_mode(modes[first + {i} * M + n2]); p.a[{i}] = e[0]; p.b[{i}] = e[1]; }
     return p;
 }
 
 // Row z of a cascade starts at point `first` of `along_z`; step one of n2 takes points M i + n2.
 fn load_points(first: u32, n2: u32) -> Points16 {
     var p: Points16;
-    //unroll 16: let r{i} = 2u * (first + {i} * M + n2); p.a[{i}] = along_z[r{i}]; p.b[{i}] = along_z[r{i} + 1u];
+    //unroll 16: if (block_live({i}u)) { let r = 2u * (first + {i} * M + n2); p.a[{i}] = along_z[r]; p.b[{i}] = along_z[r + 1u]; }
     return p;
 }
 
@@ -211,12 +223,12 @@ fn store_texels(first: u32, k1: u32, v: PointsM) {
     //unroll M: store_texel(first + k1 + 16 * {i}, v.a[{i}], v.b[{i}]);
 }
 
-// Workgroup: LINES live wavenumber columns (fixed kx) of cascade columns_of.cascade; evolve each
+// Workgroup: LINES live wavenumber columns (fixed kx) of cascade of_cascade.cascade; evolve each
 // mode and transform along z.
 @compute @workgroup_size(THREADS, LINES)
 fn evolve_columns(@builtin(local_invocation_id) local: vec3<u32>, @builtin(workgroup_id) group: vec3<u32>) {
-    let kx = live_columns[columns_of.first + group.x * LINES + local.y];
-    let column = (columns_of.cascade * N + kx) * N;
+    let kx = live_columns[of_cascade.first + group.x * LINES + local.y];
+    let column = (of_cascade.cascade * N + kx) * N;
     for (var a = 0u; a < A_PER_THREAD; a++) {
         let n2 = local.x + a * THREADS;
         store_twiddled(local.y, n2, dft_points_16(evolve_points(column, n2)));
@@ -224,14 +236,15 @@ fn evolve_columns(@builtin(local_invocation_id) local: vec3<u32>, @builtin(workg
     workgroupBarrier();
     for (var b = 0u; b < B_PER_THREAD; b++) {
         let k1 = local.x + b * THREADS;
-        store_column(columns_of.cascade * N * N + kx, k1, second_step(local.y, k1));
+        store_column(of_cascade.cascade * N * N + kx, k1, second_step(local.y, k1));
     }
 }
 
-// Workgroup: LINES rows (fixed z) of one cascade; transform along x and write the texels (foam_step).
+// Workgroup: LINES rows (fixed z) of cascade of_cascade.cascade; transform along x and write the
+// texels (foam_step).
 @compute @workgroup_size(THREADS, LINES)
 fn transform_rows(@builtin(local_invocation_id) local: vec3<u32>, @builtin(workgroup_id) group: vec3<u32>) {
-    let first = (group.y * N + group.x * LINES + local.y) * N;
+    let first = (of_cascade.cascade * N + group.x * LINES + local.y) * N;
     for (var a = 0u; a < A_PER_THREAD; a++) {
         let n2 = local.x + a * THREADS;
         store_twiddled(local.y, n2, dft_points_16(load_points(first, n2)));

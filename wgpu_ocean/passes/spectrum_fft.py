@@ -66,10 +66,10 @@ COLUMNS_LAYOUT = [
     {"binding": 5, "visibility": COMPUTE, "buffer": {"type": "uniform"}},
     {"binding": 6, "visibility": COMPUTE, "buffer": {"type": "read-only-storage"}},
 ]
-# transform_rows's bindings, the same for each foam_step (so one bind group serves them all).
+# transform_rows's bindings, the same for each foam_step (so one bind group a cascade serves them all).
 ROWS_LAYOUT = [
     *({"binding": b, "visibility": COMPUTE, "buffer": {"type": "storage"}} for b in (2, 3, 4, 8, 9)),
-    {"binding": 7, "visibility": COMPUTE, "buffer": {"type": "uniform"}},
+    *({"binding": b, "visibility": COMPUTE, "buffer": {"type": "uniform"}} for b in (5, 7)),
 ]
 
 
@@ -113,6 +113,17 @@ def fft_layout(n: int) -> dict[str, int]:
     m = n // FIRST_RADIX
     threads = min(m, MAX_THREADS_PER_LINE)
     return {"N": n, "M": m, "THREADS": threads, "LINES": INVOCATIONS_PER_WORKGROUP // threads}
+
+
+def live_blocks(cascade, n: int) -> int:
+    """spectrum_fft.wgsl's live_blocks for ``cascade``: how many blocks of M = n / 16 wavenumbers
+    from each end of a line (FFT order: index 0 up, index n - 1 down) can hold its modes, along
+    either axis; FIRST_RADIX / 2 (every block) when its band reaches that far."""
+    m = n // FIRST_RADIX
+    index = np.abs(np.round(np.fft.fftfreq(n, d=1.0 / n))).astype(int)  # |wavenumber index| per position
+    rows, columns = np.nonzero(cascade.live)
+    reach = int(max(index[rows].max(), index[columns].max())) if len(rows) else 0
+    return min(reach // m + 1, FIRST_RADIX // 2)
 
 
 def texture_format(device) -> str:
@@ -244,7 +255,8 @@ class SpectrumFFT:
             for with_foam in (0, 1))
         self._columns_layout = device.create_bind_group_layout(entries=COLUMNS_LAYOUT)
         self._rows_layout = device.create_bind_group_layout(entries=ROWS_LAYOUT)
-        self._pipelines: dict[int, tuple] = {}
+        self._modules: dict[int, object] = {}  # the FFT shader module per N
+        self._pipelines: dict[tuple[int, int], tuple] = {}  # per (N, live blocks): evolve_columns, {foam step: transform_rows}
         self._shape = None  # (N, cascades) of the current textures
         self._h0_params = None
         self._recorded_state = None  # what the textures hold: (tick, choppiness, cascades, foam)
@@ -345,16 +357,16 @@ class SpectrumFFT:
         """Evolve + FFT along z (wavenumber columns that hold waves), then along x, of the first
         ``cascades``, to the time of evolve slot ``slot``: level 0 of the texel buffers and the foam
         as ``foam_step`` (a FOAM_STEPS key) says."""
-        n = self.resolution
-        columns_pipeline, rows_pipelines = self._pipelines[n]
-        rows_pipeline = rows_pipelines[foam_step]
-        cpass.set_pipeline(columns_pipeline)
-        for group, count in list(zip(self._columns_groups, self._live_column_groups))[:cascades]:
+        rows = self.resolution // fft_layout(self.resolution)["LINES"]
+        cascade_pipelines = self._cascade_pipelines[:cascades]
+        for (columns_pipeline, _), group, count in zip(cascade_pipelines, self._columns_groups, self._live_column_groups):
+            cpass.set_pipeline(columns_pipeline)
             cpass.set_bind_group(0, group, [slot * UNIFORM_OFFSET_ALIGNMENT])
             cpass.dispatch_workgroups(count)
-        cpass.set_pipeline(rows_pipeline)
-        cpass.set_bind_group(0, self._rows_group)
-        cpass.dispatch_workgroups(n // fft_layout(n)["LINES"], cascades)
+        for (_, rows_pipelines), group in zip(cascade_pipelines, self._rows_groups):
+            cpass.set_pipeline(rows_pipelines[foam_step])
+            cpass.set_bind_group(0, group)
+            cpass.dispatch_workgroups(rows)
 
     def _advance_history(self, encoder, params, t: float, cascades: int, foam: Foam) -> list[int]:
         """Bring the foam history to ``t`` (foam.py): write the foam uniforms, clear the history when
@@ -377,17 +389,6 @@ class SpectrumFFT:
     def _build(self, n: int, cascades: int) -> None:
         """Textures, buffers and bind groups for ``cascades`` patches of ``n`` x ``n``."""
         device = self.device
-        if n not in self._pipelines:
-            module = device.create_shader_module(label=f"spectrum fft {n}", code=fft_source(n, self.format))
-            columns_layout = device.create_pipeline_layout(bind_group_layouts=[self._columns_layout])
-            rows_layout = device.create_pipeline_layout(bind_group_layouts=[self._rows_layout])
-            self._pipelines[n] = (
-                device.create_compute_pipeline(label=f"spectrum evolve_columns {n}", layout=columns_layout,
-                                               compute={"module": module, "entry_point": "evolve_columns"}),
-                {step: device.create_compute_pipeline(label=f"spectrum transform_rows {n} ({step})", layout=rows_layout,
-                                                      compute={"module": module, "entry_point": "transform_rows",
-                                                               "constants": {"foam_step": value}})
-                 for step, value in FOAM_STEPS.items()})
         self._levels = mip_levels(n, cascades, TEXEL_BYTES[self.format])
         usage = wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_DST | wgpu.TextureUsage.COPY_SRC
         self.displacement, self.derivatives, self.foam = (
@@ -413,28 +414,33 @@ class SpectrumFFT:
                                                  usage=storage | wgpu.BufferUsage.COPY_SRC)
         self._history_buffer = device.create_buffer(label="spectrum foam history", size=points * 4,
                                                     usage=storage | wgpu.BufferUsage.COPY_DST)
-        columns_dtype = struct_dtype("SpectrumColumns", "spectrum_fft.wgsl")
-        per_cascade = np.zeros(cascades, dtype=np.dtype({"names": ["block"], "formats": [columns_dtype],
+        cascade_dtype = struct_dtype("SpectrumCascade", "spectrum_fft.wgsl")
+        per_cascade = np.zeros(cascades, dtype=np.dtype({"names": ["block"], "formats": [cascade_dtype],
                                                           "itemsize": UNIFORM_OFFSET_ALIGNMENT}))
         per_cascade["block"]["cascade"] = np.arange(cascades)
         per_cascade["block"]["first"] = np.arange(cascades) * n
-        columns_of = device.create_buffer_with_data(data=per_cascade.tobytes(), usage=wgpu.BufferUsage.UNIFORM)
+        of_cascade = device.create_buffer_with_data(data=per_cascade.tobytes(), usage=wgpu.BufferUsage.UNIFORM)
+
+        def cascade_block(c: int) -> dict:
+            return {"binding": 5, "resource": {"buffer": of_cascade, "offset": c * UNIFORM_OFFSET_ALIGNMENT,
+                                               "size": cascade_dtype.itemsize}}
+
         self._columns_groups = [device.create_bind_group(layout=self._columns_layout, entries=[
             {"binding": 0, "resource": {"buffer": self.evolve_uniforms, "offset": 0, "size": self._evolve_dtype.itemsize}},
             {"binding": 1, "resource": {"buffer": self.modes}},
             {"binding": 2, "resource": {"buffer": along_z}},
-            {"binding": 5, "resource": {"buffer": columns_of, "offset": c * UNIFORM_OFFSET_ALIGNMENT,
-                                        "size": columns_dtype.itemsize}},
+            cascade_block(c),
             {"binding": 6, "resource": {"buffer": self._live_columns}},
         ]) for c in range(cascades)]
-        self._rows_group = device.create_bind_group(layout=self._rows_layout, entries=[
+        self._rows_groups = [device.create_bind_group(layout=self._rows_layout, entries=[
             {"binding": 2, "resource": {"buffer": along_z}},
             {"binding": 3, "resource": {"buffer": self._texels[0]}},
             {"binding": 4, "resource": {"buffer": self._texels[1]}},
+            cascade_block(c),
             {"binding": 7, "resource": {"buffer": self.foam_uniforms}},
             {"binding": 8, "resource": {"buffer": self._history_buffer}},
             {"binding": 9, "resource": {"buffer": self._foam_texels}},
-        ])
+        ]) for c in range(cascades)]
         self._mip_groups = self._make_mip_groups(self._levels)
         self._shape = (n, cascades)
 
@@ -455,9 +461,32 @@ class SpectrumFFT:
             table[c.index, :len(padded)] = padded
             self._live_column_groups.append(groups)
         self.device.queue.write_buffer(self._live_columns, 0, table.tobytes())
+        self._cascade_pipelines = [self._fft_pipelines(n, live_blocks(c, n)) for c in self.model.cascades]
         encoder = self.device.create_command_encoder()
         encoder.clear_buffer(self._along_z)
         self.device.queue.submit([encoder.finish()])
+
+    def _fft_pipelines(self, n: int, blocks: int) -> tuple:
+        """evolve_columns and transform_rows (one per foam step) for N = ``n`` and ``blocks`` live blocks,
+        made once each (a few distinct values: the patches but the finest end their bands alike)."""
+        key = (n, blocks)
+        if key not in self._pipelines:
+            device = self.device
+            if n not in self._modules:
+                self._modules[n] = device.create_shader_module(label=f"spectrum fft {n}", code=fft_source(n, self.format))
+            module = self._modules[n]
+            columns_layout = device.create_pipeline_layout(bind_group_layouts=[self._columns_layout])
+            rows_layout = device.create_pipeline_layout(bind_group_layouts=[self._rows_layout])
+            self._pipelines[key] = (
+                device.create_compute_pipeline(label=f"spectrum evolve_columns {n} ({blocks} blocks)", layout=columns_layout,
+                                               compute={"module": module, "entry_point": "evolve_columns",
+                                                        "constants": {"live_blocks": blocks}}),
+                {step: device.create_compute_pipeline(label=f"spectrum transform_rows {n} ({blocks} blocks, {step})",
+                                                      layout=rows_layout,
+                                                      compute={"module": module, "entry_point": "transform_rows",
+                                                               "constants": {"foam_step": value, "live_blocks": blocks}})
+                 for step, value in FOAM_STEPS.items()})
+        return self._pipelines[key]
 
     def _make_mip_groups(self, levels: list[MipLevel]) -> list:
         """One bind group per level past 0, each with its SpectrumMipLevel block (offsets in texels)
