@@ -92,12 +92,19 @@ fn block_live(i: u32) -> bool {
 
 #include "spectrum_foam.wgsl"
 
-// What transform_rows does with each texel it makes (spectrum_fft.FOAM_STEPS); a pipeline
-// constant: a uniform in a branch would make lavapipe compile a new shader at every dispatch.
+// What the transforms make (spectrum_fft.FOAM_STEPS); a pipeline constant: a uniform in a branch
+// would make lavapipe compile a new shader at every dispatch.
 const TEXELS_ONLY: u32 = 0u;        // the frame without whitecaps
 const TEXELS_AND_FOAM: u32 = 1u;    // the frame: texels, and its foam from the history and the folding now
-const FOLD_ONLY: u32 = 2u;          // a foam lattice time: fold into the history, no texels
+// A foam lattice time: only the Jacobian's three terms, folded into the history, no texels. They
+// travel as one vec4 a point, (C4, dDx/dz + i 0) in `a`, so both transforms do half the work:
+// `b` is never loaded or stored, and its zeros fold out of the DFTs.
+const FOLD_ONLY: u32 = 2u;
 override foam_step: u32;
+
+fn all_fields() -> bool {
+    return foam_step != FOLD_ONLY;
+}
 
 // The workgroup's lines between the two steps: fa holds (C1, C2), fb holds (C3, C4) of each point.
 var<workgroup> fa: array<vec4<f32>, LINES * N>;
@@ -144,6 +151,9 @@ fn evolve_mode(mode: Mode) -> array<vec4<f32>, 2> {
     let c2 = dz + times_i(dxdz);
     let c3 = k.x * ih + times_i(k.y * ih);
     let c4 = dxdx + times_i(dzdz);
+    if (!all_fields()) {
+        return array<vec4<f32>, 2>(vec4<f32>(c4, dxdz), vec4<f32>(0.0));
+    }
     return array<vec4<f32>, 2>(vec4<f32>(c1, c2), vec4<f32>(c3, c4));
 }
 
@@ -173,7 +183,7 @@ fn evolve_points(first: u32, n2: u32) -> Points16 {
 // Row z of a cascade starts at point `first` of `along_z`; step one of n2 takes points M i + n2.
 fn load_points(first: u32, n2: u32) -> Points16 {
     var p: Points16;
-    //unroll 16: if (block_live({i}u)) { let r = 2u * (first + {i} * M + n2); p.a[{i}] = along_z[r]; p.b[{i}] = along_z[r + 1u]; }
+    //unroll 16: if (block_live({i}u)) { let r = 2u * (first + {i} * M + n2); p.a[{i}] = along_z[r]; if (all_fields()) { p.b[{i}] = along_z[r + 1u]; } }
     return p;
 }
 
@@ -184,7 +194,7 @@ fn store_twiddled(line: u32, n2: u32, y: Points16) {
     let step = vec2<f32>(cos(angle), sin(angle));
     let first = line * N + n2;
     var w = vec2<f32>(1.0, 0.0);
-    //unroll 16: fa[first + {i} * M] = cmul2(y.a[{i}], w); fb[first + {i} * M] = cmul2(y.b[{i}], w); w = cmul(w, step);
+    //unroll 16: fa[first + {i} * M] = cmul2(y.a[{i}], w); if (all_fields()) { fb[first + {i} * M] = cmul2(y.b[{i}], w); } w = cmul(w, step);
 }
 
 // Step two for one k1: the M-point DFT over n2 of the twiddled Y[n2][k1] in workgroup memory;
@@ -192,30 +202,30 @@ fn store_twiddled(line: u32, n2: u32, y: Points16) {
 fn second_step(line: u32, k1: u32) -> PointsM {
     let first = line * N + k1 * M;
     var p: PointsM;
-    //unroll M: p.a[{i}] = fa[first + {i}]; p.b[{i}] = fb[first + {i}];
+    //unroll M: p.a[{i}] = fa[first + {i}]; if (all_fields()) { p.b[{i}] = fb[first + {i}]; }
     return PointsM(dft_m(p.a), dft_m(p.b));
 }
 
 // Point z of the column starting at `first` of along_z lies at first + z N.
 fn store_column(first: u32, k1: u32, x: PointsM) {
-    //unroll M: along_z[2u * (first + (k1 + 16 * {i}) * N)] = x.a[{i}]; along_z[2u * (first + (k1 + 16 * {i}) * N) + 1u] = x.b[{i}];
+    //unroll M: along_z[2u * (first + (k1 + 16 * {i}) * N)] = x.a[{i}]; if (all_fields()) { along_z[2u * (first + (k1 + 16 * {i}) * N) + 1u] = x.b[{i}]; }
 }
 
 // Level-0 texel i (also its index in the foam history) from its two vec4 of fields.
 fn store_texel(i: u32, a: vec4<f32>, b: vec4<f32>) {
+    if (!all_fields()) {
+        // a = (dDx/dx, dDz/dz, dDx/dz, 0): the fold of the texels as they would hold these.
+        let d = unpack_texel(pack_texel(vec4<f32>(0.0, 0.0, 0.0, a.z)));
+        let g = unpack_texel(pack_texel(vec4<f32>(0.0, 0.0, a.x, a.y)));
+        advance_history(i, fold(d, g));
+        return;
+    }
     let d = pack_texel(a);
     let g = pack_texel(b);
-    if (foam_step != FOLD_ONLY) {
-        displacement[i] = d;
-        derivatives[i] = g;
-    }
-    if (foam_step != TEXELS_ONLY) {
-        let f = fold(unpack_texel(d), unpack_texel(g));  // as the texels hold them
-        if (foam_step == FOLD_ONLY) {
-            advance_history(i, f);
-        } else {
-            compose_foam(i, f);
-        }
+    displacement[i] = d;
+    derivatives[i] = g;
+    if (foam_step == TEXELS_AND_FOAM) {
+        compose_foam(i, fold(unpack_texel(d), unpack_texel(g)));  // as the texels hold them
     }
 }
 

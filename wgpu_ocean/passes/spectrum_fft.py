@@ -359,8 +359,8 @@ class SpectrumFFT:
         as ``foam_step`` (a FOAM_STEPS key) says."""
         rows = self.resolution // fft_layout(self.resolution)["LINES"]
         cascade_pipelines = self._cascade_pipelines[:cascades]
-        for (columns_pipeline, _), group, count in zip(cascade_pipelines, self._columns_groups, self._live_column_groups):
-            cpass.set_pipeline(columns_pipeline)
+        for (columns_pipelines, _), group, count in zip(cascade_pipelines, self._columns_groups, self._live_column_groups):
+            cpass.set_pipeline(columns_pipelines[foam_step])
             cpass.set_bind_group(0, group, [slot * UNIFORM_OFFSET_ALIGNMENT])
             cpass.dispatch_workgroups(count)
         for (_, rows_pipelines), group in zip(cascade_pipelines, self._rows_groups):
@@ -467,8 +467,9 @@ class SpectrumFFT:
         self.device.queue.submit([encoder.finish()])
 
     def _fft_pipelines(self, n: int, blocks: int) -> tuple:
-        """evolve_columns and transform_rows (one per foam step) for N = ``n`` and ``blocks`` live blocks,
-        made once each (a few distinct values: the patches but the finest end their bands alike)."""
+        """evolve_columns and transform_rows, each by foam step, for N = ``n`` and ``blocks`` live
+        blocks, made once each (a few distinct values: the patches but the finest end their bands
+        alike). evolve_columns only tells a lattice time (fold only) from a frame."""
         key = (n, blocks)
         if key not in self._pipelines:
             device = self.device
@@ -477,10 +478,13 @@ class SpectrumFFT:
             module = self._modules[n]
             columns_layout = device.create_pipeline_layout(bind_group_layouts=[self._columns_layout])
             rows_layout = device.create_pipeline_layout(bind_group_layouts=[self._rows_layout])
+            evolve = {fold_only: device.create_compute_pipeline(
+                label=f"spectrum evolve_columns {n} ({blocks} blocks, fold only: {fold_only})", layout=columns_layout,
+                compute={"module": module, "entry_point": "evolve_columns",
+                         "constants": {"live_blocks": blocks, "foam_step": FOAM_STEPS["fold only" if fold_only else "texels only"]}})
+                for fold_only in (False, True)}
             self._pipelines[key] = (
-                device.create_compute_pipeline(label=f"spectrum evolve_columns {n} ({blocks} blocks)", layout=columns_layout,
-                                               compute={"module": module, "entry_point": "evolve_columns",
-                                                        "constants": {"live_blocks": blocks}}),
+                {step: evolve[step == "fold only"] for step in FOAM_STEPS},
                 {step: device.create_compute_pipeline(label=f"spectrum transform_rows {n} ({blocks} blocks, {step})",
                                                       layout=rows_layout,
                                                       compute={"module": module, "entry_point": "transform_rows",
