@@ -364,7 +364,7 @@ def level_means(level: np.ndarray) -> np.ndarray:
 
 
 def test_every_mip_level_of_every_texture_is_the_mean_of_the_level_above(fft):
-    # The foam's levels are made in the same dispatches as the displacement's and derivatives'.
+    # The foam has a mip chain of its own (spectrum_mips.wgsl's downsample_foam).
     resolution = 64
     params = spectrum(resolution=resolution, cascades=2, wind_speed=20.0, choppiness=1.5)
     fft.record(encoder := fft.device.create_command_encoder(), params, 3.0,

@@ -47,11 +47,6 @@ FIRST_RADIX = 16  # step one of each line's transform; step two has N / 16 point
 MAX_THREADS_PER_LINE = 8
 INVOCATIONS_PER_WORKGROUP = 8  # lines are packed until a workgroup has this many
 MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side
-# downsample's bindings (spectrum_mips.wgsl): all three texel buffers, with or without foam.
-MIPS_LAYOUT = [
-    {"binding": 0, "visibility": COMPUTE, "buffer": {"type": "uniform"}},
-    *({"binding": b, "visibility": COMPUTE, "buffer": {"type": "storage"}} for b in (1, 2, 3)),
-]
 COPY_ROW_ALIGNMENT = 256  # bytes_per_row of a buffer-to-texture copy
 UNIFORM_OFFSET_ALIGNMENT = 256
 TEXEL_BYTES = {wgpu.TextureFormat.rgba32float: 16, wgpu.TextureFormat.rgba16float: 8}
@@ -246,13 +241,10 @@ class SpectrumFFT:
             usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
         codec = {"TEXEL_CODEC": _codec(self.format)}
         mips = device.create_shader_module(label="spectrum mips", code=load_wgsl("spectrum_mips.wgsl", codec))
-        self._mips_layout = device.create_bind_group_layout(entries=MIPS_LAYOUT)
-        mips_layout = device.create_pipeline_layout(bind_group_layouts=[self._mips_layout])
         self.mip_pipeline, self.foam_mip_pipeline = (
-            device.create_compute_pipeline(label=f"spectrum mips (foam: {with_foam})", layout=mips_layout,
-                                           compute={"module": mips, "entry_point": "downsample",
-                                                    "constants": {"with_foam": with_foam}})
-            for with_foam in (0, 1))
+            device.create_compute_pipeline(label=f"spectrum {entry}", layout="auto",
+                                           compute={"module": mips, "entry_point": entry})
+            for entry in ("downsample", "downsample_foam"))
         self._columns_layout = device.create_bind_group_layout(entries=COLUMNS_LAYOUT)
         self._rows_layout = device.create_bind_group_layout(entries=ROWS_LAYOUT)
         self._modules: dict[int, object] = {}  # the FFT shader module per N
@@ -336,11 +328,15 @@ class SpectrumFFT:
         for slot in range(1, len(slots)):
             self._transform(cpass, slot, cascades, "fold only")
         self._transform(cpass, 0, cascades, "texels only" if foam is None else "texels and foam")
-        cpass.set_pipeline(self.mip_pipeline if foam is None else self.foam_mip_pipeline)
-        for level, group in zip(self._levels[1:], self._mip_groups):
-            size = -(-level.size // MIP_WORKGROUP)
-            cpass.set_bind_group(0, group)
-            cpass.dispatch_workgroups(size, size, cascades)
+        mip_chains = [(self.mip_pipeline, self._mip_groups)]
+        if foam is not None:
+            mip_chains.append((self.foam_mip_pipeline, self._foam_mip_groups))
+        for pipeline, groups in mip_chains:
+            cpass.set_pipeline(pipeline)
+            for level, group in zip(self._levels[1:], groups):
+                size = -(-level.size // MIP_WORKGROUP)
+                cpass.set_bind_group(0, group)
+                cpass.dispatch_workgroups(size, size, cascades)
         cpass.end()
         copies = [(self._texels[0], self.displacement), (self._texels[1], self.derivatives)]
         if foam is not None:
@@ -441,7 +437,9 @@ class SpectrumFFT:
             {"binding": 8, "resource": {"buffer": self._history_buffer}},
             {"binding": 9, "resource": {"buffer": self._foam_texels}},
         ]) for c in range(cascades)]
-        self._mip_groups = self._make_mip_groups(self._levels)
+        self._mip_groups = self._make_mip_groups(self._levels, self.mip_pipeline,
+                                                 {1: self._texels[0], 2: self._texels[1]})
+        self._foam_mip_groups = self._make_mip_groups(self._levels, self.foam_mip_pipeline, {3: self._foam_texels})
         self._shape = (n, cascades)
 
     def _upload_live_columns(self) -> None:
@@ -492,9 +490,9 @@ class SpectrumFFT:
                  for step, value in FOAM_STEPS.items()})
         return self._pipelines[key]
 
-    def _make_mip_groups(self, levels: list[MipLevel]) -> list:
-        """One bind group per level past 0, each with its SpectrumMipLevel block (offsets in texels)
-        and the three texel buffers."""
+    def _make_mip_groups(self, levels: list[MipLevel], pipeline, buffers: dict) -> list:
+        """One bind group of ``pipeline`` per level past 0, each with its SpectrumMipLevel block (offsets
+        in texels) and the texel ``buffers`` by binding."""
         dtype = struct_dtype("SpectrumMipLevel", "spectrum_mips.wgsl")
         texel = TEXEL_BYTES[self.format]
         blocks = np.zeros(len(levels) - 1, dtype=np.dtype({"names": ["block"], "formats": [dtype],
@@ -504,8 +502,8 @@ class SpectrumFFT:
             b["source_offset"], b["source_pitch"] = source.offset // texel, source.pitch // texel
             b["target_offset"], b["target_pitch"], b["size"] = target.offset // texel, target.pitch // texel, target.size
         uniforms = self.device.create_buffer_with_data(data=blocks.tobytes(), usage=wgpu.BufferUsage.UNIFORM)
-        buffers = (self._texels[0], self._texels[1], self._foam_texels)
-        return [self.device.create_bind_group(layout=self._mips_layout, entries=[
+        layout = pipeline.get_bind_group_layout(0)
+        return [self.device.create_bind_group(layout=layout, entries=[
             {"binding": 0, "resource": {"buffer": uniforms, "offset": i * UNIFORM_OFFSET_ALIGNMENT, "size": dtype.itemsize}},
-            *({"binding": b, "resource": {"buffer": buffer}} for b, buffer in enumerate(buffers, 1)),
+            *({"binding": b, "resource": {"buffer": buffer}} for b, buffer in buffers.items()),
         ]) for i in range(len(levels) - 1)]
