@@ -9,7 +9,8 @@
 // one along a row. Going along z first over wavenumber columns (the modes table is laid out
 // [cascade][kx][kz] for it) leaves the strided stores to the fewer live columns, and the
 // transform over all N rows reads and writes contiguous rows, as the texels lie. At 3 cascades of
-// 256^2 this made the pass 9 to 12 % faster than rows first (same-run medians, storm and breeze).
+// 256^2 this took the pass to 0.78 to 0.91 of its time rows first (same-run medians, storm and
+// breeze, two runs).
 //
 // Eight real fields come out of four complex transforms, two per transform: a real field's
 // spectrum is Hermitian, so IDFT(A + i B) = a + i b with a = IDFT(A) and b = IDFT(B) both real.

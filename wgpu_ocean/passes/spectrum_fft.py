@@ -50,7 +50,8 @@ MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side
 COPY_ROW_ALIGNMENT = 256  # bytes_per_row of a buffer-to-texture copy
 UNIFORM_OFFSET_ALIGNMENT = 256
 TEXEL_BYTES = {wgpu.TextureFormat.rgba32float: 16, wgpu.TextureFormat.rgba16float: 8}
-# transform_rows's foam_step (spectrum_fft.wgsl): the frame without foam, the frame with it, a lattice time.
+# spectrum_fft.wgsl's foam_step, what both transforms make: the frame without foam, the frame with it,
+# a foam lattice time (the Jacobian's terms alone, folded into the history).
 FOAM_STEPS = {"texels only": 0, "texels and foam": 1, "fold only": 2}
 # evolve_columns's bindings (spectrum_fft.wgsl): the evolve block is bound at a dynamic offset, one
 # slot per time the pass transforms (the frame's and the foam history's).
@@ -248,7 +249,8 @@ class SpectrumFFT:
         self._columns_layout = device.create_bind_group_layout(entries=COLUMNS_LAYOUT)
         self._rows_layout = device.create_bind_group_layout(entries=ROWS_LAYOUT)
         self._modules: dict[int, object] = {}  # the FFT shader module per N
-        self._pipelines: dict[tuple[int, int], tuple] = {}  # per (N, live blocks): evolve_columns, {foam step: transform_rows}
+        # per (N, live blocks): ({foam step: evolve_columns}, {foam step: transform_rows})
+        self._pipelines: dict[tuple[int, int], tuple] = {}
         self._shape = None  # (N, cascades) of the current textures
         self._h0_params = None
         self._recorded_state = None  # what the textures hold: (tick, choppiness, cascades, foam)
