@@ -1,8 +1,16 @@
 // The spectrum sea's per-frame update (wgpu_ocean/passes/spectrum_fft.py): evolve the initial
-// spectrum h0 to the frame's time, inverse-FFT it along x (evolve_rows), then along z
-// (transform_columns), which writes mip level 0 of the displacement and derivatives texels into
+// spectrum h0 to the frame's time, inverse-FFT it along z (evolve_columns), then along x
+// (transform_rows), which writes mip level 0 of the displacement and derivatives texels into
 // buffers laid out as the textures (copied into them afterwards: on lavapipe a textureStore costs
 // several times a buffer store).
+//
+// Why z first: the second transform runs over every line of the patch, the first only over the
+// lines that hold waves, and a line read or written across rows (N points apart) costs more than
+// one along a row. Going along z first over wavenumber columns (the modes table is laid out
+// [cascade][kx][kz] for it) leaves the strided stores to the fewer live columns, and the
+// transform over all N rows reads and writes contiguous rows, as the texels lie. At 3 cascades of
+// 256^2 this took the pass to 0.78 to 0.91 of its time rows first (same-run medians, storm and
+// breeze, two runs).
 //
 // Eight real fields come out of four complex transforms, two per transform: a real field's
 // spectrum is Hermitian, so IDFT(A + i B) = a + i b with a = IDFT(A) and b = IDFT(B) both real.
@@ -49,25 +57,55 @@ struct Mode {
     wave: vec4<f32>,
 }
 
-// The rows of one cascade that hold waves (its band reaches only so far in z): evolve_rows runs
-// one dispatch per cascade over them; the other rows of `rows` stay zero.
-struct SpectrumRows {
+// One cascade: both transforms run one dispatch per cascade. evolve_columns runs over the
+// wavenumber columns (fixed kx) that hold waves (its band reaches only so far in x); the other
+// columns of `along_z` stay zero.
+struct SpectrumCascade {
     cascade: u32,
-    first: u32,          // index of the cascade's first entry in live_rows
+    first: u32,          // index of the cascade's first entry in live_columns
     pad0: u32,
     pad1: u32,
 }
 
+// A cascade's band reaches only so far from k = 0, along either axis: a line's wavenumbers, in
+// FFT order, are zero but for the first and the last few (spectrum_fft.live_blocks). Step one of
+// both transforms takes the points M i + n2, i = 0..15, so block i (indices M i .. M i + M - 1)
+// is all zero unless block_live(i): its points are neither evolved nor loaded, and with the
+// block number a constant the compiler drops them and folds the zeros out of the DFT. A pipeline
+// constant per cascade (a uniform in a branch would make lavapipe compile a shader per dispatch).
+override live_blocks: u32;
+
+fn block_live(i: u32) -> bool {
+    return i < live_blocks || i >= 16u - live_blocks;
+}
+
 @group(0) @binding(0) var<uniform> evolve: SpectrumEvolve;
-@group(0) @binding(1) var<storage, read> modes: array<Mode>;
-@group(0) @binding(5) var<uniform> rows_of: SpectrumRows;
-@group(0) @binding(6) var<storage, read> live_rows: array<u32>;  // row indices z, padded to whole workgroups
-@group(0) @binding(2) var<storage, read_write> rows: array<vec4<f32>>;  // two vec4 per point: (C1, C2), (C3, C4)
+@group(0) @binding(1) var<storage, read> modes: array<Mode>;  // [cascade][kx][kz]
+@group(0) @binding(5) var<uniform> of_cascade: SpectrumCascade;
+@group(0) @binding(6) var<storage, read> live_columns: array<u32>;  // kx indices, padded to whole workgroups
+// The spectra transformed along z, [cascade][z][kx], two vec4 per point: (C1, C2), (C3, C4).
+@group(0) @binding(2) var<storage, read_write> along_z: array<vec4<f32>>;
 {{TEXEL_CODEC}}
 
 // Texels [cascade][z][x] of mip level 0, then the further levels (spectrum_mips.wgsl).
 @group(0) @binding(3) var<storage, read_write> displacement: array<Texel>;
 @group(0) @binding(4) var<storage, read_write> derivatives: array<Texel>;
+
+#include "spectrum_foam.wgsl"
+
+// What the transforms make (spectrum_fft.FOAM_STEPS); a pipeline constant: a uniform in a branch
+// would make lavapipe compile a new shader at every dispatch.
+const TEXELS_ONLY: u32 = 0u;        // the frame without whitecaps
+const TEXELS_AND_FOAM: u32 = 1u;    // the frame: texels, and its foam from the history and the folding now
+// A foam lattice time: only the Jacobian's three terms, folded into the history, no texels. They
+// travel as one vec4 a point, (C4, dDx/dz + i 0) in `a`, so both transforms do half the work:
+// `b` is never loaded or stored, and its zeros fold out of the DFTs.
+const FOLD_ONLY: u32 = 2u;
+override foam_step: u32;
+
+fn all_fields() -> bool {
+    return foam_step != FOLD_ONLY;
+}
 
 // The workgroup's lines between the two steps: fa holds (C1, C2), fb holds (C3, C4) of each point.
 var<workgroup> fa: array<vec4<f32>, LINES * N>;
@@ -114,6 +152,9 @@ fn evolve_mode(mode: Mode) -> array<vec4<f32>, 2> {
     let c2 = dz + times_i(dxdz);
     let c3 = k.x * ih + times_i(k.y * ih);
     let c4 = dxdx + times_i(dzdz);
+    if (!all_fields()) {
+        return array<vec4<f32>, 2>(vec4<f32>(c4, dxdz), vec4<f32>(0.0));
+    }
     return array<vec4<f32>, 2>(vec4<f32>(c1, c2), vec4<f32>(c3, c4));
 }
 
@@ -133,17 +174,17 @@ fn dft_points_16(p: Points16) -> Points16 {
     return Points16(dft_16(p.a), dft_16(p.b));
 }
 
-// Row z of a cascade starts at mode `row`; step one of column n2 takes modes row + M i + n2, evolved.
-fn evolve_points(row: u32, n2: u32) -> Points16 {
+// Wavenumber column kx of a cascade starts at mode `first`; step one of n2 takes modes first + M i + n2, evolved.
+fn evolve_points(first: u32, n2: u32) -> Points16 {
     var p: Points16;
-    //unroll 16: let e{i} = evolve_mode(modes[row + {i} * M + n2]); p.a[{i}] = e{i}[0]; p.b[{i}] = e{i}[1];
+    //unroll 16: if (block_live({i}u)) { let e = evolve_mode(modes[first + {i} * M + n2]); p.a[{i}] = e[0]; p.b[{i}] = e[1]; }
     return p;
 }
 
-// Column x of a cascade starts at point `first` of `rows`; step one of n2 takes rows M i + n2.
+// Row z of a cascade starts at point `first` of `along_z`; step one of n2 takes points M i + n2.
 fn load_points(first: u32, n2: u32) -> Points16 {
     var p: Points16;
-    //unroll 16: let r{i} = 2u * (first + ({i} * M + n2) * N); p.a[{i}] = rows[r{i}]; p.b[{i}] = rows[r{i} + 1u];
+    //unroll 16: if (block_live({i}u)) { let r = 2u * (first + {i} * M + n2); p.a[{i}] = along_z[r]; if (all_fields()) { p.b[{i}] = along_z[r + 1u]; } }
     return p;
 }
 
@@ -154,7 +195,7 @@ fn store_twiddled(line: u32, n2: u32, y: Points16) {
     let step = vec2<f32>(cos(angle), sin(angle));
     let first = line * N + n2;
     var w = vec2<f32>(1.0, 0.0);
-    //unroll 16: fa[first + {i} * M] = cmul2(y.a[{i}], w); fb[first + {i} * M] = cmul2(y.b[{i}], w); w = cmul(w, step);
+    //unroll 16: fa[first + {i} * M] = cmul2(y.a[{i}], w); if (all_fields()) { fb[first + {i} * M] = cmul2(y.b[{i}], w); } w = cmul(w, step);
 }
 
 // Step two for one k1: the M-point DFT over n2 of the twiddled Y[n2][k1] in workgroup memory;
@@ -162,46 +203,66 @@ fn store_twiddled(line: u32, n2: u32, y: Points16) {
 fn second_step(line: u32, k1: u32) -> PointsM {
     let first = line * N + k1 * M;
     var p: PointsM;
-    //unroll M: p.a[{i}] = fa[first + {i}]; p.b[{i}] = fb[first + {i}];
+    //unroll M: p.a[{i}] = fa[first + {i}]; if (all_fields()) { p.b[{i}] = fb[first + {i}]; }
     return PointsM(dft_m(p.a), dft_m(p.b));
 }
 
-fn store_row(first: u32, k1: u32, x: PointsM) {
-    //unroll M: rows[2u * (first + k1 + 16 * {i})] = x.a[{i}]; rows[2u * (first + k1 + 16 * {i}) + 1u] = x.b[{i}];
+// Point z of the column starting at `first` of along_z lies at first + z N.
+fn store_column(first: u32, k1: u32, x: PointsM) {
+    //unroll M: along_z[2u * (first + (k1 + 16 * {i}) * N)] = x.a[{i}]; if (all_fields()) { along_z[2u * (first + (k1 + 16 * {i}) * N) + 1u] = x.b[{i}]; }
+}
+
+// Level-0 texel i (also its index in the foam history) from its two vec4 of fields.
+fn store_texel(i: u32, a: vec4<f32>, b: vec4<f32>) {
+    if (!all_fields()) {
+        // a = (dDx/dx, dDz/dz, dDx/dz, 0): the fold of the texels as they would hold these.
+        let d = unpack_texel(pack_texel(vec4<f32>(0.0, 0.0, 0.0, a.z)));
+        let g = unpack_texel(pack_texel(vec4<f32>(0.0, 0.0, a.x, a.y)));
+        advance_history(i, fold(d, g));
+        return;
+    }
+    let d = pack_texel(a);
+    let g = pack_texel(b);
+    displacement[i] = d;
+    derivatives[i] = g;
+    if (foam_step == TEXELS_AND_FOAM) {
+        compose_foam(i, fold(unpack_texel(d), unpack_texel(g)));  // as the texels hold them
+    }
 }
 
 fn store_texels(first: u32, k1: u32, v: PointsM) {
-    //unroll M: displacement[first + (k1 + 16 * {i}) * N] = pack_texel(v.a[{i}]); derivatives[first + (k1 + 16 * {i}) * N] = pack_texel(v.b[{i}]);
+    //unroll M: store_texel(first + k1 + 16 * {i}, v.a[{i}], v.b[{i}]);
 }
 
-// Workgroup: LINES live rows (fixed z) of cascade rows_of.cascade; evolve each mode and transform along x.
+// Workgroup: LINES live wavenumber columns (fixed kx) of cascade of_cascade.cascade; evolve each
+// mode and transform along z.
 @compute @workgroup_size(THREADS, LINES)
-fn evolve_rows(@builtin(local_invocation_id) local: vec3<u32>, @builtin(workgroup_id) group: vec3<u32>) {
-    let z = live_rows[rows_of.first + group.x * LINES + local.y];
-    let row = (rows_of.cascade * N + z) * N;
+fn evolve_columns(@builtin(local_invocation_id) local: vec3<u32>, @builtin(workgroup_id) group: vec3<u32>) {
+    let kx = live_columns[of_cascade.first + group.x * LINES + local.y];
+    let column = (of_cascade.cascade * N + kx) * N;
     for (var a = 0u; a < A_PER_THREAD; a++) {
         let n2 = local.x + a * THREADS;
-        store_twiddled(local.y, n2, dft_points_16(evolve_points(row, n2)));
+        store_twiddled(local.y, n2, dft_points_16(evolve_points(column, n2)));
     }
     workgroupBarrier();
     for (var b = 0u; b < B_PER_THREAD; b++) {
         let k1 = local.x + b * THREADS;
-        store_row(row, k1, second_step(local.y, k1));
+        store_column(of_cascade.cascade * N * N + kx, k1, second_step(local.y, k1));
     }
 }
 
-// Workgroup: LINES columns (fixed x) of one cascade; transform along z and write the texels.
+// Workgroup: LINES rows (fixed z) of cascade of_cascade.cascade; transform along x and write the
+// texels (foam_step).
 @compute @workgroup_size(THREADS, LINES)
-fn transform_columns(@builtin(local_invocation_id) local: vec3<u32>, @builtin(workgroup_id) group: vec3<u32>) {
-    let x = group.x * LINES + local.y;
-    let cascade = group.y;
+fn transform_rows(@builtin(local_invocation_id) local: vec3<u32>, @builtin(workgroup_id) group: vec3<u32>) {
+    let first = (of_cascade.cascade * N + group.x * LINES + local.y) * N;
     for (var a = 0u; a < A_PER_THREAD; a++) {
         let n2 = local.x + a * THREADS;
-        store_twiddled(local.y, n2, dft_points_16(load_points(cascade * N * N + x, n2)));
+        store_twiddled(local.y, n2, dft_points_16(load_points(first, n2)));
     }
     workgroupBarrier();
     for (var b = 0u; b < B_PER_THREAD; b++) {
         let k1 = local.x + b * THREADS;
-        store_texels(cascade * N * N + x, k1, second_step(local.y, k1));
+        store_texels(first, k1, second_step(local.y, k1));
     }
 }

@@ -7,10 +7,11 @@ dDx/dx, dDz/dz), the choppiness lambda already applied, foam texel (whitecap cov
 texel (i, j) of layer c is the field at x = i L_c / N, z = j L_c / N, repeating with period L_c.
 wgsl/spectrum_surface.wgsl samples them.
 Runs: when the time, the spectrum, the cascades drawn or the foam changed since the last call: one
-compute pass (evolve + FFT along x, one dispatch per cascade over its rows that hold waves; FFT
-along z; with foam, the same at the foam history's new lattice times, each folded into the history
-(spectrum/foam.py), then the frame's foam; one dispatch per mip level) into buffers laid out as the
-textures, then a copy per mip level into them. Only the leading cascades the frame draws are
+compute pass (evolve + FFT along z, one dispatch per cascade over its wavenumber columns that hold
+waves; FFT along x, which writes the texels and, with foam, the frame's foam; before that, with
+foam, the same transforms at the foam history's new lattice times, each folded into the history
+(spectrum/foam.py) by the FFT along x itself; one dispatch per mip level) into buffers laid out as
+the textures, then a copy per mip level into them. Only the leading cascades the frame draws are
 updated. The initial spectrum h0 is made (on the CPU, float64, by spectrum.SpectrumModel) and
 uploaded only when a parameter other than the choppiness changes; a new size or cascade count also
 remakes the textures.
@@ -49,15 +50,22 @@ MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side
 COPY_ROW_ALIGNMENT = 256  # bytes_per_row of a buffer-to-texture copy
 UNIFORM_OFFSET_ALIGNMENT = 256
 TEXEL_BYTES = {wgpu.TextureFormat.rgba32float: 16, wgpu.TextureFormat.rgba16float: 8}
-FOAM_WORKGROUP = 64  # spectrum_foam.wgsl's workgroup size
-# evolve_rows's bindings (spectrum_fft.wgsl): the evolve block is bound at a dynamic offset, one
+# spectrum_fft.wgsl's foam_step, what both transforms make: the frame without foam, the frame with it,
+# a foam lattice time (the Jacobian's terms alone, folded into the history).
+FOAM_STEPS = {"texels only": 0, "texels and foam": 1, "fold only": 2}
+# evolve_columns's bindings (spectrum_fft.wgsl): the evolve block is bound at a dynamic offset, one
 # slot per time the pass transforms (the frame's and the foam history's).
-ROWS_LAYOUT = [
+COLUMNS_LAYOUT = [
     {"binding": 0, "visibility": COMPUTE, "buffer": {"type": "uniform", "has_dynamic_offset": True}},
     {"binding": 1, "visibility": COMPUTE, "buffer": {"type": "read-only-storage"}},
     {"binding": 2, "visibility": COMPUTE, "buffer": {"type": "storage"}},
     {"binding": 5, "visibility": COMPUTE, "buffer": {"type": "uniform"}},
     {"binding": 6, "visibility": COMPUTE, "buffer": {"type": "read-only-storage"}},
+]
+# transform_rows's bindings, the same for each foam_step (so one bind group a cascade serves them all).
+ROWS_LAYOUT = [
+    *({"binding": b, "visibility": COMPUTE, "buffer": {"type": "storage"}} for b in (2, 3, 4, 8, 9)),
+    *({"binding": b, "visibility": COMPUTE, "buffer": {"type": "uniform"}} for b in (5, 7)),
 ]
 
 
@@ -101,6 +109,17 @@ def fft_layout(n: int) -> dict[str, int]:
     m = n // FIRST_RADIX
     threads = min(m, MAX_THREADS_PER_LINE)
     return {"N": n, "M": m, "THREADS": threads, "LINES": INVOCATIONS_PER_WORKGROUP // threads}
+
+
+def live_blocks(cascade, n: int) -> int:
+    """spectrum_fft.wgsl's live_blocks for ``cascade``: how many blocks of M = n / 16 wavenumbers
+    from each end of a line (FFT order: index 0 up, index n - 1 down) can hold its modes, along
+    either axis; FIRST_RADIX / 2 (every block) when its band reaches that far."""
+    m = n // FIRST_RADIX
+    index = np.abs(np.round(np.fft.fftfreq(n, d=1.0 / n))).astype(int)  # |wavenumber index| per position
+    rows, columns = np.nonzero(cascade.live)
+    reach = int(max(index[rows].max(), index[columns].max())) if len(rows) else 0
+    return min(reach // m + 1, FIRST_RADIX // 2)
 
 
 def texture_format(device) -> str:
@@ -155,7 +174,8 @@ def mip_levels(n: int, cascades: int, texel_bytes: int) -> list[MipLevel]:
 
 
 def mode_table(model: SpectrumModel) -> np.ndarray:
-    """(cascades, N, N, 8) float32 per mode: h0(k), conj(h0(-k)), kx, kz, 1/|k|, frequency index (bits)."""
+    """(cascades, N, N, 8) float32 per mode, [cascade][kx index][kz index] (the first transform runs
+    along kz): h0(k), conj(h0(-k)), kx, kz, 1/|k|, frequency index (bits)."""
     n = model.params.resolution
     table = np.zeros((len(model.cascades), n, n, 8), dtype=np.float32)
     for c in model.cascades:
@@ -165,7 +185,7 @@ def mode_table(model: SpectrumModel) -> np.ndarray:
         table[c.index, ..., 4], table[c.index, ..., 5] = c.kx, c.kz
         table[c.index, ..., 6] = np.divide(1.0, k, out=np.zeros_like(k), where=k > 0.0)
         table[c.index, ..., 7] = c.frequency_index.astype(np.uint32).view(np.float32)
-    return table
+    return np.ascontiguousarray(table.transpose(0, 2, 1, 3))  # the cascades' arrays are [kz][kx]
 
 
 def _h0_key(params):
@@ -226,13 +246,11 @@ class SpectrumFFT:
             device.create_compute_pipeline(label=f"spectrum {entry}", layout="auto",
                                            compute={"module": mips, "entry_point": entry})
             for entry in ("downsample", "downsample_foam"))
-        foam = device.create_shader_module(label="spectrum foam", code=load_wgsl("spectrum_foam.wgsl", codec))
-        self.fold_pipeline, self.compose_pipeline = (
-            device.create_compute_pipeline(label=f"spectrum {entry}", layout="auto",
-                                           compute={"module": foam, "entry_point": entry})
-            for entry in ("fold_step", "compose"))
+        self._columns_layout = device.create_bind_group_layout(entries=COLUMNS_LAYOUT)
         self._rows_layout = device.create_bind_group_layout(entries=ROWS_LAYOUT)
-        self._pipelines: dict[int, tuple] = {}
+        self._modules: dict[int, object] = {}  # the FFT shader module per N
+        # per (N, live blocks): ({foam step: evolve_columns}, {foam step: transform_rows})
+        self._pipelines: dict[tuple[int, int], tuple] = {}
         self._shape = None  # (N, cascades) of the current textures
         self._h0_params = None
         self._recorded_state = None  # what the textures hold: (tick, choppiness, cascades, foam)
@@ -276,7 +294,7 @@ class SpectrumFFT:
             self._build(*shape)
         self.model = model
         self.device.queue.write_buffer(self.modes, 0, mode_table(model).tobytes())
-        self._upload_live_rows()
+        self._upload_live_columns()
         self._h0_params = _h0_key(params)
         self._recorded_state = None
         self._history = None
@@ -307,20 +325,11 @@ class SpectrumFFT:
         slots["block"]["tick"] = [tick, *lattice_ticks]
         slots["block"]["choppiness"] = choppiness
         self.device.queue.write_buffer(self.evolve_uniforms, 0, slots.tobytes())
-        texels = cascades * self.resolution ** 2
-        fold_groups = -(-texels // FOAM_WORKGROUP)
         writes = timer.writes(self.name) if timer is not None else None
         cpass = encoder.begin_compute_pass(label=self.name, timestamp_writes=writes)
         for slot in range(1, len(slots)):
-            self._transform(cpass, slot, cascades)
-            cpass.set_pipeline(self.fold_pipeline)
-            cpass.set_bind_group(0, self._fold_group)
-            cpass.dispatch_workgroups(fold_groups)
-        self._transform(cpass, 0, cascades)
-        if foam is not None:
-            cpass.set_pipeline(self.compose_pipeline)
-            cpass.set_bind_group(0, self._compose_group)
-            cpass.dispatch_workgroups(fold_groups)
+            self._transform(cpass, slot, cascades, "fold only")
+        self._transform(cpass, 0, cascades, "texels only" if foam is None else "texels and foam")
         mip_chains = [(self.mip_pipeline, self._mip_groups)]
         if foam is not None:
             mip_chains.append((self.foam_mip_pipeline, self._foam_mip_groups))
@@ -342,18 +351,20 @@ class SpectrumFFT:
         self._recorded_state = state
         return True
 
-    def _transform(self, cpass, slot: int, cascades: int) -> None:
-        """Evolve + FFT along x (rows that hold waves), then along z, of the first ``cascades``, to
-        the time of evolve slot ``slot``: level 0 of the texel buffers."""
-        n = self.resolution
-        rows_pipeline, columns_pipeline = self._pipelines[n]
-        cpass.set_pipeline(rows_pipeline)
-        for group, count in list(zip(self._rows_groups, self._live_row_groups))[:cascades]:
+    def _transform(self, cpass, slot: int, cascades: int, foam_step: str) -> None:
+        """Evolve + FFT along z (wavenumber columns that hold waves), then along x, of the first
+        ``cascades``, to the time of evolve slot ``slot``: level 0 of the texel buffers and the foam
+        as ``foam_step`` (a FOAM_STEPS key) says."""
+        rows = self.resolution // fft_layout(self.resolution)["LINES"]
+        cascade_pipelines = self._cascade_pipelines[:cascades]
+        for (columns_pipelines, _), group, count in zip(cascade_pipelines, self._columns_groups, self._live_column_groups):
+            cpass.set_pipeline(columns_pipelines[foam_step])
             cpass.set_bind_group(0, group, [slot * UNIFORM_OFFSET_ALIGNMENT])
             cpass.dispatch_workgroups(count)
-        cpass.set_pipeline(columns_pipeline)
-        cpass.set_bind_group(0, self._columns_group)
-        cpass.dispatch_workgroups(n // fft_layout(n)["LINES"], cascades)
+        for (_, rows_pipelines), group in zip(cascade_pipelines, self._rows_groups):
+            cpass.set_pipeline(rows_pipelines[foam_step])
+            cpass.set_bind_group(0, group)
+            cpass.dispatch_workgroups(rows)
 
     def _advance_history(self, encoder, params, t: float, cascades: int, foam: Foam) -> list[int]:
         """Bring the foam history to ``t`` (foam.py): write the foam uniforms, clear the history when
@@ -367,7 +378,6 @@ class SpectrumFFT:
         u = np.zeros((), dtype=struct_dtype("SpectrumFoam", "spectrum_foam.wgsl"))
         u["threshold"], u["ramp"] = foam.threshold, FOLD_RAMP
         u["decay_now"], u["decay_step"] = lattice.decay_since(t), lattice.decay
-        u["texels"] = cascades * self.resolution ** 2
         self.device.queue.write_buffer(self.foam_uniforms, 0, u.tobytes())
         self._history = (key, lattice.index(t))
         return [lattice.tick_of(i) for i in indices]
@@ -377,14 +387,6 @@ class SpectrumFFT:
     def _build(self, n: int, cascades: int) -> None:
         """Textures, buffers and bind groups for ``cascades`` patches of ``n`` x ``n``."""
         device = self.device
-        if n not in self._pipelines:
-            module = device.create_shader_module(label=f"spectrum fft {n}", code=fft_source(n, self.format))
-            rows_layout = device.create_pipeline_layout(bind_group_layouts=[self._rows_layout])
-            self._pipelines[n] = (
-                device.create_compute_pipeline(label=f"spectrum evolve_rows {n}", layout=rows_layout,
-                                               compute={"module": module, "entry_point": "evolve_rows"}),
-                device.create_compute_pipeline(label=f"spectrum transform_columns {n}", layout="auto",
-                                               compute={"module": module, "entry_point": "transform_columns"}))
         self._levels = mip_levels(n, cascades, TEXEL_BYTES[self.format])
         usage = wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_DST | wgpu.TextureUsage.COPY_SRC
         self.displacement, self.derivatives, self.foam = (
@@ -398,10 +400,10 @@ class SpectrumFFT:
         storage = wgpu.BufferUsage.STORAGE
         self.modes = device.create_buffer(label="spectrum modes", size=points * 32,
                                           usage=storage | wgpu.BufferUsage.COPY_DST)
-        rows = self._rows = device.create_buffer(label="spectrum rows", size=points * 32,
-                                                 usage=storage | wgpu.BufferUsage.COPY_DST)
-        self._live_rows = device.create_buffer(label="spectrum live rows", size=cascades * n * 4,
-                                               usage=storage | wgpu.BufferUsage.COPY_DST)
+        along_z = self._along_z = device.create_buffer(label="spectrum along z", size=points * 32,
+                                                       usage=storage | wgpu.BufferUsage.COPY_DST)
+        self._live_columns = device.create_buffer(label="spectrum live columns", size=cascades * n * 4,
+                                                  usage=storage | wgpu.BufferUsage.COPY_DST)
         texel_bytes = self._levels[-1].offset + self._levels[-1].pitch * cascades
         self._texels = [device.create_buffer(label=f"spectrum {name} texels", size=texel_bytes,
                                              usage=storage | wgpu.BufferUsage.COPY_SRC)
@@ -410,61 +412,85 @@ class SpectrumFFT:
                                                  usage=storage | wgpu.BufferUsage.COPY_SRC)
         self._history_buffer = device.create_buffer(label="spectrum foam history", size=points * 4,
                                                     usage=storage | wgpu.BufferUsage.COPY_DST)
-        _, columns_pipeline = self._pipelines[n]
-        rows_dtype = struct_dtype("SpectrumRows", "spectrum_fft.wgsl")
-        per_cascade = np.zeros(cascades, dtype=np.dtype({"names": ["block"], "formats": [rows_dtype],
+        cascade_dtype = struct_dtype("SpectrumCascade", "spectrum_fft.wgsl")
+        per_cascade = np.zeros(cascades, dtype=np.dtype({"names": ["block"], "formats": [cascade_dtype],
                                                           "itemsize": UNIFORM_OFFSET_ALIGNMENT}))
         per_cascade["block"]["cascade"] = np.arange(cascades)
         per_cascade["block"]["first"] = np.arange(cascades) * n
-        rows_of = device.create_buffer_with_data(data=per_cascade.tobytes(), usage=wgpu.BufferUsage.UNIFORM)
-        self._rows_groups = [device.create_bind_group(layout=self._rows_layout, entries=[
+        of_cascade = device.create_buffer_with_data(data=per_cascade.tobytes(), usage=wgpu.BufferUsage.UNIFORM)
+
+        def cascade_block(c: int) -> dict:
+            return {"binding": 5, "resource": {"buffer": of_cascade, "offset": c * UNIFORM_OFFSET_ALIGNMENT,
+                                               "size": cascade_dtype.itemsize}}
+
+        self._columns_groups = [device.create_bind_group(layout=self._columns_layout, entries=[
             {"binding": 0, "resource": {"buffer": self.evolve_uniforms, "offset": 0, "size": self._evolve_dtype.itemsize}},
             {"binding": 1, "resource": {"buffer": self.modes}},
-            {"binding": 2, "resource": {"buffer": rows}},
-            {"binding": 5, "resource": {"buffer": rows_of, "offset": c * UNIFORM_OFFSET_ALIGNMENT,
-                                        "size": rows_dtype.itemsize}},
-            {"binding": 6, "resource": {"buffer": self._live_rows}},
+            {"binding": 2, "resource": {"buffer": along_z}},
+            cascade_block(c),
+            {"binding": 6, "resource": {"buffer": self._live_columns}},
         ]) for c in range(cascades)]
-        self._columns_group = device.create_bind_group(layout=columns_pipeline.get_bind_group_layout(0), entries=[
-            {"binding": 2, "resource": {"buffer": rows}},
+        self._rows_groups = [device.create_bind_group(layout=self._rows_layout, entries=[
+            {"binding": 2, "resource": {"buffer": along_z}},
             {"binding": 3, "resource": {"buffer": self._texels[0]}},
             {"binding": 4, "resource": {"buffer": self._texels[1]}},
-        ])
-        foam_entries = [
-            {"binding": 0, "resource": {"buffer": self.foam_uniforms}},
-            {"binding": 1, "resource": {"buffer": self._texels[0]}},
-            {"binding": 2, "resource": {"buffer": self._texels[1]}},
-            {"binding": 3, "resource": {"buffer": self._history_buffer}},
-        ]
-        self._fold_group = device.create_bind_group(layout=self.fold_pipeline.get_bind_group_layout(0),
-                                                    entries=foam_entries)
-        self._compose_group = device.create_bind_group(
-            layout=self.compose_pipeline.get_bind_group_layout(0),
-            entries=[*foam_entries, {"binding": 4, "resource": {"buffer": self._foam_texels}}])
+            cascade_block(c),
+            {"binding": 7, "resource": {"buffer": self.foam_uniforms}},
+            {"binding": 8, "resource": {"buffer": self._history_buffer}},
+            {"binding": 9, "resource": {"buffer": self._foam_texels}},
+        ]) for c in range(cascades)]
         self._mip_groups = self._make_mip_groups(self._levels, self.mip_pipeline,
                                                  {1: self._texels[0], 2: self._texels[1]})
         self._foam_mip_groups = self._make_mip_groups(self._levels, self.foam_mip_pipeline, {3: self._foam_texels})
         self._shape = (n, cascades)
 
-    def _upload_live_rows(self) -> None:
-        """Each cascade's rows that hold a wave, padded to whole workgroups by repeating the last
-        (recomputed to the same values); the rows buffer is cleared so that the others read zero."""
+    def _upload_live_columns(self) -> None:
+        """Each cascade's wavenumber columns (kx) that hold a wave, padded to whole workgroups by
+        repeating the last (recomputed to the same values); the along-z buffer is cleared so that
+        the others read zero."""
         n = self.model.params.resolution
         lines = fft_layout(n)["LINES"]
         table = np.zeros((len(self.model.cascades), n), dtype=np.uint32)
-        self._live_row_groups = []
+        self._live_column_groups = []
         for c in self.model.cascades:
-            live = np.flatnonzero(c.live.any(axis=1))
+            live = np.flatnonzero(c.live.any(axis=0))  # c.live is [kz][kx]
             if len(live) == 0:
                 live = np.array([0])
             groups = -(-len(live) // lines)
             padded = np.concatenate([live, np.full(groups * lines - len(live), live[-1])])
             table[c.index, :len(padded)] = padded
-            self._live_row_groups.append(groups)
-        self.device.queue.write_buffer(self._live_rows, 0, table.tobytes())
+            self._live_column_groups.append(groups)
+        self.device.queue.write_buffer(self._live_columns, 0, table.tobytes())
+        self._cascade_pipelines = [self._fft_pipelines(n, live_blocks(c, n)) for c in self.model.cascades]
         encoder = self.device.create_command_encoder()
-        encoder.clear_buffer(self._rows)
+        encoder.clear_buffer(self._along_z)
         self.device.queue.submit([encoder.finish()])
+
+    def _fft_pipelines(self, n: int, blocks: int) -> tuple:
+        """evolve_columns and transform_rows, each by foam step, for N = ``n`` and ``blocks`` live
+        blocks, made once each (a few distinct values: the patches but the finest end their bands
+        alike). evolve_columns only tells a lattice time (fold only) from a frame."""
+        key = (n, blocks)
+        if key not in self._pipelines:
+            device = self.device
+            if n not in self._modules:
+                self._modules[n] = device.create_shader_module(label=f"spectrum fft {n}", code=fft_source(n, self.format))
+            module = self._modules[n]
+            columns_layout = device.create_pipeline_layout(bind_group_layouts=[self._columns_layout])
+            rows_layout = device.create_pipeline_layout(bind_group_layouts=[self._rows_layout])
+            evolve = {fold_only: device.create_compute_pipeline(
+                label=f"spectrum evolve_columns {n} ({blocks} blocks, fold only: {fold_only})", layout=columns_layout,
+                compute={"module": module, "entry_point": "evolve_columns",
+                         "constants": {"live_blocks": blocks, "foam_step": FOAM_STEPS["fold only" if fold_only else "texels only"]}})
+                for fold_only in (False, True)}
+            self._pipelines[key] = (
+                {step: evolve[step == "fold only"] for step in FOAM_STEPS},
+                {step: device.create_compute_pipeline(label=f"spectrum transform_rows {n} ({blocks} blocks, {step})",
+                                                      layout=rows_layout,
+                                                      compute={"module": module, "entry_point": "transform_rows",
+                                                               "constants": {"foam_step": value, "live_blocks": blocks}})
+                 for step, value in FOAM_STEPS.items()})
+        return self._pipelines[key]
 
     def _make_mip_groups(self, levels: list[MipLevel], pipeline, buffers: dict) -> list:
         """One bind group of ``pipeline`` per level past 0, each with its SpectrumMipLevel block (offsets
