@@ -13,6 +13,7 @@ bump texture's uv at the origin.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 import wgpu
@@ -66,13 +67,30 @@ def _bilinear_mirrored(image: np.ndarray, uv: np.ndarray) -> tuple[np.ndarray, n
     return value, np.stack([du, dv], axis=-1)
 
 
+@dataclass(frozen=True)
+class BumpMap:
+    """The bump heightmap in float64 and what the bounds need of it, worked out once (a frame's
+    state would otherwise scan its 512 x 512 texels again: a few ms of every frame's CPU time)."""
+
+    heights: np.ndarray
+    texel_step: float  # the largest height step between neighbouring texels
+    reach: float  # the largest |2 h - 1|: how far a bump reaches from the mean, per unit bump_height
+
+    @classmethod
+    def of(cls, heights: np.ndarray) -> "BumpMap":
+        h = np.asarray(heights, dtype=np.float64)
+        step = max(np.abs(np.diff(h, axis=1)).max(), np.abs(np.diff(h, axis=0)).max())
+        return cls(h, float(step), float(np.abs(2.0 * h - 1.0).max()))
+
+
 class GerstnerState:
     """The float64 surface of ``scene`` at its time, relative to the render origin of ``camera``."""
 
-    def __init__(self, scene, camera: Camera, heights: np.ndarray | None = None):
-        """``heights``: the bump heightmap in float64, if the caller holds it (else it is loaded)."""
+    def __init__(self, scene, camera: Camera, bump: BumpMap | None = None):
+        """``bump``: the bump heightmap, if the caller holds it (else it is loaded)."""
         self.scene, self.origin = scene, camera.origin
-        self.heights = np.asarray(bump_heightmap() if heights is None else heights, dtype=np.float64)
+        bump = bump or BumpMap.of(bump_heightmap())
+        self.heights = bump.heights
         self.waves = wavemath.prepare(scene.waves)
         self.bounce = bounce_offset(scene.water, scene.time)
         # Each wave's phase at the render origin: the sums below see camera-relative positions only.
@@ -86,10 +104,9 @@ class GerstnerState:
         # The largest slope of the horizontal shift over rest positions (1: the looping limit) and
         # of the height (the waves' A w, the bilinear bumps' steepest texel step along a diagonal).
         self.horizontal_gain = sum(w.q * w.amplitude * w.frequency for w in active)
-        texel_step = max(np.abs(np.diff(self.heights, axis=1)).max(), np.abs(np.diff(self.heights, axis=0)).max())
-        bump_slope = 2.0 * water.bump_height * water.bump_scale * texel_step * self.heights.shape[0] * math.sqrt(2.0)
+        bump_slope = 2.0 * water.bump_height * water.bump_scale * bump.texel_step * self.heights.shape[0] * math.sqrt(2.0)
         self.height_slope = sum(w.amplitude * w.frequency for w in active) + bump_slope
-        reach = sum(w.amplitude for w in active) + water.bump_height * float(np.abs(2.0 * self.heights - 1.0).max())
+        reach = sum(w.amplitude for w in active) + water.bump_height * bump.reach
         self.height_range = (self.bounce - reach, self.bounce + reach)
 
     @property
@@ -217,7 +234,8 @@ class GerstnerSurface:
 
     def __init__(self, ctx):
         device = self.device = ctx.device
-        self.heights = bump_heightmap().astype(np.float64)  # float64 once, for the twin
+        self.bump = BumpMap.of(bump_heightmap())  # float64 once, for the twin
+        self.heights = self.bump.heights
         self.sampler = device.create_sampler(mag_filter="linear", min_filter="linear",
                                              address_mode_u=BUMP_ADDRESS_MODE, address_mode_v=BUMP_ADDRESS_MODE)
         self.heightmap = _upload_heightmap(ctx, self.heights)
@@ -226,7 +244,7 @@ class GerstnerSurface:
 
     def prepare(self, scene, camera: Camera, pixel_angle: float | None = None) -> GerstnerState:
         """The frame's state (``pixel_angle``: unused, every wave is drawn)."""
-        return GerstnerState(scene, camera, self.heights)
+        return GerstnerState(scene, camera, self.bump)
 
     def upload(self, state: GerstnerState) -> None:
         self.device.queue.write_buffer(self.buffer, 0, state.uniforms().tobytes())
