@@ -198,17 +198,17 @@ class SceneObjects:
         """(level, first index, index count) of the draws of one mesh in ``variant``: its tiles in
         view, each at the coarsest level whose height error, at the tile's nearest point to the eye,
         stays under LEVEL_ERROR_PX pixels (terrain.through_water_error where only the water shows it);
-        neighbouring tiles of one level in one draw."""
+        nearest first, neighbouring tiles of one level in one draw."""
         scale, side, _ = VARIANTS[variant]
         world = corners * np.asarray(scale)
         shown = in_view(world, self.view_proj)
         if side:
             shown &= (corners[..., 1] * side).max(axis=1) > 0.0
+        lo, hi = world.min(axis=1), world.max(axis=1)
+        distance = np.maximum(np.linalg.norm(np.maximum(np.maximum(lo - self.eye, self.eye - hi), 0.0), axis=1),
+                              self.near)
         level = np.zeros(len(corners), dtype=int)
         if pixel is not None and len(mesh.levels) > 1:
-            lo, hi = world.min(axis=1), world.max(axis=1)
-            distance = np.maximum(np.linalg.norm(np.maximum(np.maximum(lo - self.eye, self.eye - hi), 0.0), axis=1),
-                                  self.near)
             through_water = np.zeros(len(corners), dtype=bool)
             if self.water_below is not None:
                 through_water |= variant == "refraction"
@@ -217,13 +217,19 @@ class SceneObjects:
             allowed = tolerance * distance * pixel / abs(placement.scale[1] * scale[1])
             for k, coarser in enumerate(mesh.levels[1:], start=1):
                 level = np.where(coarser.errors <= allowed, k, level)
+        # Nearest first: the depth test then rejects the hidden fragments before they are shaded
+        # (drawn in the buffer's row order, the main pass shaded the far side of the view first and
+        # painted over most of it).
+        shown_tiles = np.flatnonzero(shown)
         runs = []
-        for tile in np.flatnonzero(shown):
-            first, count = mesh.levels[level[tile]].runs[tile]
+        for tile in shown_tiles[np.argsort(distance[shown_tiles], kind="stable")]:
+            first, count = (int(v) for v in mesh.levels[level[tile]].runs[tile])
             if runs and runs[-1][0] == level[tile] and runs[-1][1] + runs[-1][2] == first:
                 runs[-1] = (runs[-1][0], runs[-1][1], runs[-1][2] + count)
+            elif runs and runs[-1][0] == level[tile] and first + count == runs[-1][1]:
+                runs[-1] = (runs[-1][0], first, runs[-1][2] + count)
             else:
-                runs.append((int(level[tile]), int(first), int(count)))
+                runs.append((int(level[tile]), first, count))
         return runs
 
 
