@@ -96,20 +96,18 @@ def test_through_water_levels_cost_little_error_and_not_under_water(renderer):
     assert renderer.objects.triangles == seen
 
 
-def test_far_terrain_takes_coarser_levels_within_the_screen_space_error(renderer, monkeypatch):
+def test_far_terrain_takes_coarser_levels_within_the_screen_space_error(renderer):
     """From 350 units away the tiles take coarser levels, more so in the half-size local targets,
     at an image error under 1/255 (with the error a 1024 frame allows, at this test's size)."""
-    from wgpu_ocean.passes import objects
-
     far = apply_overrides(default_scene(), ["camera.position=0,15,400", "camera.pitch=-3",
                                             "terrain.through_water_error=0.5"])
     finest = len(terrain_geometry(7, 257).levels[0].indices) // 3
 
     def frame(error_px):
-        monkeypatch.setattr(objects, "LEVEL_ERROR_PX", error_px)
-        return renderer.render(far)[..., :3], dict(renderer.objects.triangles)
+        scene = apply_overrides(far, [f"terrain.detail_error={error_px}"])
+        return renderer.render(scene)[..., :3], dict(renderer.objects.triangles)
 
-    image, drawn = frame(0.5 * SIZE / 1024)
+    image, drawn = frame(default_scene().terrain.detail_error * SIZE / 1024)
     assert drawn["reflection"] < drawn["main"] < finest
     exact, exact_drawn = frame(0.0)
     assert exact_drawn["main"] > drawn["main"]

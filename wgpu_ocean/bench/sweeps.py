@@ -1,4 +1,4 @@
-"""Sweeps (``--sweep grid cubemap local_scale waves geometry terrain``): each setting rendered, timed and
+"""Sweeps (``--sweep grid cubemap local_scale waves geometry terrain terrain_detail``): each setting rendered, timed and
 compared with the highest setting.
 
 The image error is the RMSE in linear RGB and the PSNR; the grid and geometry sweeps also measure
@@ -28,6 +28,7 @@ SWEEPS = {
     "local_scale": ("water.local_scale", [0.25, 0.5, 0.75, 1.0]),
     "waves": ("active waves", [0, 1, 2, 3, 4]),
     "terrain": ("terrain.through_water_error", [256.0, 64.0, 16.0, 4.0, 1.0, 0.5]),
+    "terrain_detail": ("terrain.detail_error", [8.0, 4.0, 2.0, 1.0, 0.5, 0.0]),
 }
 # A scene for the wave-count sweep: four waves, all active; fewer drops the smallest first.
 FOUR_WAVES = [
@@ -38,7 +39,7 @@ FOUR_WAVES = [
 GEOMETRY_SAMPLES = 24  # sampled pixels per side for the geometric error
 GEOMETRIC = ("grid", "geometry")  # the sweeps that measure it
 # The sweeps whose settings change no cached target, timed a frame of each in turn.
-ALTERNATED = (*GEOMETRIC, "terrain")
+ALTERNATED = (*GEOMETRIC, "terrain", "terrain_detail")
 # The geometry sweep's settings: how the water is found, and the grid's size or the solve's probes.
 GEOMETRY_KNOB = {"grid": "water.grid", "pixel": "water.ray_steps"}
 
@@ -108,7 +109,7 @@ def run_sweep(renderer, scene, name: str, frames: int, warmup: int) -> list[dict
         # Error on one still frame at the scene's own time (time_frames advanced a copy).
         render_frame(renderer, s)
         row = {"value": value, "frame_ms": timing["frame_ms"]["median"], **image_error(read_image(renderer), reference_image)}
-        if name == "terrain":
+        if name.startswith("terrain"):
             row["triangles"] = dict(renderer.objects.triangles)
         if name in GEOMETRIC:
             # Water only: terrain pixels hold the terrain's depth, not the surface's.
@@ -126,14 +127,14 @@ def sweep_markdown(name: str, rows: list[dict], context: str) -> str:
     geo = name in GEOMETRIC
     head = f"| {key} | frame ms (median) | RMSE linear | RMSE x 255 | PSNR dB |"
     head += " geo err world median / p90 | geo err px median / p90 / max |" if geo else ""
-    head += " triangles main / refraction / reflection |" if name == "terrain" else ""
+    head += " triangles main / refraction / reflection |" if name.startswith("terrain") else ""
     lines = [f"### sweep: {name} ({context})", "", head, "|" + " --- |" * (head.count("|") - 1)]
     for r in rows:
         line = f"| {r['value']} | {r['frame_ms']:.1f} | {r['rmse']:.5f} | {r['rmse'] * 255:.2f} | {r['psnr']:.1f} |"
         if geo:
             line += (f" {r['geo_world_median']:.4f} / {r['geo_world_p90']:.4f} |"
                      f" {r['geo_px_median']:.3f} / {r['geo_px_p90']:.3f} / {r['geo_px_max']:.2f} |")
-        if name == "terrain":
+        if name.startswith("terrain"):
             line += " {main} / {refraction} / {reflection} |".format_map(collections.defaultdict(int, r["triangles"]))
         lines.append(line)
     return "\n".join(lines) + "\n"

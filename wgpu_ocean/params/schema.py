@@ -169,9 +169,11 @@ class TerrainParams:
     size: float = param(60.0, "side of the square heightfield in world units", 1.0, 1000.0)
     center: tuple[float, float] = param((0.0, 20.0), "xz centre of the heightfield", motion="path")
     resolution: int = param(257, "heightfield vertices per side", 17, 1025)
+    detail_error: float = param(1.0, "pixels of height error allowed where the terrain is seen directly: each tile "
+                                "is drawn at the coarsest level within it (0: every vertex everywhere)", 0.0, 100.0)
     through_water_error: float = param(16.0, "pixels of height error allowed where the terrain is seen only through "
                                        "the water (the refraction, the seabed below the waves): coarser levels "
-                                       "are drawn up to it (elsewhere half a pixel)", 0.5, 1000.0)
+                                       "are drawn up to it (elsewhere terrain.detail_error)", 0.0, 1000.0)
 
 
 @dataclass

@@ -6,7 +6,7 @@ begins. A mesh is drawn tile by tile (meshes.TILE_CELLS; a mesh from a file is o
 tiles inside the view and, for the local passes, on their side of the water (lavapipe shades and
 sets up every triangle it is given, on one thread, visible or not), each at the coarsest of its
 levels (meshes.LEVEL_STEPS) whose largest height error, seen from the eye at the tile's nearest
-point, stays under LEVEL_ERROR_PX pixels of the target drawn (``pixel``: a pixel's size at unit
+point, stays under terrain.detail_error pixels of the target drawn (``pixel``: a pixel's size at unit
 distance there): the local targets, a fraction of the screen, and far tiles take coarser ones.
 One shader (wgsl/objects.wgsl), four pipelines:
 
@@ -46,9 +46,8 @@ VERTEX_LAYOUT = {
                    {"format": "float32x3", "offset": 12, "shader_location": 1}],
 }
 UNIFORM = wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST
-# A coarser level of a heightfield is drawn where its height error is under this many pixels.
-LEVEL_ERROR_PX = 0.5
-# Where the eye sees a tile only through the water (the refraction target; in the main pass the
+# A coarser level of a heightfield is drawn where its height error is under terrain.detail_error
+# pixels. Where the eye sees a tile only through the water (the refraction target; in the main pass the
 # tiles below the water's lowest point, seen from above) terrain.through_water_error pixels are
 # allowed instead: the water shows them under its tint, by the depth behind it, mixed by clarity,
 # so their error shows far less (`wgpu-ocean bench --sweep terrain`, bench/results/sweep_terrain.md).
@@ -106,7 +105,7 @@ class SceneObjects:
         self.placements = []
         self.tile_corners = []
         self.view_proj, self.eye, self.near = np.eye(4), np.zeros(3), 1.0
-        self.water_below, self.through_water_px = None, LEVEL_ERROR_PX
+        self.water_below, self.detail_px, self.through_water_px = None, 0.0, 0.0
         self.triangles = {}  # by variant: how many the last draw of it recorded (the bench's sweep)
 
     def pipeline(self, variant: str, wireframe: bool = False, water_surface: bool = False):
@@ -157,6 +156,7 @@ class SceneObjects:
         self.eye = camera.local_position
         self.near = camera.near
         self.water_below = water_below
+        self.detail_px = scene.terrain.detail_error
         self.through_water_px = scene.terrain.through_water_error
         self.tile_corners = []  # per slot: its tiles' box corners, camera-relative world
         for p, (_, mesh, buffer, _) in zip(placements, self.slots):
@@ -197,7 +197,7 @@ class SceneObjects:
     def runs(self, placement, mesh, corners: np.ndarray, variant: str, pixel: float | None) -> list[tuple[int, int, int]]:
         """(level, first index, index count) of the draws of one mesh in ``variant``: its tiles in
         view, each at the coarsest level whose height error, at the tile's nearest point to the eye,
-        stays under LEVEL_ERROR_PX pixels (terrain.through_water_error where only the water shows it);
+        stays under terrain.detail_error pixels (terrain.through_water_error where only the water shows it);
         nearest first, neighbouring tiles of one level in one draw."""
         scale, side, _ = VARIANTS[variant]
         world = corners * np.asarray(scale)
@@ -213,7 +213,7 @@ class SceneObjects:
             if self.water_below is not None:
                 through_water |= variant == "refraction"
                 through_water |= (variant in ("main", "depth")) & (corners[..., 1].max(axis=1) < self.water_below)
-            tolerance = np.where(through_water, self.through_water_px, LEVEL_ERROR_PX)
+            tolerance = np.where(through_water, self.through_water_px, self.detail_px)
             allowed = tolerance * distance * pixel / abs(placement.scale[1] * scale[1])
             for k, coarser in enumerate(mesh.levels[1:], start=1):
                 level = np.where(coarser.errors <= allowed, k, level)
