@@ -126,3 +126,16 @@ def test_each_pass_keeps_exactly_the_tiles_on_its_side_of_the_water(renderer):
     top, bottom = corners[..., 1].max(axis=1), corners[..., 1].min(axis=1)
     assert tiles == {"main": len(corners), "reflection": int((top > 0).sum()), "refraction": int((bottom < 0).sum())}
     assert 0 < tiles["reflection"] < len(corners) and 0 < tiles["refraction"] < len(corners)
+
+
+def test_tiles_are_drawn_nearest_first(renderer):
+    """The depth test can only spare the shading of hidden fragments if what hides them came first:
+    the main pass's first draw starts at a nearer tile than its last (finest level: one draw a tile
+    but where neighbours merge)."""
+    renderer.render(default_scene())
+    objects = renderer.objects
+    (placement, mesh, _, _), corners = objects.slots[0], objects.tile_corners[0]
+    distance = np.linalg.norm(corners.mean(axis=1) - objects.eye, axis=1)
+    runs = objects.runs(placement, mesh, corners, "main", None)
+    starts = [next(t for t, (f, _) in enumerate(mesh.levels[level].runs) if f == first) for level, first, _ in runs]
+    assert distance[starts[0]] < np.median(distance) < distance[starts[-1]]
