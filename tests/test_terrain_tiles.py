@@ -96,20 +96,18 @@ def test_through_water_levels_cost_little_error_and_not_under_water(renderer):
     assert renderer.objects.triangles == seen
 
 
-def test_far_terrain_takes_coarser_levels_within_the_screen_space_error(renderer, monkeypatch):
+def test_far_terrain_takes_coarser_levels_within_the_screen_space_error(renderer):
     """From 350 units away the tiles take coarser levels, more so in the half-size local targets,
     at an image error under 1/255 (with the error a 1024 frame allows, at this test's size)."""
-    from wgpu_ocean.passes import objects
-
     far = apply_overrides(default_scene(), ["camera.position=0,15,400", "camera.pitch=-3",
                                             "terrain.through_water_error=0.5"])
     finest = len(terrain_geometry(7, 257).levels[0].indices) // 3
 
     def frame(error_px):
-        monkeypatch.setattr(objects, "LEVEL_ERROR_PX", error_px)
-        return renderer.render(far)[..., :3], dict(renderer.objects.triangles)
+        scene = apply_overrides(far, [f"terrain.detail_error={error_px}"])
+        return renderer.render(scene)[..., :3], dict(renderer.objects.triangles)
 
-    image, drawn = frame(0.5 * SIZE / 1024)
+    image, drawn = frame(default_scene().terrain.detail_error * SIZE / 1024)
     assert drawn["reflection"] < drawn["main"] < finest
     exact, exact_drawn = frame(0.0)
     assert exact_drawn["main"] > drawn["main"]
@@ -128,3 +126,16 @@ def test_each_pass_keeps_exactly_the_tiles_on_its_side_of_the_water(renderer):
     top, bottom = corners[..., 1].max(axis=1), corners[..., 1].min(axis=1)
     assert tiles == {"main": len(corners), "reflection": int((top > 0).sum()), "refraction": int((bottom < 0).sum())}
     assert 0 < tiles["reflection"] < len(corners) and 0 < tiles["refraction"] < len(corners)
+
+
+def test_tiles_are_drawn_nearest_first(renderer):
+    """The depth test can only spare the shading of hidden fragments if what hides them came first:
+    the main pass's first draw starts at a nearer tile than its last (finest level: one draw a tile
+    but where neighbours merge)."""
+    renderer.render(default_scene())
+    objects = renderer.objects
+    (placement, mesh, _, _), corners = objects.slots[0], objects.tile_corners[0]
+    distance = np.linalg.norm(corners.mean(axis=1) - objects.eye, axis=1)
+    runs = objects.runs(placement, mesh, corners, "main", None)
+    starts = [next(t for t, (f, _) in enumerate(mesh.levels[level].runs) if f == first) for level, first, _ in runs]
+    assert distance[starts[0]] < np.median(distance) < distance[starts[-1]]

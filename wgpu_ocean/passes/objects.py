@@ -6,7 +6,7 @@ begins. A mesh is drawn tile by tile (meshes.TILE_CELLS; a mesh from a file is o
 tiles inside the view and, for the local passes, on their side of the water (lavapipe shades and
 sets up every triangle it is given, on one thread, visible or not), each at the coarsest of its
 levels (meshes.LEVEL_STEPS) whose largest height error, seen from the eye at the tile's nearest
-point, stays under LEVEL_ERROR_PX pixels of the target drawn (``pixel``: a pixel's size at unit
+point, stays under terrain.detail_error pixels of the target drawn (``pixel``: a pixel's size at unit
 distance there): the local targets, a fraction of the screen, and far tiles take coarser ones.
 One shader (wgsl/objects.wgsl), four pipelines:
 
@@ -46,9 +46,8 @@ VERTEX_LAYOUT = {
                    {"format": "float32x3", "offset": 12, "shader_location": 1}],
 }
 UNIFORM = wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST
-# A coarser level of a heightfield is drawn where its height error is under this many pixels.
-LEVEL_ERROR_PX = 0.5
-# Where the eye sees a tile only through the water (the refraction target; in the main pass the
+# A coarser level of a heightfield is drawn where its height error is under terrain.detail_error
+# pixels. Where the eye sees a tile only through the water (the refraction target; in the main pass the
 # tiles below the water's lowest point, seen from above) terrain.through_water_error pixels are
 # allowed instead: the water shows them under its tint, by the depth behind it, mixed by clarity,
 # so their error shows far less (`wgpu-ocean bench --sweep terrain`, bench/results/sweep_terrain.md).
@@ -106,7 +105,7 @@ class SceneObjects:
         self.placements = []
         self.tile_corners = []
         self.view_proj, self.eye, self.near = np.eye(4), np.zeros(3), 1.0
-        self.water_below, self.through_water_px = None, LEVEL_ERROR_PX
+        self.water_below, self.detail_px, self.through_water_px = None, 0.0, 0.0
         self.triangles = {}  # by variant: how many the last draw of it recorded (the bench's sweep)
 
     def pipeline(self, variant: str, wireframe: bool = False, water_surface: bool = False):
@@ -157,6 +156,7 @@ class SceneObjects:
         self.eye = camera.local_position
         self.near = camera.near
         self.water_below = water_below
+        self.detail_px = scene.terrain.detail_error
         self.through_water_px = scene.terrain.through_water_error
         self.tile_corners = []  # per slot: its tiles' box corners, camera-relative world
         for p, (_, mesh, buffer, _) in zip(placements, self.slots):
@@ -197,33 +197,39 @@ class SceneObjects:
     def runs(self, placement, mesh, corners: np.ndarray, variant: str, pixel: float | None) -> list[tuple[int, int, int]]:
         """(level, first index, index count) of the draws of one mesh in ``variant``: its tiles in
         view, each at the coarsest level whose height error, at the tile's nearest point to the eye,
-        stays under LEVEL_ERROR_PX pixels (terrain.through_water_error where only the water shows it);
-        neighbouring tiles of one level in one draw."""
+        stays under terrain.detail_error pixels (terrain.through_water_error where only the water shows it);
+        nearest first, neighbouring tiles of one level in one draw."""
         scale, side, _ = VARIANTS[variant]
         world = corners * np.asarray(scale)
         shown = in_view(world, self.view_proj)
         if side:
             shown &= (corners[..., 1] * side).max(axis=1) > 0.0
+        lo, hi = world.min(axis=1), world.max(axis=1)
+        distance = np.maximum(np.linalg.norm(np.maximum(np.maximum(lo - self.eye, self.eye - hi), 0.0), axis=1),
+                              self.near)
         level = np.zeros(len(corners), dtype=int)
         if pixel is not None and len(mesh.levels) > 1:
-            lo, hi = world.min(axis=1), world.max(axis=1)
-            distance = np.maximum(np.linalg.norm(np.maximum(np.maximum(lo - self.eye, self.eye - hi), 0.0), axis=1),
-                                  self.near)
             through_water = np.zeros(len(corners), dtype=bool)
             if self.water_below is not None:
                 through_water |= variant == "refraction"
                 through_water |= (variant in ("main", "depth")) & (corners[..., 1].max(axis=1) < self.water_below)
-            tolerance = np.where(through_water, self.through_water_px, LEVEL_ERROR_PX)
+            tolerance = np.where(through_water, self.through_water_px, self.detail_px)
             allowed = tolerance * distance * pixel / abs(placement.scale[1] * scale[1])
             for k, coarser in enumerate(mesh.levels[1:], start=1):
                 level = np.where(coarser.errors <= allowed, k, level)
+        # Nearest first: the depth test then rejects the hidden fragments before they are shaded
+        # (drawn in the buffer's row order, the main pass shaded the far side of the view first and
+        # painted over most of it).
+        shown_tiles = np.flatnonzero(shown)
         runs = []
-        for tile in np.flatnonzero(shown):
-            first, count = mesh.levels[level[tile]].runs[tile]
+        for tile in shown_tiles[np.argsort(distance[shown_tiles], kind="stable")]:
+            first, count = (int(v) for v in mesh.levels[level[tile]].runs[tile])
             if runs and runs[-1][0] == level[tile] and runs[-1][1] + runs[-1][2] == first:
                 runs[-1] = (runs[-1][0], runs[-1][1], runs[-1][2] + count)
+            elif runs and runs[-1][0] == level[tile] and first + count == runs[-1][1]:
+                runs[-1] = (runs[-1][0], first, runs[-1][2] + count)
             else:
-                runs.append((int(level[tile]), int(first), int(count)))
+                runs.append((int(level[tile]), first, count))
         return runs
 
 
