@@ -139,3 +139,55 @@ def test_tiles_are_drawn_nearest_first(renderer):
     runs = objects.runs(placement, mesh, corners, "main", None)
     starts = [next(t for t, (f, _) in enumerate(mesh.levels[level].runs) if f == first) for level, first, _ in runs]
     assert distance[starts[0]] < np.median(distance) < distance[starts[-1]]
+
+
+@pytest.mark.parametrize("pose", [[], ["camera.position=0,0.5,55"], ["camera.position=60,3,20", "camera.yaw=180"],
+                                  ["camera.position=45,2,60", "camera.yaw=-135"], ["camera.position=0,-2,70"]])
+def test_tiles_the_terrain_hides_are_left_out_without_changing_the_picture(renderer, monkeypatch, pose):
+    """The tiles the heightfield hides from the eye (occlusion.py) are not drawn, and the frame and
+    its depth are byte for byte those with every tile drawn, from the default view, grazing the
+    water, from the side, from a corner and from under the water."""
+    from wgpu_ocean.passes import objects
+
+    scene = apply_overrides(default_scene(), pose)
+    culled = renderer.render(scene)
+    culled_depth, hidden, drawn = renderer.read_depth(), renderer.objects.tile_hidden[0].sum(), renderer.objects.triangles["main"]
+    monkeypatch.setattr(objects.SceneObjects, "hidden", lambda self, placement, mesh, origin: np.zeros(len(mesh.corners), dtype=bool))
+    full = renderer.render(scene)
+    assert hidden > 0 and drawn < renderer.objects.triangles["main"]
+    assert np.array_equal(culled, full) and np.array_equal(culled_depth, renderer.read_depth())
+
+
+def test_every_line_of_sight_to_a_hidden_tile_passes_under_the_field_first():
+    """occlusion.hidden_tiles against brute force: on a random field, seen from several eyes, each
+    segment from the eye to a point on a hidden tile's top passes below some block's lowest vertex
+    on the way (so the surface hides it), and some tiles are hidden."""
+    from wgpu_ocean.meshes import BLOCK_CELLS
+    from wgpu_ocean.occlusion import hidden_tiles
+
+    rng = np.random.default_rng(5)
+    c = np.linspace(-1.0, 1.0, 257)
+    x, z = np.meshgrid(c, c)
+    bumps = np.kron(rng.random((9, 9)), np.ones((32, 32)))[:257, :257]
+    geometry = heightfield_geometry(np.exp(-4.0 * (x ** 2 + z ** 2)) * (0.7 + 0.3 * bumps) + 0.05 * rng.random((257, 257)) - 0.35)
+    size, height = np.array([60.0, 12.0, 60.0]), 12.0
+    tiles = geometry.tiles * size
+    blocks = geometry.blocks * size
+    block_side = size[0] * BLOCK_CELLS / 256
+    per_side = int(round(size[0] / block_side))
+    found = 0
+    for eye in ([0.0, 2.0, 45.0], [35.0, 1.0, 35.0], [-40.0, 3.0, 10.0], [5.0, 4.0, -60.0]):
+        eye = np.array(eye)
+        hidden = hidden_tiles(tiles, blocks, geometry.rim * height, eye, 0.1)
+        found += hidden.sum()
+        for lo, hi in tiles[hidden]:
+            u, v = np.meshgrid(np.linspace(0.0, 1.0, 7), np.linspace(0.0, 1.0, 7))
+            tops = np.stack([lo[0] + u.ravel() * (hi[0] - lo[0]), np.full(u.size, hi[1]), lo[2] + v.ravel() * (hi[2] - lo[2])], axis=1)
+            s = np.linspace(0.0, 1.0, 2000)[1:-1, None, None]
+            points = eye + s * (tops - eye)  # (samples, targets, 3)
+            ix = np.floor((points[..., 0] + size[0] / 2) / block_side).astype(int)
+            iz = np.floor((points[..., 2] + size[2] / 2) / block_side).astype(int)
+            inside = (ix >= 0) & (ix < per_side) & (iz >= 0) & (iz < per_side)
+            lowest = blocks[np.clip(iz, 0, per_side - 1) * per_side + np.clip(ix, 0, per_side - 1), 0, 1]
+            assert (inside & (points[..., 1] < lowest)).any(axis=0).all()
+    assert found > 0

@@ -39,6 +39,9 @@ LEVEL_STEPS = (1, 2, 4, 8)
 # border at every level (border cells are fans around their centre vertex), so neighbours drawn at
 # different levels meet without cracks. 33 vertices a row: two rows fit lavapipe's vertex cache.
 TILE_CELLS = 32
+# The heightfield's occluders (occlusion.py): blocks of this many cells a side, each with its lowest
+# vertex.
+BLOCK_CELLS = 16
 
 
 @dataclass(frozen=True)
@@ -53,6 +56,10 @@ class Geometry:
     levels: tuple = ()  # of Level
     # (tiles, 2, 3): each tile's local box (lowest, highest corner); a mesh from a file is one tile.
     tiles: np.ndarray | None = None
+    # Heightfields: (blocks, 2, 3) local boxes of BLOCK_CELLS-cell blocks (the lowest corner's y
+    # their lowest vertex), and the highest point of the border, for occlusion.hidden_tiles.
+    blocks: np.ndarray | None = None
+    rim: float = 0.0
 
     @property
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
@@ -121,7 +128,12 @@ def heightfield_geometry(heights: np.ndarray) -> Geometry:
                       for r0, r1, c0, c1 in spans])
     levels = tuple(tiled_level(h, stride, spans, step) for step in LEVEL_STEPS
                    if all((r1 - r0) % step == 0 and (c1 - c0) % step == 0 for r0, r1, c0, c1 in spans))
-    return Geometry(positions, normals, levels[0].indices, (float(h.min()), float(h.max())), levels, tiles)
+    cuts = [*range(0, n - 1, BLOCK_CELLS), n - 1]
+    blocks = np.array([[[c[c0], h[r0:r1 + 1, c0:c1 + 1].min(), c[r0]], [c[c1], h[r0:r1 + 1, c0:c1 + 1].max(), c[r1]]]
+                       for r0, r1 in zip(cuts, cuts[1:]) for c0, c1 in zip(cuts, cuts[1:])])
+    rim = float(max(h[0].max(), h[-1].max(), h[:, 0].max(), h[:, -1].max()))
+    return Geometry(positions, normals, levels[0].indices, (float(h.min()), float(h.max())), levels, tiles,
+                    blocks, rim)
 
 
 def tiled_level(h: np.ndarray, stride: int, spans: list, step: int) -> Level:

@@ -26,7 +26,8 @@ import numpy as np
 import wgpu
 
 from ..bindings import FRAGMENT, VERTEX, Bindings, uniform
-from ..meshes import SPARE_MESHES, GeometryCache, LruCache, scene_placements
+from ..meshes import IDENTITY, SPARE_MESHES, GeometryCache, LruCache, scene_placements
+from ..occlusion import hidden_tiles
 from ..shaders import load_wgsl, struct_dtype
 from .base import depth_state, main_targets
 
@@ -72,6 +73,7 @@ class _GpuMesh:
         self.index_buffers = [device.create_buffer_with_data(data=level.indices, usage=wgpu.BufferUsage.INDEX)
                               for level in geometry.levels]
         self.levels = geometry.levels
+        self.blocks, self.rim = geometry.blocks, geometry.rim
         lo, hi = geometry.tiles[:, 0], geometry.tiles[:, 1]
         # (tiles, 8, 3): each tile's box corners, local.
         self.corners = np.stack([np.where(np.array(bits, dtype=bool), hi, lo)
@@ -104,6 +106,8 @@ class SceneObjects:
         self.slots = []  # (placement, gpu mesh, model buffer, model bind group), in draw order
         self.placements = []
         self.tile_corners = []
+        self.tile_hidden = []
+        self._hidden = {}  # the last tiles hidden, by eye and placement
         self.view_proj, self.eye, self.near = np.eye(4), np.zeros(3), 1.0
         self.water_below, self.detail_px, self.through_water_px = None, 0.0, 0.0
         self.triangles = {}  # by variant: how many the last draw of it recorded (the bench's sweep)
@@ -159,9 +163,26 @@ class SceneObjects:
         self.detail_px = scene.terrain.detail_error
         self.through_water_px = scene.terrain.through_water_error
         self.tile_corners = []  # per slot: its tiles' box corners, camera-relative world
+        self.tile_hidden = []  # per slot: the tiles its own heightfield hides from the eye
         for p, (_, mesh, buffer, _) in zip(placements, self.slots):
             self.device.queue.write_buffer(buffer, 0, model_uniforms(p, scene, origin).tobytes())
             self.tile_corners.append(world_corners(p, mesh.corners, origin))
+            self.tile_hidden.append(self.hidden(p, mesh, origin))
+
+    def hidden(self, placement, mesh, origin: np.ndarray) -> np.ndarray:
+        """The tiles a heightfield hides from the eye itself (occlusion.py), worked out again only
+        when the eye or the placement moved (not as time runs); none for a mesh from a file."""
+        if mesh.blocks is None or placement.rotation != IDENTITY:
+            return np.zeros(len(mesh.corners), dtype=bool)
+        anchor = np.asarray(placement.anchor, dtype=np.float64) - origin
+        key = (placement.key, tuple(anchor), tuple(placement.scale), tuple(self.eye), self.near)
+        if key not in self._hidden:
+            scale = np.asarray(placement.scale, dtype=np.float64)
+            tiles = np.sort(anchor + mesh.corners[:, [0, -1]] * scale, axis=1)
+            blocks = anchor + mesh.blocks * scale
+            rim = anchor[1] + mesh.rim * scale[1]
+            self._hidden = {key: hidden_tiles(tiles, blocks, rim, self.eye, self.near)}
+        return self._hidden[key]
 
     @property
     def any_above_water(self) -> bool:
@@ -177,8 +198,8 @@ class SceneObjects:
         its level; ``pixel``: a pixel's size at unit distance in the target drawn (None: the finest);
         ``water_surface``: the main pass has the water G-buffer attached."""
         self.triangles[variant] = 0
-        for (placement, mesh, _, group), corners in zip(self.slots, self.tile_corners):
-            runs = self.runs(placement, mesh, corners, variant, pixel)
+        for (placement, mesh, _, group), corners, hidden in zip(self.slots, self.tile_corners, self.tile_hidden):
+            runs = self.runs(placement, mesh, corners, variant, pixel, hidden)
             self.triangles[variant] += sum(count for _, _, count in runs) // 3
             if not runs:
                 continue
@@ -194,14 +215,18 @@ class SceneObjects:
                     bound = level
                 rpass.draw_indexed(count, 1, first)
 
-    def runs(self, placement, mesh, corners: np.ndarray, variant: str, pixel: float | None) -> list[tuple[int, int, int]]:
+    def runs(self, placement, mesh, corners: np.ndarray, variant: str, pixel: float | None,
+             hidden: np.ndarray | None = None) -> list[tuple[int, int, int]]:
         """(level, first index, index count) of the draws of one mesh in ``variant``: its tiles in
         view, each at the coarsest level whose height error, at the tile's nearest point to the eye,
         stays under terrain.detail_error pixels (terrain.through_water_error where only the water shows it);
-        nearest first, neighbouring tiles of one level in one draw."""
+        nearest first, neighbouring tiles of one level in one draw. ``hidden``: the tiles the mesh
+        hides from the eye itself, left out of the unmirrored draws."""
         scale, side, _ = VARIANTS[variant]
         world = corners * np.asarray(scale)
         shown = in_view(world, self.view_proj)
+        if hidden is not None and scale[1] == 1.0:
+            shown &= ~hidden
         if side:
             shown &= (corners[..., 1] * side).max(axis=1) > 0.0
         lo, hi = world.min(axis=1), world.max(axis=1)
