@@ -124,16 +124,21 @@ def heightfield_geometry(heights: np.ndarray) -> Geometry:
     normals = np.pad(normals, padding, constant_values=0.0).reshape(-1, 3)
     edges = [*range(0, n - 1, TILE_CELLS), n - 1]
     spans = [(r0, r1, c0, c1) for r0, r1 in zip(edges, edges[1:]) for c0, c1 in zip(edges, edges[1:])]
-    tiles = np.array([[[c[c0], h[r0:r1 + 1, c0:c1 + 1].min(), c[r0]], [c[c1], h[r0:r1 + 1, c0:c1 + 1].max(), c[r1]]]
-                      for r0, r1, c0, c1 in spans])
+    tiles = cell_boxes(h, c, edges)
     levels = tuple(tiled_level(h, stride, spans, step) for step in LEVEL_STEPS
                    if all((r1 - r0) % step == 0 and (c1 - c0) % step == 0 for r0, r1, c0, c1 in spans))
     cuts = [*range(0, n - 1, BLOCK_CELLS), n - 1]
-    blocks = np.array([[[c[c0], h[r0:r1 + 1, c0:c1 + 1].min(), c[r0]], [c[c1], h[r0:r1 + 1, c0:c1 + 1].max(), c[r1]]]
-                       for r0, r1 in zip(cuts, cuts[1:]) for c0, c1 in zip(cuts, cuts[1:])])
+    blocks = cell_boxes(h, c, cuts)
     rim = float(max(h[0].max(), h[-1].max(), h[:, 0].max(), h[:, -1].max()))
     return Geometry(positions, normals, levels[0].indices, (float(h.min()), float(h.max())), levels, tiles,
                     blocks, rim)
+
+
+def cell_boxes(h: np.ndarray, c: np.ndarray, cuts: list) -> np.ndarray:
+    """(boxes, 2, 3): the local boxes (lowest, highest corner) of the field's parts between ``cuts``
+    (vertex indices, the same both ways; ``c`` their coordinates), row by row."""
+    return np.array([[[c[c0], h[r0:r1 + 1, c0:c1 + 1].min(), c[r0]], [c[c1], h[r0:r1 + 1, c0:c1 + 1].max(), c[r1]]]
+                     for r0, r1 in zip(cuts, cuts[1:]) for c0, c1 in zip(cuts, cuts[1:])])
 
 
 def tiled_level(h: np.ndarray, stride: int, spans: list, step: int) -> Level:

@@ -73,7 +73,7 @@ class _GpuMesh:
         self.index_buffers = [device.create_buffer_with_data(data=level.indices, usage=wgpu.BufferUsage.INDEX)
                               for level in geometry.levels]
         self.levels = geometry.levels
-        self.blocks, self.rim = geometry.blocks, geometry.rim
+        self.tiles, self.blocks, self.rim = geometry.tiles, geometry.blocks, geometry.rim
         lo, hi = geometry.tiles[:, 0], geometry.tiles[:, 1]
         # (tiles, 8, 3): each tile's box corners, local.
         self.corners = np.stack([np.where(np.array(bits, dtype=bool), hi, lo)
@@ -178,7 +178,7 @@ class SceneObjects:
         key = (placement.key, tuple(anchor), tuple(placement.scale), tuple(self.eye), self.near)
         if key not in self._hidden:
             scale = np.asarray(placement.scale, dtype=np.float64)
-            tiles = np.sort(anchor + mesh.corners[:, [0, -1]] * scale, axis=1)
+            tiles = np.sort(anchor + mesh.tiles * scale, axis=1)
             blocks = anchor + mesh.blocks * scale
             rim = anchor[1] + mesh.rim * scale[1]
             self._hidden = {key: hidden_tiles(tiles, blocks, rim, self.eye, self.near)}
