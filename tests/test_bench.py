@@ -18,7 +18,12 @@ def test_bench_json_report(tmp_path, capsys):
     assert report["size"] == [64, 48] and report["frames"] == 3 and report["adapter"]
     frame = report["frame_ms"]
     assert 0 < frame["p10"] <= frame["median"] <= frame["p90"]
-    assert {"main", "composite"} <= set(report["passes"]) or report["timing"] == "cpu"
+    assert report["timing"] == "cpu" or set(report["passes"]) == {"composite"}
+    assert report["kept"] == ["sky_cubemap", "reflection", "refraction", "main"]
+    # The camera turning: everything that depends on the view is drawn every frame, the sky kept.
+    turning = report["camera_turning"]
+    assert turning["kept"] == ["sky_cubemap"]
+    assert report["timing"] == "cpu" or {"reflection", "refraction", "main", "composite"} <= set(turning["passes"])
     assert all(p["median"] > 0 for p in report["passes"].values())
     assert report["floor_ratio"] > 0 and report["created_per_frame"] == 0
     assert "frame / floor" in capsys.readouterr().out

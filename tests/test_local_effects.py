@@ -179,9 +179,10 @@ def test_passes_run_only_when_the_scene_needs_them(renderer, box_obj, case, pres
         "below": box_scene(box_obj, -3.5, 4.0),  # y -6.5 .. -0.5
     }[case]
     renderer.render(apply_overrides(scene, [f"water.geometry={geometry}"]))
-    passes = set(renderer.stats.passes)
+    drawn = set(renderer.stats.passes)
+    passes = drawn | set(renderer.stats.kept)  # kept: drawn in an earlier frame, unchanged since
     assert present <= passes and not (absent & passes) and "main" in passes, renderer.stats
-    assert set(renderer.stats.pass_ms) <= passes | {"frame"}
+    assert set(renderer.stats.pass_ms) <= drawn | {"frame"}
 
 
 def test_render_stats_file_lists_passes_and_times(tmp_path, capsys):
@@ -190,7 +191,8 @@ def test_render_stats_file_lists_passes_and_times(tmp_path, capsys):
                    "--stats", str(stats), "--set", "terrain.enabled=false"])
     assert rc == 0
     report = json.loads(stats.read_text())
-    assert report["passes"] == ["main", "composite"]  # the sky cube ran in the first (untimed) frame only
+    # The sky cube and the objects (none, a still camera) drew in the first (untimed) frame only.
+    assert report["passes"] == ["composite"] and report["kept"] == ["sky_cubemap", "main"], report
     assert report["timing"] in ("gpu-timestamps", "cpu")
     assert all(ms > 0 for ms in report["pass_ms"].values()) and report["pass_ms"]
 

@@ -378,12 +378,12 @@ def test_size_budget_counts_every_target(monkeypatch):
         module.check_size(fake_context("CPU"), 11585, 11584)  # padded to 11648 columns: over
     with pytest.raises(ValueError, match="at most about 2048x2048"):
         module.check_size(fake_context("DiscreteGPU", max_buffer=2**26), 4096, 4096)
-    # 1024x1024 at local scale 1: 40 bytes a pixel in targets, 8 more for the read-back.
-    monkeypatch.setattr(targets, "available_host_memory", lambda: 48 * 2**20 - 1)
+    # 1024x1024 at local scale 1: 44 bytes a pixel in targets, 8 more for the read-back.
+    monkeypatch.setattr(targets, "available_host_memory", lambda: 52 * 2**20 - 1)
     with pytest.raises(ValueError, match="GiB of memory"):
         module.check_size(fake_context("CPU"), 1024, 1024)
     module.check_size(fake_context("DiscreteGPU"), 1024, 1024)  # GPU memory is not host memory: not counted
-    monkeypatch.setattr(targets, "available_host_memory", lambda: 48 * 2**20)
+    monkeypatch.setattr(targets, "available_host_memory", lambda: 52 * 2**20)
     module.check_size(fake_context("CPU"), 1024, 1024)
 
 

@@ -366,9 +366,11 @@ def resident_mb_after(display, marker: Path, *args, interval=0.05):
 @pytest.mark.skipif(not Path("/proc/self/statm").exists(), reason="reads RSS from /proc (Linux)")
 def test_the_viewer_holds_resident_memory_flat(display, tmp_path):
     """A scripted session of a few hundred frames holds RSS flat once started (the water's
-    per-draw shader leak added 0.4 MB a frame)."""
+    per-draw shader leak added 0.4 MB a frame). The camera moves sideways all along: every pass that
+    depends on the view draws every frame, none is kept."""
     marker, script = tmp_path / "started.png", tmp_path / "script.toml"
-    script.write_text(f'events = [{{ t = 0.5, type = "screenshot", path = "{marker}" }}, {{ t = 5.5, type = "quit" }}]\n')
+    script.write_text(f'events = [{{ t = 0.0, type = "key_down", key = "d" }}, '
+                      f'{{ t = 0.5, type = "screenshot", path = "{marker}" }}, {{ t = 5.5, type = "quit" }}]\n')
     samples = resident_mb_after(display, marker, "view", "--size", "64x64", "--no-panel", "--script", script,
                                 "--set", "water.grid=17", "--set", "terrain.resolution=17")
     assert len(samples) > 20, samples

@@ -51,12 +51,14 @@ def cmd_render(args) -> int:
     frame_ms = (time.perf_counter() - start) * 1000.0
     write_png(args.out, image[..., :3], "--out")
     stats = renderer.stats
-    print(f"frame: {frame_ms:.1f} ms ({args.width}x{args.height}, passes: {', '.join(stats.passes)})")
+    kept = f"; kept: {', '.join(stats.kept)}" if stats.kept else ""
+    print(f"frame: {frame_ms:.1f} ms ({args.width}x{args.height}, passes: {', '.join(stats.passes)}{kept})")
     print(f"wrote {args.out}")
     if args.stats:
-        # The timed frame is the second: the sky cube pass ran only in the first (its inputs did not change).
+        # The timed frame is the second, a still one: the passes whose targets held it already
+        # (the sky cube, and with nothing moving the objects' passes) drew only in the first.
         report = {"adapter": renderer.ctx.description, "width": args.width, "height": args.height,
-                  "view": args.view, "passes": stats.passes, "timing": stats.timing,
+                  "view": args.view, "passes": stats.passes, "kept": stats.kept, "timing": stats.timing,
                   "pass_ms": stats.pass_ms, "frame_cpu_ms": frame_ms}
         write_text(args.stats, json.dumps(report, indent=2) + "\n", "--stats", ".json")
         print(f"wrote {args.stats}")

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -50,6 +51,19 @@ class Frame:
     has_objects: bool
     objects_above_water: bool
     objects_below_water: bool
+
+    @cached_property
+    def uniforms(self) -> np.ndarray:
+        """The Frame block of common.wgsl (:func:`frame_uniforms`), worked out once."""
+        return frame_uniforms(self)
+
+    @cached_property
+    def view_key(self) -> bytes:
+        """The Frame block as the objects' draws see it: all of it but the water's own bounds, which
+        move with the waves while everything else holds still with the camera."""
+        u = self.uniforms.copy()
+        u["surface_bounds"] = 0.0
+        return u.tobytes()
 
 
 def _mat(m: np.ndarray) -> np.ndarray:

@@ -4,7 +4,9 @@ Each frame it works out a :class:`frame.Frame` from the scene (camera, the surfa
 state, the projected grid, the eye under water, which sides of the water the objects reach), writes
 the shared Frame uniforms, and loops over the passes: a pass runs when the frame's view includes it
 (``Pass.shows``) and it adds something (``Pass.needed``, unless named in ``always_run``); a skipped
-writer's targets read as 1x1 stand-ins ("nothing there"). The targets live in one registry
+writer's targets read as 1x1 stand-ins ("nothing there"). A pass whose targets already hold what it
+would draw (``Pass.content``: the same key as when it last drew them, and nothing rebuilt or drew
+into them since) is kept: not recorded, its targets read as they are. The targets live in one registry
 (targets.py), built from what the passes declare and rebuilt there on a resize. Rendering is
 camera-relative (camera.py) and all per-frame CPU math is float64. A steady frame only writes
 uniform buffers: it creates no buffers, bind groups or pipelines.
@@ -15,7 +17,7 @@ Interface (for the CLI, the viewer, the bench):
   target's format, a non-sRGB one (the frame writes display values, and blends them, as the
   original's framebuffer).
 * ``encode(scene, color_view=None) -> command buffer``: record one frame (None: into the offscreen
-  target); submit it yourself.
+  target; a view's texture needs RENDER_ATTACHMENT and COPY_DST usage); submit it yourself.
 * ``collect_stats() -> FrameStats``: after that submit, waits for the GPU and fills
   ``stats.pass_ms`` (per-pass GPU milliseconds, or the frame's CPU time as ``"frame"``).
 * ``render(scene) -> (h, w, 4) uint8``: encode, submit, read back, collect the stats.
@@ -23,8 +25,9 @@ Interface (for the CLI, the viewer, the bench):
 * ``view_mode``: one of views.NAMES (``"final"`` by default); ``wireframe``: a set of
   :data:`WIREFRAME_PARTS` drawn as lines (needs the ``polygon-mode-line`` feature,
   ``can_wireframe`` says if it is there); ``always_run``: names of passes that run even when not
-  needed (the bench's savings off, the faithful preset's every-frame sky). Plain attributes, read
-  every frame.
+  needed or kept (the bench's savings off); ``keep_unchanged``: False draws every pass every frame,
+  as while the camera moves (the faithful preset: the original's way). Plain attributes, read every
+  frame.
 * ``stats``: the :class:`FrameStats` of the last frame.
 """
 
@@ -38,7 +41,7 @@ import wgpu
 
 from . import views
 from .camera import Camera
-from .frame import Frame, frame_uniforms
+from .frame import Frame
 from .gpu import GpuContext, create_context
 from .passes import PASSES
 from .passes.base import Shared
@@ -75,9 +78,10 @@ def check_modes(view: str, wireframe) -> None:
 
 @dataclass
 class FrameStats:
-    """What the last frame did: the passes that ran, in order, and how long each took."""
+    """What the last frame did: the passes that ran, in order, those kept, and how long each took."""
 
     passes: list[str] = field(default_factory=list)
+    kept: list[str] = field(default_factory=list)  # passes whose targets held this frame already
     pass_ms: dict[str, float] = field(default_factory=dict)
     timing: str = "cpu"  # "gpu-timestamps": pass_ms per pass from the GPU; "cpu": pass_ms["frame"] only
     cpu_ms: float = 0.0  # render(): submit to read-back, on the CPU clock
@@ -115,8 +119,10 @@ class Renderer:
         self.view_mode = "final"
         self.wireframe: set[str] = set()
         self.always_run: set[str] = set()
+        self.keep_unchanged = True
         self.stats = FrameStats(timing=self.timer.kind)
         self._last_frame = None  # (Frame, FrameTargets) of the last encode, for read_depth
+        self._drawn = {}  # by pass: the content key its targets hold (Pass.content, their write counts)
         self._depth_readback = None  # read_depth's target where the composite solves the water
         self.width = self.height = 0
         self.local_scale = 1.0
@@ -198,23 +204,43 @@ class Renderer:
         """Record one frame of ``scene`` into ``color_view`` (None: the offscreen colour target);
         returns the command buffer to submit."""
         self._check_modes()
+        if color_view is not None and not color_view.texture.usage & wgpu.TextureUsage.COPY_DST:
+            raise ValueError("color_view's texture lacks COPY_DST usage: the frame starts as a copy of the objects "
+                             "(configure a window's surface with RENDER_ATTACHMENT | COPY_DST)")
         self.resize(self.width, self.height, scene.water.local_scale)
         frame = self.frame(scene)
         self.targets.update(self.width, self.height, self.local_scale, frame)
-        self.device.queue.write_buffer(self.shared.frame_buffer, 0, frame_uniforms(frame).tobytes())
+        self.device.queue.write_buffer(self.shared.frame_buffer, 0, frame.uniforms.tobytes())
         frame.surface_model.upload(frame.surface)
 
         targets = FrameTargets(self.targets, self.writers, color_view)
         encoder = self.device.create_command_encoder(label="frame")
         self.timer.begin()
+        drawn = {}
         for p in self.passes:
-            if frame.view.shows in p.shows and (p.name in self.always_run or p.needed(frame)):
-                p.record(encoder, frame, targets, self.timer)
-                targets.ran.add(p.name)
+            if frame.view.shows not in p.shows or not (p.name in self.always_run or p.needed(frame)):
+                continue
+            content = p.content(frame)
+            keep = self.keep_unchanged and p.name not in self.always_run
+            if keep and content is not None and self._drawn.get(p.name) == self._key(p, content):
+                targets.kept.add(p.name)
+                continue
+            p.record(encoder, frame, targets, self.timer)
+            targets.ran.add(p.name)
+            for spec in p.writes:
+                self.targets.writes[spec.name] += 1
+            drawn[p.name] = None if content is None else self._key(p, content)
+        self._drawn.update(drawn)  # once the whole frame is recorded
         self.timer.resolve(encoder)
-        self.stats = FrameStats(passes=[p.name for p in self.passes if p.name in targets.ran], timing=self.timer.kind)
+        self.stats = FrameStats(passes=[p.name for p in self.passes if p.name in targets.ran],
+                                kept=[p.name for p in self.passes if p.name in targets.kept], timing=self.timer.kind)
         self._last_frame = (frame, targets)
         return encoder.finish()
+
+    def _key(self, p, content) -> tuple:
+        """What ``p``'s targets hold once it drew ``content``: that, and how many times each target
+        anyone can see was built or drawn into (scratch attachments hold nothing anyone sees)."""
+        return content, tuple(self.targets.writes[spec.name] for spec in p.writes if spec.readable)
 
     def collect_stats(self, cpu_ms: float | None = None) -> FrameStats:
         """Fill ``stats.pass_ms`` for the submitted frame: GPU times per pass from timestamps

@@ -9,8 +9,8 @@ A :class:`TargetSpec` names a target, its format and usage, and its size class:
 
 A spec whose format is :data:`COLOR` takes the renderer's colour format (a window's, or the
 offscreen one). A reader of a target whose writer did not run this frame gets a 1x1 stand-in that means "nothing
-there" (colour with alpha 0; depth 0, infinitely far in reversed-Z), unless the spec says the
-target ``persists`` (a cache such as the sky cube, whose last content stays valid).
+there" (colour with alpha 0; depth 0, infinitely far in reversed-Z), unless its writer was kept:
+its targets already held this frame's content (renderer.py), so they are read as they are.
 """
 
 from __future__ import annotations
@@ -40,7 +40,11 @@ class TargetSpec:
     size: str | Callable = "screen"  # "screen", "local", or frame -> (width, height, layers)
     usage: int = SAMPLED
     view_dimension: str = "2d"  # of the view readers bind ("cube" for the sky)
-    persists: bool = False  # True: readers keep the last content when the writer is skipped
+
+    @property
+    def readable(self) -> bool:
+        """Whether anything can see what it holds (sampled or copied); a bare attachment is scratch."""
+        return bool(self.usage & (wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_SRC))
 
     @property
     def is_depth(self) -> bool:
@@ -120,6 +124,9 @@ class Targets:
         self.views: dict[str, wgpu.GPUTextureView] = {}
         self.layer_views: dict[str, list] = {}
         self.extents: dict[str, tuple] = {}
+        # How many times each target was built or drawn into: a kept pass's key holds its targets'
+        # counts, so a rebuild or another writer makes it draw again (renderer.py).
+        self.writes: dict[str, int] = {name: 0 for name in self.specs}
         self.stand_ins = self._stand_ins()
 
     def _stand_ins(self) -> dict[bool, wgpu.GPUTextureView]:
@@ -161,6 +168,7 @@ class Targets:
         for name, texture in built.items():
             spec = self.specs[name]
             self.textures[name], self.extents[name] = texture, wanted[name]
+            self.writes[name] += 1
             self.views[name] = texture.create_view(dimension=spec.view_dimension)
             layers = wanted[name][2]
             self.layer_views[name] = [texture.create_view(dimension="2d", base_array_layer=i, array_layer_count=1)
@@ -177,15 +185,21 @@ class FrameTargets:
     def __init__(self, targets: Targets, writers: dict[str, set[str]], color_view=None):
         self.targets, self.writers, self.color_view = targets, writers, color_view
         self.ran: set[str] = set()
+        self.kept: set[str] = set()  # passes whose targets held this frame's content already
 
     def write(self, name: str) -> wgpu.GPUTextureView:
         if name == "colour" and self.color_view is not None:
             return self.color_view
         return self.targets.views[name]
 
+    def texture(self, name: str) -> wgpu.GPUTexture:
+        """The texture behind :meth:`write` (copies take textures)."""
+        if name == "colour" and self.color_view is not None:
+            return self.color_view.texture
+        return self.targets.textures[name]
+
     def read(self, name: str) -> wgpu.GPUTextureView:
-        spec = self.targets.specs[name]
-        if spec.persists or self.writers.get(name, set()) & self.ran:
+        if self.writers.get(name, set()) & (self.ran | self.kept):
             return self.write(name)
         return self.targets.stand_in(name)
 

@@ -18,14 +18,14 @@ from ..params import apply_overrides
 from .harness import CreationCounter, FlatFloor, print_times, time_alternating, time_frames
 from .layers import layer_costs, print_layer_costs
 from .plots import plot_sweeps
-from .savings import SAVINGS, always_running, saving_off
+from .savings import SAVINGS, drawing_everything, saving_off
 from .memory import print_soak, soak
 from .sweeps import SWEEPS, run_sweep, sweep_markdown
 
 # The original's cost choices; its sky was also re-rendered every frame (see run()).
 FAITHFUL = ["sky.cubemap_size=2048", "water.geometry=grid", "water.grid=513", "water.vertex_normals=true",
             "terrain.through_water_error=0.5"]
-EVERY_FRAME_SKY = {"sky_cubemap"}  # the original re-rendered its sky every frame
+TURN = 0.1  # degrees of yaw a frame in the moving camera's timing (6 degrees a second at 60 Hz)
 FAITHFUL_LABEL = ("sky every frame at 2048, 513 projected grid, finite-difference vertex normals, "
                   "the terrain as fine under the water as above")
 
@@ -76,18 +76,22 @@ def run(args, scene) -> int:
     floor = FlatFloor(renderer.device, width, height)
     for _ in range(3):
         floor.frame_ms()
-    # The original re-rendered the sky every frame.
-    with always_running(renderer, EVERY_FRAME_SKY if args.preset == "faithful" else set()):
+    # The original drew every pass, its sky too, every frame.
+    with drawing_everything(renderer, args.preset == "faithful"):
         main = time_frames(renderer, scene, args.frames, args.warmup, "frame", floor=floor, counter=counter)
     ratio = main["frame_ms"]["median"] / main["floor_ms"]["median"]
     report = {"adapter": renderer.ctx.description, "size": [width, height], "frames": args.frames, "timing": timing,
-              "frame_ms": main["frame_ms"], "passes": main["passes"], "floor_ms": main["floor_ms"],
+              "frame_ms": main["frame_ms"], "passes": main["passes"], "kept": main["kept"], "floor_ms": main["floor_ms"],
               "floor_ratio": ratio, "created_per_frame": main["created_per_frame"], "preset": args.preset}
-    print_times("frame", main["frame_ms"])
-    for name, stats in main["passes"].items():
-        print_times(f"  pass {name}", stats)
-    print_times("flat full-screen floor", main["floor_ms"])
+    print_frame("frame", main)
     print(f"frame / floor: {ratio:.2f}x; objects created per steady frame: {main['created_per_frame']:.0f}")
+    if main["kept"]:
+        # The same frames while the camera turns: what depends on the view is drawn every frame.
+        moving = time_frames(renderer, scene, args.frames, args.warmup, "camera turning", floor=floor, turn=TURN)
+        moving["floor_ratio"] = moving["frame_ms"]["median"] / moving["floor_ms"]["median"]
+        report["camera_turning"] = moving
+        print_frame(f"frame, the camera turning {TURN} degrees a frame", moving)
+        print(f"camera turning / floor: {moving['floor_ratio']:.2f}x")
 
     if args.savings:
         report["savings"] = {}
@@ -104,7 +108,7 @@ def run(args, scene) -> int:
             print(f"| {name} | {s['on_ms']:.1f} | {s['off_ms']:.1f} | {s['created_on']:.0f} | {s['created_off']:.0f} |")
     if args.compare_faithful and args.preset != "faithful":
         faithful = apply_overrides(scene, FAITHFUL)
-        with always_running(renderer, EVERY_FRAME_SKY):
+        with drawing_everything(renderer):
             f = time_frames(renderer, faithful, args.frames, args.warmup, "preset faithful")
         report["faithful_frame_ms"] = f["frame_ms"]
         print_times(f"preset faithful ({FAITHFUL_LABEL})", f["frame_ms"])
@@ -144,6 +148,16 @@ def run(args, scene) -> int:
     if args.json:
         print(f"wrote {write_text(args.json, json.dumps(report, indent=2, default=float), '--json', '.json')}")
     return 0
+
+
+def print_frame(label: str, timed: dict) -> None:
+    """A time_frames result: the frame, its passes, those kept, the floor."""
+    print_times(label, timed["frame_ms"])
+    for name, stats in timed["passes"].items():
+        print_times(f"  pass {name}", stats)
+    if timed["kept"]:
+        print(f"  kept (their targets held the frame already): {', '.join(timed['kept'])}")
+    print_times("flat full-screen floor", timed["floor_ms"])
 
 
 def add_arguments(parser) -> None:

@@ -103,27 +103,31 @@ def read_image(renderer) -> np.ndarray:
 
 
 
-def animated_frames(scene, frames: int, warmup: int, label: str):
+def animated_frames(scene, frames: int, warmup: int, label: str, turn: float = 0.0):
     """Yield (timed, scene) for ``warmup`` then ``frames`` frames of a copy of ``scene``, its time
-    advancing FRAME_DT a frame from the scene's own, with a progress bar; timed is False in the warm-up."""
+    advancing FRAME_DT a frame from the scene's own (and its camera's yaw ``turn`` degrees), with a
+    progress bar; timed is False in the warm-up."""
     scene = copy.deepcopy(scene)
-    start_time = scene.time
+    start_time, start_yaw = scene.time, scene.camera.yaw
     with tqdm(total=warmup + frames, desc=label, unit="frame", file=sys.stderr) as progress:
         for i in range(warmup + frames):
             scene.time = start_time + i * FRAME_DT
+            scene.camera.yaw = start_yaw + i * turn
             yield i >= warmup, scene
             progress.update()
 
 
 def time_frames(renderer, scene, frames: int, warmup: int, label: str, per_frame=None, floor: FlatFloor | None = None,
-                counter: CreationCounter | None = None):
-    """Median/p10/p90 of frame and pass times over ``frames`` animated frames (after ``warmup``).
+                counter: CreationCounter | None = None, turn: float = 0.0):
+    """Median/p10/p90 of frame and pass times over ``frames`` animated frames (after ``warmup``), and
+    the passes kept in any of them (not drawn again: their targets held the frame already).
 
     With ``floor`` the flat pass is timed in alternation with the frames, so both see the same load;
-    with ``counter`` the device objects each frame creates are counted.
+    with ``counter`` the device objects each frame creates are counted; ``turn``: the camera turns
+    that many degrees a frame.
     """
-    frame_ms, pass_ms, floor_ms, created = [], {}, [], []
-    for timed, frame_scene in animated_frames(scene, frames, warmup, label):
+    frame_ms, pass_ms, floor_ms, created, kept = [], {}, [], [], set()
+    for timed, frame_scene in animated_frames(scene, frames, warmup, label, turn):
         if per_frame is not None:
             per_frame(renderer)
         before = counter.count if counter else 0
@@ -133,9 +137,11 @@ def time_frames(renderer, scene, frames: int, warmup: int, label: str, per_frame
             created.append((counter.count if counter else 0) - before)
             for name, value in passes.items():
                 pass_ms.setdefault(name, []).append(value)
+            kept.update(renderer.stats.kept)
             if floor is not None:
                 floor_ms.append(floor.frame_ms())
     result = {"frame_ms": percentiles(frame_ms), "passes": {k: percentiles(v) for k, v in pass_ms.items()},
+              "kept": [p.name for p in renderer.passes if p.name in kept],
               "created_per_frame": float(np.median(created)) if created else 0.0}
     if floor is not None:
         result["floor_ms"] = percentiles(floor_ms)

@@ -6,7 +6,8 @@ import contextlib
 
 from ..params import apply_overrides
 
-SAVINGS = ("sky cache", "zero-amplitude waves skipped", "no per-frame object creation", "pass skipping")
+SAVINGS = ("sky cache", "unchanged passes kept", "zero-amplitude waves skipped", "no per-frame object creation",
+           "pass skipping")
 
 
 @contextlib.contextmanager
@@ -20,10 +21,24 @@ def always_running(renderer, names):
 
 
 @contextlib.contextmanager
+def drawing_everything(renderer, on: bool = True):
+    """Every pass drawn every frame, as while the camera moves (``on``; else as it is); restored afterwards."""
+    saved = renderer.keep_unchanged
+    renderer.keep_unchanged = saved and not on
+    try:
+        yield
+    finally:
+        renderer.keep_unchanged = saved
+
+
+@contextlib.contextmanager
 def saving_off(renderer, name: str, scene):
     """Yield (scene with the saving on, the same with it off, per-frame hook for off); restores the renderer."""
     if name == "sky cache":
         with always_running(renderer, {"sky_cubemap"}):
+            yield scene, scene, None
+    elif name == "unchanged passes kept":
+        with drawing_everything(renderer):
             yield scene, scene, None
     elif name == "zero-amplitude waves skipped":
         # Tiny but non-zero amplitudes keep the idle waves in the shader's loop.

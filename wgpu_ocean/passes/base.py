@@ -9,6 +9,11 @@ A pass is data plus one record function (see renderer.py for the loop over them)
     shows          the kinds of view (views.View.shows) whose frames include it
     needed(frame)  False when running it would add nothing to this frame (skipped, its targets
                    stood in for); the renderer's ``always_run`` overrides it for named passes
+    content(frame) what it would draw this frame, as a key its targets can be kept by (None, the
+                   default: it draws every frame). Where the key is the one its targets were
+                   last drawn with, they hold this frame already: the pass is kept, not recorded
+                   (a still camera over still objects: the terrain is not drawn again while the
+                   waves move); ``always_run`` draws it anyway
     record(encoder, frame, targets, timer)
 
 ``Shared`` holds what several passes use: the device and its features, the colour format, the Frame
@@ -34,9 +39,11 @@ ALL_VIEWS = SCENE_VIEWS + TARGET_VIEWS
 # The water G-buffer: rest position xz (and a vertex normal's xz), float32 since positions reach
 # thousands of units.
 SURFACE_FORMAT = wgpu.TextureFormat.rgba32float
-# The frame's colour target (or the caller's view, a window's swap-chain texture): the main pass
-# clears it, the composite and the target views draw into it. COPY_SRC: Renderer.render reads it back.
-COLOUR = TargetSpec("colour", COLOR, "screen", SAMPLED | wgpu.TextureUsage.COPY_SRC)
+# The frame's colour target (or the caller's view, a window's swap-chain texture): the composite
+# copies the main pass's objects into it and draws over them, the target views draw into it.
+# COPY_SRC: Renderer.render reads it back; COPY_DST: the composite's copy.
+COLOUR_USAGE = SAMPLED | wgpu.TextureUsage.COPY_SRC | wgpu.TextureUsage.COPY_DST
+COLOUR = TargetSpec("colour", COLOR, "screen", COLOUR_USAGE)
 ALPHA_BLEND = {
     "color": {"src_factor": "src-alpha", "dst_factor": "one-minus-src-alpha", "operation": "add"},
     "alpha": {"src_factor": "one", "dst_factor": "one-minus-src-alpha", "operation": "add"},
@@ -105,6 +112,9 @@ class Pass:
 
     def needed(self, frame) -> bool:
         return True
+
+    def content(self, frame):
+        return None
 
     def record(self, encoder, frame, targets, timer) -> None:
         raise NotImplementedError

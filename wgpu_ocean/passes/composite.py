@@ -9,8 +9,8 @@ the surface model's chunk and resources, and where the water is, by the frame's 
             solved against the surface (wgsl/ray_surface.wgsl) in the rows that can see the
             water (Frame.water_rows, a scissor), the sky drawn in the others
 
-Writes: ``colour``, blended over the objects the main pass drew. Runs: whenever the frame shows
-the scene. A pass of its own because shading once per pixel here costs a fraction of shading the
+Writes: ``colour``: the main pass's ``objects_colour`` copied in, then the water and the sky blended
+over it. Runs: whenever the frame shows the scene. A pass of its own because shading once per pixel here costs a fraction of shading the
 grid's pixel-sized triangles (see wgsl/water.wgsl), and because it reads what the main pass wrote.
 
 The water's shading is :data:`LAYERS`, in order: each a WGSL chunk ``wgsl/layers/NAME.wgsl``
@@ -111,7 +111,8 @@ class CompositePass(Pass):
 
     @property
     def reads(self) -> tuple[str, ...]:
-        return ("sky_cube", "scene_depth", "water_surface", "depth", *(b.name for layer in self.layers for b in layer.bindings))
+        return ("objects_colour", "sky_cube", "scene_depth", "water_surface", "depth",
+                *(b.name for layer in self.layers for b in layer.bindings))
 
     def program_for(self, surface, geometry: str):
         """The composite's shader for a surface model and a water geometry ("grid" or "pixel")."""
@@ -176,6 +177,9 @@ class CompositePass(Pass):
         program = self.program_for(frame.surface_model, geometry)
         self.device.queue.write_buffer(self.buffer, 0, shading_uniforms(frame).tobytes())
         depth = {"depth_stencil_attachment": {"view": targets.write("depth"), "depth_read_only": True}} if geometry == "grid" else {}
+        # The objects are the main pass's, which it keeps while nothing moves: drawn over a copy.
+        encoder.copy_texture_to_texture({"texture": targets.texture("objects_colour")}, {"texture": targets.texture("colour")},
+                                        (frame.width, frame.height, 1))
         rpass = encoder.begin_render_pass(
             color_attachments=[{"view": targets.write("colour"), "load_op": "load", "store_op": "store"}],
             timestamp_writes=timer.writes(self.name), **depth,

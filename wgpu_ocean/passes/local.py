@@ -9,7 +9,8 @@ Reads: the scene objects (objects.py, the variant of the same name), the frame u
 ``local_reflection`` or ``local_refraction`` (``water.local_scale`` of the screen, display values,
 cleared to alpha 0 = nothing there) and a scratch depth, which the composite's layers sample with
 their distortion. Runs: when some object rises above (reflection) or reaches below (refraction) the
-water; else the composite reads the 1x1 stand-in. A pass of its own: it draws other geometry, from
+water, else the composite reads the 1x1 stand-in; kept while the camera and the objects hold still
+(the terrain's reflection does not change as the waves move). A pass of its own: it draws other geometry, from
 a mirrored or squashed world, into its own target, which the water reads while it draws into the
 frame's.
 """
@@ -39,6 +40,11 @@ class LocalPass(Pass):
     def needed(self, frame) -> bool:
         return frame.objects_above_water if self.name == "reflection" else frame.objects_below_water
 
+    def content(self, frame):
+        # Planned here, recorded as planned (record follows in the same frame unless kept).
+        self.draws = self.shared.objects.plan(self.name, pixel=pixel_size(frame, frame.scene.water.local_scale))
+        return frame.view_key, self.draws.key
+
     def record(self, encoder, frame, targets, timer) -> None:
         rpass = encoder.begin_render_pass(
             color_attachments=[{"view": targets.write(self.target), "load_op": "clear", "store_op": "store",
@@ -47,5 +53,5 @@ class LocalPass(Pass):
                                       "depth_store_op": "discard", "depth_clear_value": 0.0},
             timestamp_writes=timer.writes(self.name),
         )
-        self.shared.objects.draw(rpass, self.name, pixel=pixel_size(frame, frame.scene.water.local_scale))
+        self.shared.objects.record(rpass, self.draws)
         rpass.end()

@@ -1,11 +1,13 @@
 """Main pass: the scene objects, lit and fogged, then (water.geometry = grid) the water grid into
 the water G-buffer.
 
-Reads: the frame uniforms, the objects' placements, the surface model. Writes: ``colour`` (the
-objects), ``water_surface`` (grid geometry: the G-buffer, the water's rest position per pixel) and ``depth``
+Reads: the frame uniforms, the objects' placements, the surface model. Writes: ``objects_colour``
+(which the composite copies into the frame's colour and draws the water over),
+``water_surface`` (grid geometry: the G-buffer, the water's rest position per pixel) and ``depth``
 (reversed-Z, cleared to 0 = infinitely far) of both. Runs: whenever the frame shows the scene (not
-a target view). One render pass because objects and water share the depth test; the sky and the
-water's shading come after, in the composite (composite.py). Where each pixel solves its water
+a target view); where each pixel solves its water it is kept while the camera and the objects hold
+still. One render pass because objects and water share the depth test; the sky and the water's
+shading come after, in the composite (composite.py). Where each pixel solves its water
 (water.geometry = pixel) this pass draws the objects alone, and the composite samples their depth.
 """
 
@@ -15,19 +17,20 @@ import wgpu
 
 from ..constants import NO_WATER
 from ..frame import pixel_size
-from ..targets import DEPTH_FORMAT, SAMPLED, TargetSpec
-from .base import COLOUR, SCENE_VIEWS, SURFACE_FORMAT, Pass
+from ..targets import COLOR, DEPTH_FORMAT, SAMPLED, TargetSpec
+from .base import SCENE_VIEWS, SURFACE_FORMAT, Pass
 from .water_grid import WaterGrid
 
 
 class MainPass(Pass):
     name = "main"
-    runs = "when the view shows the scene: the objects, then the water grid's rest positions (grid geometry)"
+    runs = ("when the view shows the scene: the objects, then the water grid's rest positions (grid geometry); "
+            "kept while the camera and objects hold still (pixel geometry)")
     shows = SCENE_VIEWS
-    # COPY_SRC: Renderer.read_depth reads the depth back; TEXTURE_BINDING: the pixel geometry's
-    # composite samples it.
+    # COPY_SRC: the composite copies the objects' colour into the frame's, and Renderer.read_depth
+    # reads the depth back; TEXTURE_BINDING: the pixel geometry's composite samples the depth.
     writes = (
-        COLOUR,
+        TargetSpec("objects_colour", COLOR, "screen", wgpu.TextureUsage.RENDER_ATTACHMENT | wgpu.TextureUsage.COPY_SRC),
         TargetSpec("water_surface", SURFACE_FORMAT, "screen"),
         TargetSpec("depth", DEPTH_FORMAT, "screen", SAMPLED | wgpu.TextureUsage.COPY_SRC),
     )
@@ -36,9 +39,15 @@ class MainPass(Pass):
         super().__init__(shared)
         self.water = WaterGrid(shared)
 
+    def content(self, frame):
+        grid = frame.geometry == "grid"
+        # Planned here, recorded as planned (record follows in the same frame unless kept).
+        self.draws = self.shared.objects.plan("main", frame.wireframe, pixel_size(frame), water_surface=grid)
+        return None if grid else (frame.view_key, self.draws.key)  # the grid moves with the waves
+
     def record(self, encoder, frame, targets, timer) -> None:
         grid = frame.geometry == "grid"
-        colour = {"view": targets.write("colour"), "load_op": "clear", "store_op": "store", "clear_value": (0, 0, 0, 1)}
+        colour = {"view": targets.write("objects_colour"), "load_op": "clear", "store_op": "store", "clear_value": (0, 0, 0, 1)}
         # Only the grid writes the G-buffer: per-pixel water leaves it out (clearing 16 bytes a pixel for nothing).
         surface = {"view": targets.write("water_surface"), "load_op": "clear", "store_op": "store",
                    "clear_value": (NO_WATER, 0, 0, 0)}
@@ -48,7 +57,7 @@ class MainPass(Pass):
                                       "depth_store_op": "store", "depth_clear_value": 0.0},
             timestamp_writes=timer.writes(self.name),
         )
-        self.shared.objects.draw(rpass, "main", frame.wireframe, pixel_size(frame), water_surface=grid)
+        self.shared.objects.record(rpass, self.draws)
         if grid:
             self.water.draw(rpass, frame, targets, "water" in frame.wireframe)
         rpass.end()

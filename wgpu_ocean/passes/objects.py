@@ -22,6 +22,8 @@ only the small Model uniforms (placement relative to the camera origin, in float
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import wgpu
 
@@ -111,6 +113,7 @@ class SceneObjects:
         self.view_proj, self.eye, self.near = np.eye(4), np.zeros(3), 1.0
         self.water_below, self.detail_px, self.through_water_px = None, 0.0, 0.0
         self.triangles = {}  # by variant: how many the last draw of it recorded (the bench's sweep)
+        self.model_bytes = []  # per slot: its Model uniform this frame
 
     def pipeline(self, variant: str, wireframe: bool = False, water_surface: bool = False):
         """The pipeline of one draw variant (``water_surface``: the main pass has the water grid's
@@ -164,8 +167,9 @@ class SceneObjects:
         self.through_water_px = scene.terrain.through_water_error
         self.tile_corners = []  # per slot: its tiles' box corners, camera-relative world
         self.tile_hidden = []  # per slot: the tiles its own heightfield hides from the eye
-        for p, (_, mesh, buffer, _) in zip(placements, self.slots):
-            self.device.queue.write_buffer(buffer, 0, model_uniforms(p, scene, origin).tobytes())
+        self.model_bytes = [model_uniforms(p, scene, origin).tobytes() for p in placements]
+        for p, (_, mesh, buffer, _), model in zip(placements, self.slots, self.model_bytes):
+            self.device.queue.write_buffer(buffer, 0, model)
             self.tile_corners.append(world_corners(p, mesh.corners, origin))
             self.tile_hidden.append(self.hidden(p, mesh, origin))
 
@@ -192,20 +196,30 @@ class SceneObjects:
     def any_below_water(self) -> bool:
         return any(p.y_range[0] < 0.0 for p in self.placements)
 
-    def draw(self, rpass, variant: str, wireframe: frozenset = frozenset(), pixel: float | None = None,
-             water_surface: bool = False) -> None:
-        """Record every mesh in ``variant``: the tiles in its view, on its side of the water, each at
-        its level; ``pixel``: a pixel's size at unit distance in the target drawn (None: the finest);
-        ``water_surface``: the main pass has the water G-buffer attached."""
-        self.triangles[variant] = 0
-        for (placement, mesh, _, group), corners, hidden in zip(self.slots, self.tile_corners, self.tile_hidden):
-            runs = self.runs(placement, mesh, corners, variant, pixel, hidden)
-            self.triangles[variant] += sum(count for _, _, count in runs) // 3
-            if not runs:
-                continue
-            kind = "terrain" if placement.color is None else "objects"
-            rpass.set_pipeline(self.pipeline(variant, variant == "main" and kind in wireframe, water_surface))
-            rpass.set_bind_group(0, self.pass_groups[variant])
+    def plan(self, variant: str, wireframe: frozenset = frozenset(), pixel: float | None = None,
+             water_surface: bool = False) -> "ObjectDraws":
+        """What recording ``variant`` draws this frame: every mesh's tiles in its view, on its side of
+        the water, each at its level; ``pixel``: a pixel's size at unit distance in the target drawn
+        (None: the finest); ``water_surface``: the main pass has the water G-buffer attached."""
+        draws = []
+        for slot, (placement, mesh, _, _), corners, hidden in zip(range(len(self.slots)), self.slots, self.tile_corners,
+                                                                  self.tile_hidden):
+            runs = tuple(self.runs(placement, mesh, corners, variant, pixel, hidden))
+            if runs:
+                kind = "terrain" if placement.color is None else "objects"
+                draws.append((slot, (variant, variant == "main" and kind in wireframe, water_surface), runs))
+        key = (variant, tuple((self.slots[slot][0].key, self.model_bytes[slot], pipeline, runs)
+                              for slot, pipeline, runs in draws))
+        return ObjectDraws(variant, tuple(draws), key)
+
+    def record(self, rpass, draws: "ObjectDraws") -> None:
+        """Record what :meth:`plan` worked out (this frame's: the slots it names are this frame's)."""
+        self.triangles[draws.variant] = 0
+        for slot, pipeline, runs in draws.draws:
+            _, mesh, _, group = self.slots[slot]
+            self.triangles[draws.variant] += sum(count for _, _, count in runs) // 3
+            rpass.set_pipeline(self.pipeline(*pipeline))
+            rpass.set_bind_group(0, self.pass_groups[draws.variant])
             rpass.set_bind_group(1, group)
             rpass.set_vertex_buffer(0, mesh.vertices)
             bound = None
@@ -214,6 +228,11 @@ class SceneObjects:
                     rpass.set_index_buffer(mesh.index_buffers[level], wgpu.IndexFormat.uint32)
                     bound = level
                 rpass.draw_indexed(count, 1, first)
+
+    def draw(self, rpass, variant: str, wireframe: frozenset = frozenset(), pixel: float | None = None,
+             water_surface: bool = False) -> None:
+        """Plan and record ``variant`` (see :meth:`plan`)."""
+        self.record(rpass, self.plan(variant, wireframe, pixel, water_surface))
 
     def runs(self, placement, mesh, corners: np.ndarray, variant: str, pixel: float | None,
              hidden: np.ndarray | None = None) -> list[tuple[int, int, int]]:
@@ -256,6 +275,16 @@ class SceneObjects:
             else:
                 runs.append((int(level[tile]), first, count))
         return runs
+
+
+@dataclass(frozen=True)
+class ObjectDraws:
+    """One variant's draws in one frame: (slot, pipeline key, runs) per mesh drawn, and ``key``:
+    what they draw (each mesh's placement, Model uniform, pipeline and runs), equal only between
+    frames whose draws would fill a target alike (with the same Frame, see Frame.view_key)."""
+    variant: str
+    draws: tuple
+    key: tuple
 
 
 def world_corners(placement, corners: np.ndarray, origin: np.ndarray) -> np.ndarray:

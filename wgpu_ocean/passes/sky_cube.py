@@ -3,7 +3,7 @@
 Reads: the star and nebula cubes and the sky gradient (procedural assets, owned here), the sky and
 fog parameters. Writes: ``sky_cube`` (rgba16float display values, six faces of ``sky.cubemap_size``),
 sampled by the composite as the sky behind everything and in the water's reflection.
-Runs: only when one of its inputs changed (the cube persists between frames). The original
+Runs: only when one of its inputs changed (kept between frames otherwise). The original
 re-rendered it every frame at 2048^2, which on a software rasteriser costs more than the whole rest
 of the frame. A pass of its own: it renders six 90-degree views, not the camera's.
 
@@ -57,10 +57,9 @@ def _cube_extent(frame) -> tuple[int, int, int]:
 
 class SkyCubePass(Pass):
     name = "sky_cubemap"
-    runs = "when the sky or fog changed (the cube persists)"
+    runs = "when the sky or fog changed (kept otherwise)"
     # COPY_SRC: the tests read the faces back.
-    writes = (TargetSpec("sky_cube", CUBE_FORMAT, _cube_extent, SAMPLED | wgpu.TextureUsage.COPY_SRC, "cube",
-                         persists=True),)
+    writes = (TargetSpec("sky_cube", CUBE_FORMAT, _cube_extent, SAMPLED | wgpu.TextureUsage.COPY_SRC, "cube"),)
     render_passes = FACES
     bindings = Bindings(uniform("sky", "SkyLayers"), sampler("sky_sampler"), texture("stars", "cube"),
                         texture("nebula", "cube"), texture("gradient"))
@@ -88,16 +87,10 @@ class SkyCubePass(Pass):
                                                   usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
                              for _ in range(FACES)]
         self.layers = None  # (seed, star size) of the loaded layer cubes
-        self.rendered = None  # the inputs the cube holds
 
-    @staticmethod
-    def inputs(scene) -> str:
-        """Everything the cube depends on; the pass runs when this changes."""
-        return repr((scene.sky, tuple(scene.fog.color)))
-
-    def needed(self, frame) -> bool:
-        # The inputs hold sky.cubemap_size, the one thing the registry rebuilds the cube for.
-        return self.rendered != self.inputs(frame.scene)
+    def content(self, frame) -> str:
+        """Everything the cube depends on (sky.cubemap_size among it): it is drawn when this changes."""
+        return repr((frame.scene.sky, tuple(frame.scene.fog.color)))
 
     def _load_layers(self, layers: tuple[int, int]) -> None:
         # Stars and nebula are sampled as display values too, hence the non-sRGB format.
@@ -133,4 +126,3 @@ class SkyCubePass(Pass):
             rpass.set_bind_group(0, self.groups.get(self.device, {**resources, "sky": buffer}, self.name))
             rpass.draw(3)
             rpass.end()
-        self.rendered = self.inputs(scene)

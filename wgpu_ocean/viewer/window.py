@@ -55,8 +55,9 @@ class Viewer:
         self.device = ctx.device
         self.context = self.canvas.get_wgpu_context()
         self.surface_format = _display_format(self.context.get_preferred_format(ctx.adapter))
+        # COPY_DST: the frame starts as a copy of the objects the renderer kept (passes/composite.py).
         self.context.configure(device=self.device, format=self.surface_format,
-                               usage=wgpu.TextureUsage.RENDER_ATTACHMENT | wgpu.TextureUsage.COPY_SRC)
+                               usage=wgpu.TextureUsage.RENDER_ATTACHMENT | wgpu.TextureUsage.COPY_SRC | wgpu.TextureUsage.COPY_DST)
         width, height = self.canvas.get_physical_size()
         self.renderer = Renderer(width, height, ctx=ctx, color_format=self.surface_format)
 
