@@ -34,7 +34,7 @@ class LocalPass(Pass):
         target = f"local_{name}"
         side = "rises above" if name == "reflection" else "reaches below"
         return type(f"{name.title()}Pass", (cls,), {
-            "name": name, "target": target, "runs": f"when an object {side} the water",
+            "name": name, "target": target, "runs": f"when an object {side} the water; kept while it and the camera hold still",
             "writes": (TargetSpec(target, LOCAL_COLOR_FORMAT, "local"), LOCAL_DEPTH)})
 
     def needed(self, frame) -> bool:
