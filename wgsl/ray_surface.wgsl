@@ -19,7 +19,8 @@
 //   slab's far side, where the ray is past the surface: every such ray brackets.
 // - Refine: Newton on the tangent plane (t and the rest position together, the model's exact
 //   tangents) while it stays inside the bracket, else the bracket's secant; done when a step is
-//   below ray_tolerance pixels at that distance.
+//   below ray_tolerance pixels at that distance, or when what it leaves is predicted to be (from
+//   how much the step shrank since the last: a probe that would only confirm it is saved).
 // Every loop bound is a pipeline constant and no branch depends on uniforms alone: lavapipe
 // compiles a shader afresh for every draw whose loop bounds or branches read a uniform. The loop
 // exits early per pixel, which pays where neighbours agree: lavapipe shades neighbouring pixels
@@ -49,6 +50,11 @@ const RAY_MAX_GROWTH: f32 = 0.25;
 const RAY_TRUST: f32 = 2.0;
 // The slab is this much thicker than the surface's reach, relative to the eye's height over it.
 const RAY_SLAB_MARGIN: f32 = 1.0e-5;
+// A Newton step's predicted error must be this many times below the tolerance to end the solve
+// (at 1, rays 128+ rows below the horizon in the default view end up to 0.78 px off: the bilinear
+// bumps' slope jumps at texel edges, where Newton converges only linearly; at 2, 0.09 px, against
+// 0.02 px without the prediction; the p90 over the view 0.0055 px, against 0.0011).
+const RAY_PREDICT_SAFETY: f32 = 2.0;
 // RAY_FAR (constants.py): beyond it along the ray nothing is searched.
 
 struct SurfaceHit {
@@ -118,6 +124,8 @@ fn surface_hit(eye: vec3<f32>, dir: vec3<f32>, t_near: f32, t_far: f32) -> Surfa
     var bracketed = false;
     var converged = false;
     var n = vec3<f32>(0.0, 1.0, 0.0);
+    // The Newton step that brought the solve to this probe (0 where the last step was not one).
+    var last_newton = 0.0;
     let trust = RAY_TRUST * frame.surface_bounds.z;
     let footprint_per_t = frame.pixel_angle / max(abs(dir.y), 1e-3);
     for (var k = 0u; k < ray_steps; k++) {
@@ -159,11 +167,19 @@ fn surface_hit(eye: vec3<f32>, dir: vec3<f32>, t_near: f32, t_far: f32) -> Surfa
         // also on the near side, where the crossing is then closer ahead than the tolerance (a
         // ray passing that close over a crest top counts as meeting it).
         let close = ray_tolerance * t * frame.pixel_angle;
-        converged = in_bracket && abs(newton - t) <= close && slip <= close;
+        // Steps shrinking by r each leave about r times this step after it (less where Newton
+        // converges quadratically, near a crossing), so the probe that would confirm a step below
+        // the tolerance is saved where that is below it already: 5 % fewer probes a 4x4 block.
+        let step = abs(newton - t);
+        let left = select(step, step * step / last_newton, last_newton > step);
+        converged = in_bracket && min(step, left * RAY_PREDICT_SAFETY) <= close && slip <= close;
         // Until a probe tells the start's side (inside the slab), the same point is probed again
         // from the better rest position.
         let t_next = select(select(select(marched, select(secant, newton, in_bracket), bracketed), newton, converged),
                             t, side == 0.0);
+        let newton_taken = select(newton > t && !give_up && newton - t >= grow * t && newton - t <= cap && newton < t_end,
+                                  in_bracket, bracketed) && side != 0.0;
+        last_newton = select(0.0, step, newton_taken);
         rest += slide + rest_step(s.dx, s.dz, (t_next - t) * dir.xz);
         let settled = bracketed && abs(t_next - t) <= close;
         t = t_next;
