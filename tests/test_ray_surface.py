@@ -107,7 +107,7 @@ class Solve:
 
 
 def test_default_view(renderer, readback):
-    """Default waves with their bumps: p90 0.001 px, max 19 px (a crest tip near the horizon)."""
+    """Default waves with their bumps: p90 0.006 px, max 19 px (a crest tip near the horizon)."""
     solve = Solve(renderer, readback, default_scene(), lattice(32))
     solve.check(max_px=30.0)
     assert solve.near_max() < NEAR_MAX_PX
@@ -126,7 +126,7 @@ def test_default_view(renderer, readback):
 
 
 def test_rows_below_the_horizon(renderer, readback):
-    """Level camera, 32 to 96 rows below the horizon (rays 40 to 130 units long): p90 0.005 px, max 6.2 px."""
+    """Level camera, 32 to 96 rows below the horizon (rays 40 to 130 units long): p90 0.014 px, max 6.2 px."""
     scene = default_scene()
     solve = Solve(renderer, readback, scene, below_horizon(Camera.from_params(scene.camera, 1.0), [32, 48, 64, 96]))
     solve.check(max_px=12.0)
@@ -159,7 +159,7 @@ def test_straight_down_and_up(renderer, readback, pitch):
 
 @pytest.mark.parametrize("offset", [0.01, -0.01])
 def test_eye_a_hair_above_and_below_the_surface(renderer, readback, offset):
-    """The eye inside the slab, 0.01 above or below the surface: p90 0.001 and 0.002 px, max 91 and 16 px.
+    """The eye inside the slab, 0.01 above or below the surface: p90 0.002 and 0.002 px, max 91 and 16 px.
     0.6 and 0.4 % of the rays, rising slowly from the eye, pass through a crest tip the march steps over."""
     scene = default_scene()
     height = surface_height_at_camera(renderer, scene) + offset
@@ -175,13 +175,13 @@ def test_eye_a_hair_above_and_below_the_surface(renderer, readback, offset):
     ["time=10000000"],
 ], ids=["eye at y 1e4", "x 1e6", "t 1e7"])
 def test_far_eye_far_position_late_time(renderer, readback, overrides):
-    """p90 0.009, 0.001 and 0.001 px; max 0.02, 0.12 and 4.1 px."""
+    """p90 0.009, 0.004 and 0.006 px; max 0.02, 0.16 and 4.1 px."""
     solve = Solve(renderer, readback, apply_overrides(default_scene(), overrides), lattice())
     solve.check(max_px=10.0)
 
 
 def test_high_eye_at_the_horizon(renderer, readback):
-    """From y = 1e4 rows just below the horizon meet the water 1e6 to 1e7 units away: p90 0.020 px, max 0.03."""
+    """From y = 1e4 rows just below the horizon meet the water 1e6 to 1e7 units away: p90 0.011 px, max 0.02."""
     scene = apply_overrides(default_scene(), ["camera.position=0,10000,70"])
     solve = Solve(renderer, readback, scene, below_horizon(Camera.from_params(scene.camera, 1.0), [1, 4, 16, 64]))
     solve.check(max_px=NEAR_MAX_PX)
