@@ -39,6 +39,7 @@ def changes():
         ("the camera climbs", ["camera.position=0,5,70"], VIEW_PASSES),
         ("the sun moves", ["sky.time_of_day=15"], ["sky_cubemap", *VIEW_PASSES]),
         ("the fog thickens", ["fog.color=1,1,1,0.4"], ["sky_cubemap", *VIEW_PASSES]),
+        ("the clouds spread", ["sky.cloud_proportion=0.9"], ["sky_cubemap"]),
         ("the terrain coarsens", ["terrain.detail_error=6"], ["main"]),  # the 32x32 mirror: coarsest already
         ("the local targets shrink", ["water.local_scale=0.25"], ["reflection", "refraction"]),
     ]
