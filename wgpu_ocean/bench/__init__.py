@@ -134,9 +134,12 @@ def run(args, scene) -> int:
     if args.sweep:
         results_dir = Path(args.results)
         sweeps = {}
-        context = f"{renderer.ctx.description}, {width}x{height}, {args.frames} frames, CPU frame times"
+        context = f"{renderer.ctx.description}, {width}x{height}, {args.frames} frames, CPU frame times, every pass drawn"
         for name in args.sweep:
-            rows = run_sweep(renderer, scene, name, args.frames, args.warmup)
+            # Every pass drawn: frames of different settings in turn would otherwise keep a pass
+            # or not by which setting came before.
+            with drawing_everything(renderer):
+                rows = run_sweep(renderer, scene, name, args.frames, args.warmup)
             sweeps[name] = rows
             table = sweep_markdown(name, rows, context)
             print(table)
