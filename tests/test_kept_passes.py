@@ -68,12 +68,19 @@ def test_a_floating_object_draws_every_frame(renderer, gpu):
     assert image.tobytes() == Renderer(SIZE, SIZE, ctx=gpu).render(scene).tobytes()
 
 
-def test_the_grid_draws_the_main_pass_every_frame(renderer):
-    """The projected grid moves with the waves, in the main pass's depth."""
+def test_the_grid_draws_the_main_pass_every_frame(renderer, gpu):
+    """The projected grid moves with the waves, in the main pass's depth; the objects' depth pre-pass
+    is kept."""
     grid = apply_overrides(default_scene(), ["water.geometry=grid"])
     renderer.render(grid)
-    renderer.render(apply_overrides(grid, ["time=0.5"]))
-    assert "main" in renderer.stats.passes and {"reflection", "refraction"} <= set(renderer.stats.kept)
+    later = apply_overrides(grid, ["time=0.5"])
+    image = renderer.render(later)
+    assert "main" in renderer.stats.passes and {"reflection", "refraction", "depth_prepass"} <= set(renderer.stats.kept)
+    assert image.tobytes() == Renderer(SIZE, SIZE, ctx=gpu).render(later).tobytes()
+    turned = apply_overrides(later, ["camera.yaw=-80"])
+    image = renderer.render(turned)
+    assert "depth_prepass" in renderer.stats.passes
+    assert image.tobytes() == Renderer(SIZE, SIZE, ctx=gpu).render(turned).tobytes()
 
 
 def test_a_resize_draws_again_and_keep_unchanged_false_draws_everything(gpu):

@@ -4,7 +4,8 @@ Reads: the scene objects (objects.py, variant "depth") and the frame uniforms. W
 ``scene_depth`` (depth32float, reversed-Z infinite, cleared to 0 = nothing behind), which the
 composite samples for the depth delta behind each water pixel (tint, clarity, soft edges).
 Runs: when the scene has any object and the projected grid draws the water (water.geometry =
-grid) or the frame shows this target (the depth view); else the composite reads the 1x1 stand-in (infinitely deep), or, where each pixel solves its
+grid) or the frame shows this target (the depth view), kept while the camera and the objects hold
+still; else the composite reads the 1x1 stand-in (infinitely deep), or, where each pixel solves its
 water, the main pass's depth, which then holds the objects alone. A pass of its own because the
 grid cannot sample the depth attachment of the pass it draws in (a read/write hazard); a pre-pass
 target is the cheap, portable way round.
@@ -19,11 +20,17 @@ from .base import Pass
 
 class DepthPrepass(Pass):
     name = "depth_prepass"
-    runs = "when there are objects and the grid draws the water (or the depth view shows it)"
+    runs = "when there are objects and the grid draws the water (or the depth view shows it); kept while they and the camera hold still"
     writes = (TargetSpec("scene_depth", DEPTH_FORMAT, "screen"),)
 
     def needed(self, frame) -> bool:
         return frame.has_objects and (frame.geometry == "grid" or frame.view.target == "scene_depth")
+
+    def content(self, frame):
+        # The main pass's triangles (the same level), so the depths compare. Planned here,
+        # recorded as planned (record follows in the same frame unless kept).
+        self.draws = self.shared.objects.plan("depth", pixel=pixel_size(frame))
+        return frame.view_key, self.draws.key
 
     def record(self, encoder, frame, targets, timer) -> None:
         rpass = encoder.begin_render_pass(
@@ -32,6 +39,5 @@ class DepthPrepass(Pass):
                                       "depth_store_op": "store", "depth_clear_value": 0.0},
             timestamp_writes=timer.writes(self.name),
         )
-        # The main pass's triangles (the same level), so the depths compare.
-        self.shared.objects.draw(rpass, "depth", pixel=pixel_size(frame))
+        self.shared.objects.record(rpass, self.draws)
         rpass.end()

@@ -1,8 +1,9 @@
 """Scene objects on the GPU: the terrain and OBJ meshes, and the four ways they are drawn.
 
 Reads: meshes.Placement list for this frame, the frame uniforms. Writes nothing by itself: its
-``draw(rpass, variant, pixel=...)`` records into a pass that local.py, depth_prepass.py or main.py
-begins. A mesh is drawn tile by tile (meshes.TILE_CELLS; a mesh from a file is one tile): only the
+``plan(variant, pixel=...)`` works out a variant's draws this frame, with a key of what they draw
+(the pass keeps its targets while the key holds, see passes/base.py), and ``record(rpass, draws)``
+records them into a pass that local.py, depth_prepass.py or main.py begins. A mesh is drawn tile by tile (meshes.TILE_CELLS; a mesh from a file is one tile): only the
 tiles inside the view and, for the local passes, on their side of the water (lavapipe shades and
 sets up every triangle it is given, on one thread, visible or not), each at the coarsest of its
 levels (meshes.LEVEL_STEPS) whose largest height error, seen from the eye at the tile's nearest
@@ -228,11 +229,6 @@ class SceneObjects:
                     rpass.set_index_buffer(mesh.index_buffers[level], wgpu.IndexFormat.uint32)
                     bound = level
                 rpass.draw_indexed(count, 1, first)
-
-    def draw(self, rpass, variant: str, wireframe: frozenset = frozenset(), pixel: float | None = None,
-             water_surface: bool = False) -> None:
-        """Plan and record ``variant`` (see :meth:`plan`)."""
-        self.record(rpass, self.plan(variant, wireframe, pixel, water_surface))
 
     def runs(self, placement, mesh, corners: np.ndarray, variant: str, pixel: float | None,
              hidden: np.ndarray | None = None) -> list[tuple[int, int, int]]:
