@@ -36,9 +36,13 @@ fn fs_water(@builtin(position) position: vec4<f32>, @location(0) to_near: vec3<f
     return select(background(position.xy, pixel_state.sky, water.object_depth), shaded, water.hit.hit);
 }
 
+// Above the water the sky shows only where the main pass drew nothing, which it left clear (alpha
+// 0): the draw is blended by one minus that alpha (composite.SKY_OVER_CLEAR), so it reads no depth.
+// From below, everything is seen through the water: the objects veiled, by their depth.
 @fragment
 fn fs_sky(@builtin(position) position: vec4<f32>, @location(0) to_near: vec3<f32>) -> @location(0) vec4<f32> {
-    return background(position.xy, sky(to_near), scene_depth_at(position.xy));
+    let open = vec4<f32>(dithered(sky(to_near), position.xy, frame.dither), 1.0);
+    return select(open, background(position.xy, sky(to_near), scene_depth_at(position.xy)), eye_underwater);
 }
 
 // The depth the frame shows, for Renderer.read_depth: the water's where it is in front, else the

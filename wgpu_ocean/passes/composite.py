@@ -37,6 +37,12 @@ DEPTH_READBACK_FORMAT = wgpu.TextureFormat.r32float
 # The original's tint colours (display values, as every colour the shaders see).
 DEEP_TINT = (0.0, 0.341, 0.482)
 SHALLOW_TINT = (0.3, 0.941, 0.903)
+# The pixel geometry's sky from above the water: drawn where the objects' colour is still clear
+# (alpha 0), the objects kept where they are (alpha 1), so the sky draw needs no depth read.
+SKY_OVER_CLEAR = {
+    "color": {"src_factor": "one-minus-dst-alpha", "dst_factor": "one", "operation": "add"},
+    "alpha": {"src_factor": "one-minus-dst-alpha", "dst_factor": "one", "operation": "add"},
+}
 # World units after which the shoreline foam's lace repeats (layers/shore_foam.wgsl: 64 cells of 0.25).
 SHORE_LACE_PERIOD = 16.0
 
@@ -142,12 +148,14 @@ class CompositePass(Pass):
         key = tuple(sorted(constants.items()))
         if key not in program.pipelines:
             compares = {"fs_sky": "greater-equal", "fs_water": "less"}
+            over_clear = geometry == "pixel" and not constants["eye_underwater"]
+            blends = {"fs_sky": SKY_OVER_CLEAR if over_clear else ALPHA_BLEND, "fs_water": ALPHA_BLEND}
             program.pipelines[key] = {
                 entry: self.device.create_render_pipeline(
                     label=f"composite {entry} ({geometry})", layout=program.layout,
                     vertex={"module": program.module, "entry_point": "vs_view_rays"},
                     fragment={"module": program.module, "entry_point": entry, "constants": constants,
-                              "targets": [{"format": self.shared.color_format, "blend": ALPHA_BLEND}]},
+                              "targets": [{"format": self.shared.color_format, "blend": blends[entry]}]},
                     primitive={"topology": "triangle-list"},
                     depth_stencil=depth_state(False, compare) if geometry == "grid" else None,
                 )

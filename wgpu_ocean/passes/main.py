@@ -47,7 +47,8 @@ class MainPass(Pass):
 
     def record(self, encoder, frame, targets, timer) -> None:
         grid = frame.geometry == "grid"
-        colour = {"view": targets.write("objects_colour"), "load_op": "clear", "store_op": "store", "clear_value": (0, 0, 0, 1)}
+        # Alpha 0 where no object is: the composite's sky goes there (composite.SKY_OVER_CLEAR).
+        colour = {"view": targets.write("objects_colour"), "load_op": "clear", "store_op": "store", "clear_value": (0, 0, 0, 0)}
         # Only the grid writes the G-buffer: per-pixel water leaves it out (clearing 16 bytes a pixel for nothing).
         surface = {"view": targets.write("water_surface"), "load_op": "clear", "store_op": "store",
                    "clear_value": (NO_WATER, 0, 0, 0)}
