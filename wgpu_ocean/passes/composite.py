@@ -7,7 +7,8 @@ the surface model's chunk and resources, and where the water is, by the frame's 
             selects the pixels) and ``scene_depth`` (the depth pre-pass: what lies behind)
     pixel   ``depth`` (sampled: the main pass drew only the objects); each pixel's view ray is
             solved against the surface (wgsl/ray_surface.wgsl) in the rows that can see the
-            water (Frame.water_rows, a scissor), the sky drawn in the others
+            water (Frame.water_rows, a scissor), the sky drawn in the others (from above the
+            water blended over the objects' clear alpha, SKY_OVER_CLEAR: no depth read)
 
 Writes: ``colour``: the main pass's ``objects_colour`` copied in, then the water and the sky blended
 over it. Runs: whenever the frame shows the scene. A pass of its own because shading once per pixel here costs a fraction of shading the
