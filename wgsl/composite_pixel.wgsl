@@ -41,8 +41,9 @@ fn fs_water(@builtin(position) position: vec4<f32>, @location(0) to_near: vec3<f
 // From below, everything is seen through the water: the objects veiled, by their depth.
 @fragment
 fn fs_sky(@builtin(position) position: vec4<f32>, @location(0) to_near: vec3<f32>) -> @location(0) vec4<f32> {
-    let open = vec4<f32>(dithered(sky(to_near), position.xy, frame.dither), 1.0);
-    return select(open, background(position.xy, sky(to_near), scene_depth_at(position.xy)), eye_underwater);
+    let sky_color = sky(to_near);
+    let open = vec4<f32>(dithered(sky_color, position.xy, frame.dither), 1.0);
+    return select(open, background(position.xy, sky_color, scene_depth_at(position.xy)), eye_underwater);
 }
 
 // The depth the frame shows, for Renderer.read_depth: the water's where it is in front, else the
