@@ -41,7 +41,7 @@ fi
 
 # One environment for render, view and the tests; reinstalled only when the dependencies changed.
 STAMP="$VENV/.wgpu-ocean-installed"
-EXTRAS="viewer,test,bench"
+EXTRAS="all,test"
 WANT="$( (cat "$ROOT/pyproject.toml"; echo "$EXTRAS") | sha256sum | cut -c1-16)"
 if [ "$(cat "$STAMP" 2>/dev/null)" != "$WANT" ]; then
     say "installing the package and its dependencies into $VENV"

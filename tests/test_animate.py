@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import logging
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -27,7 +28,7 @@ from wgpu_ocean.params import apply_overrides, default_scene, load_scene
 from wgpu_ocean.renderer import Renderer
 
 ROOT = Path(__file__).resolve().parents[1]
-SIZE = ["--width", "64", "--height", "64"]
+SIZE = ["--size", "64x64"]
 # A time-lapse and a camera move, so that every frame differs from its neighbours.
 SCENE = """
 [water]
@@ -92,6 +93,15 @@ def test_a_frame_is_a_pure_function_of_its_scene(gpu):
     assert np.array_equal(used.render(scene), fresh)
 
 
+def test_a_range_of_frames_through_a_hash_pattern_keeps_the_clips_numbers(scene_file, tmp_path, capsys):
+    (tmp_path / "frames").mkdir()
+    assert animate(scene_file, tmp_path / "frames" / "f_####.png", "--frames", "12", "--range", "9-10") == 0
+    assert sorted(f.name for f in (tmp_path / "frames").iterdir()) == ["f_0009.png", "f_0010.png"]
+    times = frame_times(0.0, FPS, 12)
+    assert (tmp_path / "frames" / "f_0010.png").read_bytes() == render_file(scene_file, tmp_path / "one.png", times[10])
+    assert "rendering frames 9-10 of 12 frames" in capsys.readouterr().out
+
+
 def test_png_frames_equal_single_renders_byte_for_byte(scene_file, tmp_path, capsys):
     (tmp_path / "frames").mkdir()
     assert animate(scene_file, tmp_path / "frames" / "%03d.png", "--duration", "1.2") == 0
@@ -112,16 +122,22 @@ def test_mp4_has_the_frames_in_order_and_the_duration(scene_file, tmp_path):
     assert imageio_ffmpeg.count_frames_and_secs(str(clip)) == (8, 0.8)
     meta = iio.immeta(clip, plugin="FFMPEG")
     assert meta["fps"] == FPS and meta["duration"] == pytest.approx(0.8) and meta["size"] == (64, 64)
-    video = iio.imread(clip, plugin="FFMPEG", index=None).astype(np.int16)
-    stills = np.stack([iio.imread(frames / f"{k:02d}.png") for k in range(8)]).astype(np.int16)
-    assert video.shape == stills.shape == (8, 64, 64, 3)
-    # H.264 is lossy: each video frame is nearest to the still of its own index, and far nearer than
-    # to any other (CRF 18 leaves 2 to 4 levels on these 64x64 frames; neighbours differ by 15 to 90).
-    error = np.abs(video[:, None] - stills[None]).mean(axis=(2, 3, 4))
-    assert list(error.argmin(axis=1)) == list(range(8))
-    others = error + np.diag(np.full(8, np.inf))
-    assert np.all(error.diagonal() < 0.5 * others.min(axis=1)), error
+    assert_video_shows(clip, [(frames / f"{k:02d}.png").read_bytes() for k in range(8)])
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == [], "no temporary file left"
+
+
+def assert_video_shows(clip: Path, pngs: list[bytes]) -> None:
+    """The mp4's frames are the stills ``pngs``, in their order and at their size.
+
+    H.264 is lossy: each video frame is nearest to the still of its own index, and far nearer than
+    to any other (CRF 18 leaves 2 to 4 levels on these 64-pixel frames; neighbours differ by 15 to 90)."""
+    video = iio.imread(clip, plugin="FFMPEG", index=None).astype(np.int16)
+    stills = np.stack([iio.imread(png) for png in pngs]).astype(np.int16)
+    assert video.shape == stills.shape, (video.shape, stills.shape)
+    error = np.abs(video[:, None] - stills[None]).mean(axis=(2, 3, 4))
+    assert list(error.argmin(axis=1)) == list(range(len(pngs))), error.argmin(axis=1)
+    others = error + np.diag(np.full(len(pngs), np.inf))
+    assert np.all(error.diagonal() < 0.5 * others.min(axis=1)), error
 
 
 def test_an_interrupted_mp4_leaves_the_old_file(scene_file, tmp_path, monkeypatch, capsys):
@@ -200,13 +216,38 @@ def frame_scenes(scene_file, count: int):
     return [animation.scene_at(t) for t in frame_times(0.0, FPS, count)]
 
 
-def test_two_workers_give_the_serial_frames(scene_file, tmp_path, capsys):
-    frames = tmp_path / "frames"
-    frames.mkdir()
-    assert animate(scene_file, frames / "%02d.png", "--frames", "10", "--workers", "2") == 0
-    assert "on a local Dask cluster of 2 worker processes" in capsys.readouterr().out
-    serial = [render_png(scene, 64, 64, None) for scene in frame_scenes(scene_file, 10)]
-    assert [(frames / f"{k:02d}.png").read_bytes() for k in range(10)] == serial
+def test_an_mp4_on_two_workers_has_the_serial_frames_in_order(scene_file, tmp_path, capsys):
+    """A non-square clip rendered on a local cluster shows the frames a serial render makes, in
+    their order (the workers finish them in any order) and 64 wide by 48 high."""
+    clip = tmp_path / "clip.mp4"
+    assert cli.main(["animate", "--scene", str(scene_file), "--width", "64", "--height", "48", "--fps", str(FPS),
+                     "--frames", "10", "--workers", "2", "--out", str(clip)]) == 0
+    printed = capsys.readouterr()
+    assert "on a local Dask cluster of 2 worker processes" in printed.out
+    assert re.search(r"^Dask dashboard: http://127\.0\.0\.1:\d+/status$", printed.out, re.M), printed.out
+    assert "8787" not in printed.err and "Port" not in printed.err
+    assert_video_shows(clip, [render_png(scene, 64, 48, None) for scene in frame_scenes(scene_file, 10)])
+
+
+class LastFirst(Farm):
+    """Renders every job here and hands the frames back last first, as a cluster's workers may."""
+
+    def render(self, jobs, width, height, adapter):
+        frames = [(index, render_png(scene, width, height, adapter)) for index, scene in jobs]
+        yield from reversed(frames)
+
+
+def test_an_mp4_takes_its_frames_in_index_order_whatever_order_they_finish(scene_file, tmp_path):
+    from types import SimpleNamespace
+
+    from wgpu_ocean.animate import render_video
+
+    scenes = frame_scenes(scene_file, 6)
+    clip = tmp_path / "clip.mp4"
+    args = SimpleNamespace(size=(64, 48), fps=FPS, adapter=None)
+    with LastFirst() as farm:
+        assert render_video(farm, scenes, clip, args, range(6)) == 6
+    assert_video_shows(clip, [render_png(scene, 64, 48, None) for scene in scenes])
 
 
 @pytest.fixture
@@ -264,11 +305,14 @@ BAD_KEYFRAMES = "[[keyframes]]\nt = 2\nsky.time_of_day = 9\n[[keyframes]]\nt = 1
     (["--frames", "3", "--width", "63", "--out", "OUT/clip.mp4"], "63x64 is not allowed for an mp4"),
     (["--frames", "3", "--out", "OUT/clip.avi"], "a .mp4 file or a PNG sequence pattern"),
     (["--frames", "3", "--out", "OUT/%d_%d.png"], "needs one frame-number field"),
+    (["--frames", "3", "--out", "OUT/##_##.png"], "needs one frame-number field, e.g. frames/%05d.png or frames/#####.png"),
+    (["--frames", "3", "--range", "2-3", "--out", "OUT/%d.png"], "the clip has 3 frames, allowed within 0-2"),
+    (["--frames", "3", "--range", "2-1", "--out", "OUT/%d.png"], "'2-1' is not a frame range"),
     (["--frames", "3", "--out", "OUT/%d.jpg"], "must end in .png"),
     (["--frames", "3", "--out", "OUT/missing/%d.png"], "does not exist"),
     (["--duration", "0.01", "--out", "OUT/%d.png"], "is no frame"),
-    (["--frames", "0", "--out", "OUT/%d.png"], "0 is not allowed: a number above 0"),
-    (["--fps", "-3", "--frames", "2", "--out", "OUT/%d.png"], "a number above 0"),
+    (["--frames", "0", "--out", "OUT/%d.png"], "0 is not allowed: a whole number 1..2073600"),
+    (["--fps", "-3", "--frames", "2", "--out", "OUT/%d.png"], "-3 is not allowed: 0.01..240"),
     (["--out", "OUT/%d.png"], "one of the arguments --duration --frames is required"),
     (["--frames", "2", "--workers", "2", "--scheduler", "tcp://x:1", "--out", "OUT/%d.png"], "not allowed with argument"),
 ])

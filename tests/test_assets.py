@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import hashlib
 import os
+import sys
 import tempfile
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -482,7 +484,8 @@ def test_asset_dispatch_fills_defaults_and_caches(cache):
 
 
 def test_the_disk_cache_keeps_its_most_recently_used_files_under_the_limit(cache, monkeypatch):
-    monkeypatch.setattr(asset_cache, "CACHE_LIMIT_BYTES", 3 * 8000 + 400)  # three 1000-float64 files and their headers
+    # Three 1000-float64 files, their headers and checksum lines.
+    monkeypatch.setattr(asset_cache, "CACHE_LIMIT_BYTES", 3 * (8000 + asset_cache.CHECKSUM_LINE) + 400)
     for seed in range(3):
         cached("seeded", {"seed": seed}, lambda: np.zeros(1000))
     for i, seed in enumerate(range(3)):  # seed 0 oldest
@@ -498,3 +501,35 @@ def test_a_file_larger_than_the_limit_is_still_kept(cache, monkeypatch):
     cached("big", {}, lambda: np.zeros(1000))
     cached("bigger", {}, lambda: np.zeros(2000))
     assert not cache_path("big", {}).exists() and cache_path("bigger", {}).exists()
+
+
+def test_the_cache_folder_is_wgpu_ocean_cache_first_then_the_platforms(monkeypatch, tmp_path):
+    monkeypatch.setenv("WGPU_OCEAN_CACHE", str(tmp_path / "mine"))
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    assert asset_cache.cache_dir() == tmp_path / "mine"
+    monkeypatch.setenv("WGPU_OCEAN_CACHE", "")  # empty: as if unset
+    if sys.platform.startswith("linux"):
+        assert asset_cache.cache_dir() == tmp_path / "xdg" / "wgpu-ocean"  # XDG_CACHE_HOME honoured
+        monkeypatch.delenv("XDG_CACHE_HOME")
+        assert asset_cache.cache_dir() == Path.home() / ".cache" / "wgpu-ocean"
+def test_a_damaged_cache_file_is_rebuilt_with_one_line(cache, capsys):
+    """Half of a cached file zeroed in place (same size, still a loadable .npy): the checksum finds it."""
+    cached("damaged", {}, lambda: np.arange(1000, dtype=np.float64))
+    path = cache_path("damaged", {})
+    data = bytearray(path.read_bytes())
+    data[len(data) // 2:-asset_cache.CHECKSUM_LINE] = bytes(len(data) // 2 - asset_cache.CHECKSUM_LINE)
+    path.write_bytes(bytes(data))
+    assert np.load(path).shape == (1000,), "numpy alone would read the zeros as the asset"
+    out = cached("damaged", {}, lambda: np.arange(1000, dtype=np.float64))
+    assert np.array_equal(out, np.arange(1000))
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "does not match its checksum: rebuilding it" in err[0] and str(path) in err[0], err
+    cached("damaged", {}, lambda: pytest.fail("the rebuilt file is good again"))
+
+
+def test_a_fifo_in_the_cache_does_not_hang_the_reader(cache, capsys):
+    cache.mkdir()
+    os.mkfifo(cache_path("fifo", {}))
+    out = cached("fifo", {}, lambda: np.ones(3))  # a blocking open would wait here for ever
+    assert np.array_equal(out, np.ones(3)) and cache_path("fifo", {}).is_file()
+    assert "is not a regular file: rebuilding it" in capsys.readouterr().err

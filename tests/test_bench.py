@@ -150,3 +150,35 @@ def test_bad_bench_arguments_are_one_line_before_any_frame(tmp_path, capsys, mon
         code = exit.code
     err = capsys.readouterr().err.strip()
     assert code == 2 and len(err.splitlines()) == 1 and named in err, err
+
+
+def test_obj_load_bench_reports_the_file_and_its_times(tmp_path, capsys):
+    from wgpu_ocean.bench import obj_load
+
+    out = tmp_path / "obj.json"
+    assert obj_load.main(["--side", "20", "--repeats", "3", "--json", str(out)]) == 0
+    report = json.loads(out.read_text())
+    assert report["triangles"] == 2 * 19 ** 2 and report["repeats"] == 3 and report["bytes"] > 0
+    load = report["load_s"]
+    assert 0 < load["p10"] <= load["median"] <= load["p90"]
+    assert "722 triangles" in capsys.readouterr().out
+    assert obj_load.main(["--side", "20", "--json", str(tmp_path / "obj.txt")]) == 2
+    assert "must end in .json" in capsys.readouterr().err
+
+
+def test_sweep_plots_are_redrawn_from_a_json_report(tmp_path):
+    """Rows in any order (noisy frame times), a geometric sweep on its own axis: one PNG each, and all together."""
+    import imageio.v3 as iio
+
+    from wgpu_ocean.bench import plots
+
+    rows = [{"value": v, "frame_ms": ms, "rmse": e, "geo_px_p90": g} for v, ms, e, g in
+            [(513, 150.0, 0.002, 0.2), (129, 110.0, 0.01, 2.0), (257, 120.0, 0.005, 0.8)]]
+    report = {"adapter": "llvmpipe (test)", "size": [64, 64], "frames": 3,
+              "sweeps": {"grid": rows, "cubemap": [dict(r, value=v) for r, v in zip(rows, (64, 128, 256))]}}
+    path = tmp_path / "report.json"
+    path.write_text(json.dumps(report))
+    assert plots.main([str(path), "--results", str(tmp_path), "--plot", str(tmp_path / "all.png")]) == 0
+    assert iio.imread(tmp_path / "sweep_grid.png").ndim == 3 and (tmp_path / "sweep_cubemap.png").exists()
+    assert iio.imread(tmp_path / "all.png").shape[1] > iio.imread(tmp_path / "sweep_grid.png").shape[1]
+    assert plots.json_context(report) == "llvmpipe (test), 64x64, 3 frames, CPU frame times"

@@ -111,6 +111,49 @@ def test_a_floating_buoy_stays_on_the_surface_and_a_heavy_one_moves_less(model):
     assert np.std(heavy) < 0.5 * np.std(light)
 
 
+# A box 2 m long in x and 1 m wide in z, centred on its anchor: a water plane of 2 m^2.
+BOX_HALF = (1.0, 0.5)
+BOX_OBJ = ("v -1 -0.5 -0.5\nv 1 -0.5 -0.5\nv 1 0.5 -0.5\nv -1 0.5 -0.5\n"
+           "v -1 -0.5 0.5\nv 1 -0.5 0.5\nv 1 0.5 0.5\nv -1 0.5 0.5\n"
+           "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 4 7 3\nf 4 8 7\n"
+           "f 1 5 8\nf 1 8 4\nf 2 3 7\nf 2 7 6\n")
+# One sine wave (steepness 0: no sideways shift), nothing else moving the water.
+ONE_SINE = ["waves.0.amplitude=0.4", "waves.0.frequency=1.0", "waves.0.speed=1.0", "waves.0.steepness=0",
+            "waves.0.direction=1,0", "waves.1.amplitude=0", "water.bump_height=0", "water.bounce_amplitude=0",
+            "terrain.enabled=false"]
+
+
+@pytest.mark.parametrize("ratio", [0.5, 1.0, 2.0], ids=["light", "at resonance", "heavy"])
+def test_heave_is_the_linear_response_to_the_mean_water_under_the_footprint(tmp_path, ratio):
+    """A box of mass m on a sine wave y = A sin(k x + nu t) heaves as a base-excited linear
+    oscillator: buoyancy stiffness K = rho g A_wp with A_wp its 2 m x 1 m water plane, damper
+    c = 2 zeta sqrt(K m), driven by the wave's mean height over its footprint, A sin(k a) / (k a)
+    (a = 1 m, its half length along the wave). The steady state of m y'' + c y' + K y = c h' + K h
+    for h = Y sin(nu t) is y = X sin(nu t - phi) with (Rao, Mechanical Vibrations, 5th ed., 3.6.2)
+        X / Y = sqrt((K^2 + (c nu)^2) / ((K - m nu^2)^2 + (c nu)^2)),
+        tan phi = m c nu^3 / (K (K - m nu^2) + (c nu)^2).
+    ``ratio`` is nu / omega_n: the mass follows from omega_n = sqrt(K / m). A quarter of the
+    buoyancy (omega_n halved) leaves the resonant box about a third of its heave."""
+    amplitude, k, nu, zeta = 0.4, 1.0, 1.0, 0.4
+    stiffness = 1025.0 * 9.81 * (2 * BOX_HALF[0]) * (2 * BOX_HALF[1])
+    mass = stiffness / (nu / ratio) ** 2
+    damper = 2.0 * zeta * math.sqrt(stiffness * mass)
+    drive = amplitude * math.sin(k * BOX_HALF[0]) / (k * BOX_HALF[0])
+    gain = math.sqrt((stiffness ** 2 + (damper * nu) ** 2) / ((stiffness - mass * nu ** 2) ** 2 + (damper * nu) ** 2))
+    lag = math.atan2(mass * damper * nu ** 3, stiffness * (stiffness - mass * nu ** 2) + (damper * nu) ** 2)
+
+    path = tmp_path / "box.obj"
+    path.write_text(BOX_OBJ)
+    x0, y0, z0 = 3.0, 0.2, -2.0
+    box = ObjectParams(path=str(path), position=(x0, y0, z0), color=(0.8, 0.2, 0.1), float=True, mass=mass,
+                       damping=zeta)
+    scene = sea("gerstner", ONE_SINE, objects=[box])
+    times = np.linspace(0.0, 30.0, 23)
+    heave = np.array([placements_at(scene, t)[-1].anchor[1] - y0 for t in times])
+    expected = drive * gain * np.sin(k * x0 + nu * times - lag)
+    assert np.max(np.abs(heave - expected)) < 1e-9 * amplitude, np.max(np.abs(heave - expected))
+
+
 def test_a_fixed_object_stands_where_it_is_placed():
     obj = dataclasses.replace(buoy(300.0), float=False)
     p = placements_at(sea("spectrum", objects=[obj]), 5.0)[-1]

@@ -162,6 +162,80 @@ def test_paths_pass_through_their_keys_smoothly():
     assert line(0.5) == pytest.approx((1.0, 0.5, 0.0)), "two keys: a straight line at a constant rate"
 
 
+UNEVEN_CAMERA = """
+[[keyframes]]
+t = 0
+camera.position = [0, 4, 70]
+camera.pitch = -5
+camera.yaw = -90
+[[keyframes]]
+t = 0.3
+camera.position = [30, 4, 55]
+camera.pitch = -20
+[[keyframes]]
+t = 0.4
+camera.position = [31, 4, 54.5]
+camera.pitch = -21
+camera.yaw = -80
+[[keyframes]]
+t = 5
+camera.position = [100, 4, 20]
+camera.pitch = 10
+camera.yaw = 60
+"""
+
+
+def crossing_segments(points: np.ndarray) -> bool:
+    """Whether any two non-adjacent pieces of the polyline ``points`` (n, 2) cross."""
+    a, b = points[:-1, None], points[1:, None]
+    c, d = points[None, :-1], points[None, 1:]
+
+    def side(p, q, r):
+        return np.sign((q[..., 0] - p[..., 0]) * (r[..., 1] - p[..., 1]) - (q[..., 1] - p[..., 1]) * (r[..., 0] - p[..., 0]))
+
+    cross = (side(a, b, c) * side(a, b, d) < 0) & (side(c, d, a) * side(c, d, b) < 0)
+    return bool(np.any(np.triu(cross, 2)))
+
+
+def test_a_camera_through_unevenly_spaced_keys_stays_between_them():
+    """Keys 0.1 s and 1 m apart between others seconds and tens of metres apart: on a straight
+    path the camera stays on the line between the two keys around it and never turns back, and
+    its pitch and yaw stay between their keys' values (a uniform Catmull-Rom, or slopes that
+    forget the keys' spacing, overshoot by metres and degrees there)."""
+    scene = P.scene_from_dict(tomllib.loads(UNEVEN_CAMERA))
+    keys, animation = scene.keyframes, Animation(scene)
+    times = [k.t for k in keys]
+    start, end = np.array([0.0, 4.0, 70.0]), np.array([100.0, 4.0, 20.0])
+    along = (end - start) / np.dot(end - start, end - start)
+    key_s = [float(np.dot(np.array(k.values["camera.position"]) - start, along)) for k in keys]
+    pitches = [k.values["camera.pitch"] for k in keys]
+    for k in range(len(times) - 1):
+        cameras = [animation.scene_at(t).camera for t in np.linspace(times[k], times[k + 1], 120)]
+        position = np.array([c.position for c in cameras])
+        s = (position - start) @ along
+        off_line = position - start - s[:, None] * (end - start)
+        assert np.abs(off_line).max() < 1e-9, "a straight path leaves its line"
+        assert s.min() >= key_s[k] - 1e-12 and s.max() <= key_s[k + 1] + 1e-12, (k, s.min(), s.max())
+        assert np.all(np.diff(s) >= -1e-12), f"the camera turns back between keys {k} and {k + 1}"
+        pitch = np.array([c.pitch for c in cameras])
+        lo, hi = sorted(pitches[k:k + 2])
+        assert pitch.min() >= lo - 1e-12 and pitch.max() <= hi + 1e-12, (k, pitch.min(), pitch.max())
+    for (t0, lo), (t1, hi) in [((0.0, -90.0), (0.4, -80.0)), ((0.4, -80.0), (5.0, 60.0))]:  # yaw's keys
+        yaw = np.array([animation.scene_at(t).camera.yaw for t in np.linspace(t0, t1, 120)])
+        assert yaw.min() >= lo - 1e-12 and yaw.max() <= hi + 1e-12, (t0, yaw.min(), yaw.max())
+
+
+def test_a_path_through_a_short_sharp_turn_makes_no_loop():
+    """Between keys 0.2 m apart that turn sharply between keys 1 m and 10 m away, the camera's
+    path does not cross itself (centripetal Catmull-Rom: Yuksel, Schaefer and Keyser 2011, "Parameterization
+    and applications of Catmull-Rom curves", no cusps or self-intersections within a segment)."""
+    points = [(0.0, 4.0, 0.0), (0.0, 4.0, 1.0), (0.2, 4.0, 1.05), (10.0, 4.0, 0.0)]
+    path = Track("camera.position", "path", [0.0, 1.0, 2.0, 3.0], points)
+    for k in range(3):
+        piece = sample(path, float(k), float(k + 1), 400)[:, [0, 2]]
+        assert not crossing_segments(piece), f"a loop between keys {k} and {k + 1}"
+
+
 def test_a_cross_field_rule_broken_between_keys_is_one_error():
     scene = P.scene_from_dict(tomllib.loads(
         "[[keyframes]]\nt = 0\nfog.near = 0\nfog.far = 1\n[[keyframes]]\nt = 1\nfog.near = 0.9\nfog.far = 0.2"))

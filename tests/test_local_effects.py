@@ -191,10 +191,16 @@ def test_render_stats_file_lists_passes_and_times(tmp_path, capsys):
                    "--stats", str(stats), "--set", "terrain.enabled=false"])
     assert rc == 0
     report = json.loads(stats.read_text())
-    # The sky cube and the objects (none, a still camera) drew in the first (untimed) frame only.
-    assert report["passes"] == ["composite"] and report["kept"] == ["sky_cubemap", "main"], report
+    # What made the image written: every pass it needed drew in it, none kept from before.
+    assert {"sky_cubemap", "main", "composite"} <= set(report["passes"]) and report["kept"] == [], report
+    # The timed frame, a still one again: the sky cube and the objects (none, a still camera) kept.
+    timed = report["timed_frame"]
+    assert timed["passes"] == ["composite"] and timed["kept"] == ["sky_cubemap", "main"], report
     assert report["timing"] in ("gpu-timestamps", "cpu")
-    assert all(ms > 0 for ms in report["pass_ms"].values()) and report["pass_ms"]
+    for times in (report["pass_ms"], timed["pass_ms"]):
+        assert all(ms > 0 for ms in times.values()) and times
+    if report["timing"] == "gpu-timestamps":
+        assert "sky_cubemap" in report["pass_ms"] and set(timed["pass_ms"]) == {"composite"}, report
 
 
 def test_timestamp_ticks_are_nanoseconds(renderer):
@@ -218,7 +224,7 @@ def _scene_with_object(tmp_path, obj_path):
 
 
 @pytest.mark.parametrize("content, message", [
-    (None, "cannot read OBJ file"), ("v 1 2\nf 1 2 9\n", "malformed OBJ"), ("not an obj at all\n", "malformed OBJ"),
+    (None, "cannot read mesh file"), ("v 1 2\nf 1 2 9\n", "malformed OBJ"), ("not an obj at all\n", "malformed OBJ"),
     ("v 0 0 0\nv 1 0 0\nv 0 0 1\nf 0 1 2\n", "index 0 is not allowed"),
     ("v 0 0 0\nv 1e39 0 0\nv 0 0 1\nf 1 2 3\n", "float32"),
 ])
@@ -308,3 +314,23 @@ def test_pixel_and_grid_geometry_put_the_same_things_in_front(renderer, box_obj)
     difference = np.abs(shown["grid"] - shown["pixel"]).max(axis=2)
     assert difference.mean() < 0.5 and np.mean(difference > 16) < 0.005, (difference.mean(), np.mean(difference > 16))
 
+
+
+@pytest.mark.parametrize("side", [1.0, -1.0])
+def test_the_water_is_continuous_across_the_terrain_border(renderer, side):
+    """Straight down from 40 m over the heightfield's border (x = +-30 of the terrain centred at
+    (0, 20), 60 wide), whose shelf ends 4 m under the water: the water's colour has no step there
+    (at most 4 levels between neighbouring columns, the mean over the rows that cross the shelf),
+    where the shelf's outer ring sinking away is all that hides it (unsunk it stepped by 36)."""
+    x = side * 30.0
+    scene = apply_overrides(default_scene(), [f"camera.position=[{x}, 40, 20]", "camera.pitch=-89", "camera.yaw=-90",
+                                              "water.bump_height=0", "waves.0.amplitude=0", "waves.1.amplitude=0"])
+    image = renderer.render(scene)[..., :3].astype(float)
+    # The camera looks straight down with -Z up the image: the border runs down the middle column.
+    profile = image[SIZE // 4: 3 * SIZE // 4].mean(axis=0)
+    centre = SIZE // 2
+    around = profile[centre - SIZE // 16: centre + SIZE // 16]  # 3.6 m either side
+    steps = np.abs(np.diff(around, axis=0)).max(axis=1)
+    assert steps.max() <= 4.0, steps.round(1)
+    open_sea = profile[centre + int(side) * (SIZE // 4)]
+    assert np.abs(around[-1 if side > 0 else 0] - open_sea).max() <= 2.0, "the border's outer side is the open sea"

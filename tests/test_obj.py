@@ -1,4 +1,4 @@
-"""OBJ files: what is read (trimesh), normals, the errors trimesh would let through, speed, and each
+"""OBJ files: what is read (trimesh), normals, the errors trimesh would let through, a 200k-triangle file, and each
 distinct file parsed once per renderer with bounded caches."""
 
 import os
@@ -8,23 +8,13 @@ import numpy as np
 import pytest
 
 from wgpu_ocean import meshes
+from wgpu_ocean.bench.obj_load import DEFAULT_SIDE, grid_obj
 from wgpu_ocean.meshes import SPARE_MESHES, GeometryCache, load_obj, obj_key
 from wgpu_ocean.obj import ObjError, read_obj
 from wgpu_ocean.params import ObjectParams, ParamError, apply_overrides, default_scene
 from wgpu_ocean.renderer import Renderer
 
 TRIANGLE = b"v 0 0 0\nv 1 0 0\nv 0 0 1\n"
-
-
-def grid_obj(side: int) -> bytes:
-    """A side x side vertex grid over a wavy surface: 2 (side - 1)^2 triangles, counter-clockwise from +Y."""
-    x, z = np.meshgrid(np.linspace(0, 1, side), np.linspace(0, 1, side))
-    y = 0.1 * np.sin(6 * x) * np.cos(5 * z)
-    i = np.arange(side * side).reshape(side, side) + 1
-    a, b, c, d = i[:-1, :-1].ravel(), i[:-1, 1:].ravel(), i[1:, :-1].ravel(), i[1:, 1:].ravel()
-    faces = np.stack([a, c, b, b, c, d], axis=1).reshape(-1, 3)
-    text = "".join("v %.6f %.6f %.6f\n" % p for p in zip(x.ravel(), y.ravel(), z.ravel()))
-    return (text + "".join("f %d %d %d\n" % tuple(f) for f in faces)).encode()
 
 
 def test_polygons_relative_indices_and_other_encodings():
@@ -69,21 +59,23 @@ def test_an_index_ending_in_0_is_not_index_0():
     read_obj(b"v 0 0 0\nv 1 0 0\n" * 5 + b"f 10 1 2\nf -10 -1 -2\n")
 
 
-def test_a_200k_triangle_mesh_loads_in_seconds(tmp_path):
+def test_a_200k_triangle_mesh_loads_whole_with_its_normals(tmp_path):
+    """Every triangle of a 200,978-triangle grid, its vertices where the file puts them and its normals
+    up (counter-clockwise from +Y). How long it takes is a bench figure (wgpu_ocean/bench/obj_load.py)."""
     path = tmp_path / "grid.obj"
-    path.write_bytes(grid_obj(318))  # 200,978 triangles
-    start = time.perf_counter()
+    path.write_bytes(grid_obj(DEFAULT_SIDE))
     geometry = load_obj(str(path))
-    seconds = time.perf_counter() - start
-    assert len(geometry.indices) == 3 * 2 * 317 ** 2
-    assert seconds < 5.0, f"{seconds:.1f} s"
-    assert np.all(geometry.normals[:, 1] > 0.5)  # counter-clockwise from +Y: normals point up
+    assert len(geometry.indices) == 3 * 2 * (DEFAULT_SIDE - 1) ** 2 == 3 * 200_978
+    x, z = np.meshgrid(np.linspace(0, 1, DEFAULT_SIDE), np.linspace(0, 1, DEFAULT_SIDE))
+    assert np.allclose(geometry.positions, np.stack([x, 0.1 * np.sin(6 * x) * np.cos(5 * z), z], -1).reshape(-1, 3),
+                       atol=1e-6)
+    assert np.all(geometry.normals[:, 1] > 0.5)
 
 
 def test_a_device_or_missing_file_is_refused_before_reading():
     with pytest.raises(ParamError, match="not a regular file"):
         obj_key("/dev/zero", False, "objects.0.path")
-    with pytest.raises(ParamError, match="cannot read OBJ file"):
+    with pytest.raises(ParamError, match="cannot read mesh file"):
         obj_key("/nonexistent/mesh.obj", False, "objects.0.path")
 
 
@@ -91,7 +83,7 @@ def test_each_distinct_file_is_parsed_once_and_reread_when_it_changes(tmp_path, 
     path = tmp_path / "tri.obj"
     path.write_bytes(TRIANGLE + b"f 1 3 2\n")
     parsed = []
-    monkeypatch.setattr(meshes, "read_obj", lambda data: parsed.append(1) or read_obj(data))
+    monkeypatch.setattr(meshes, "read_obj", lambda *args: parsed.append(1) or read_obj(*args))
     scene = apply_overrides(default_scene(), ["terrain.enabled=false"])
     scene.objects = [ObjectParams(path=str(path), position=(float(i), 0.0, 0.0)) for i in range(100)]
     scene.objects[7].scale = (-1.0, 1.0, 1.0)  # a mirror image shares the parse
@@ -121,3 +113,33 @@ def test_geometry_cache_is_least_recently_used():
     cache.geometry(keys[0])  # used again: the most recent
     cache.trim({keys[3]})
     assert set(cache._items) == {keys[0], keys[2], keys[3]}
+
+
+@pytest.mark.parametrize("file_type", ["glb", "gltf"])
+def test_gltf_files_read_as_the_same_mesh_as_obj(tmp_path, file_type):
+    """A box written as glTF (binary, or JSON with its buffers beside it) reads as the OBJ of the box does,
+    with a node's translation applied."""
+    import trimesh
+
+    box = trimesh.creation.box(extents=(1.0, 2.0, 3.0))
+    obj = tmp_path / "box.obj"
+    obj.write_text(box.export(file_type="obj"))
+    moved = trimesh.Scene()
+    moved.add_geometry(box, transform=trimesh.transformations.translation_matrix((5.0, 0.0, 0.0)))
+    exported = moved.export(file_type=file_type)
+    if file_type == "glb":
+        (tmp_path / "box.glb").write_bytes(exported)
+    else:
+        for name, data in exported.items():
+            (tmp_path / ("box.gltf" if name.endswith(".gltf") else name)).write_bytes(data)
+    reference, gltf = load_obj(str(obj)), load_obj(str(tmp_path / f"box.{file_type}"))
+    assert len(gltf.indices) == len(reference.indices) == 36
+    np.testing.assert_allclose(np.sort(gltf.positions - [5.0, 0.0, 0.0], axis=0), np.sort(reference.positions, axis=0),
+                               atol=1e-6)
+
+
+def test_a_mesh_file_of_another_type_is_refused(tmp_path):
+    path = tmp_path / "mesh.stl"
+    path.write_bytes(b"solid x\nendsolid x\n")
+    with pytest.raises(ParamError, match=r"\.stl is not a mesh file type: allowed \.obj, \.glb, \.gltf"):
+        load_obj(str(path))

@@ -5,6 +5,7 @@ where the reference images (test_reference_images.py) would only say "something 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import imageio.v3 as iio
@@ -68,6 +69,51 @@ def test_fresnel_view_follows_schlick_with_f0_002(renderer, pitch):
         assert abs(got[SIZE // 2] - 255 * 0.02) <= LEVEL, "F0 at normal incidence"
     if pitch == 0.0:
         assert got[0] > 0.9 * 255, "close to 1 just below the horizon"
+
+
+# -- subsurface scattering --------------------------------------------------------------------------
+
+SUBSURFACE_COLOR = np.array([0.10, 0.55, 0.45])
+
+
+# (yaw from the sun's azimuth, strength, the bounce's sine: the water's height in bounce amplitudes)
+@pytest.mark.parametrize("yaw_from_sun, strength, lift", [(0.0, 1.0, 1.0), (25.0, 2.0, 1.0), (0.0, 3.0, 1.0 / 6.0),
+                                                          (0.0, 3.0, -1.0)])
+def test_subsurface_light_through_a_raised_crest_towards_the_sun(renderer, yaw_from_sun, strength, lift):
+    """Flat water lifted by the bounce stands at a known height above the rest level, the crest
+    height a third of the bounce's amplitude (the Gerstner surface's reach), so the light it lets
+    through is exactly the layer's: colour x strength x (height / crest height)^2 (at most 1) x
+    cos^4 of the angle between the view and the sun in azimuth x (1 - the view's steepness)^2 x
+    (1 - Schlick) x the sun's strength and (1 - its height / 2), added to the water where fog is off; none
+    below the rest level, none looking away from the sun."""
+    hours, sun_strength = 16.5, 0.8
+    sun = frame.sun_direction(hours)
+    sun_yaw = math.degrees(math.atan2(sun[2], sun[0]))
+    phase = math.asin(lift) / (2.0 * math.pi) % 1.0
+    crest = min(max(lift * 3.0, 0.0), 1.0) ** 2
+    base = [*FLAT, *OPEN_SEA, "water.bounce_amplitude=0.5", f"water.bounce_phase={phase}", "water.bounce_period=0",
+            f"sky.time_of_day={hours}", f"sky.sun_strength={sun_strength}", "fog.color=[0.5, 0.5, 0.5, 0]",
+            "camera.position=0,5,70",
+            "camera.pitch=-25", f"camera.yaw={sun_yaw + yaw_from_sun}"]
+    off = render_view(renderer, apply_overrides(default_scene(), base))
+    scene = apply_overrides(default_scene(), [*base, f"water.subsurface={strength}"])
+    on = render_view(renderer, scene)
+    for column in (SIZE // 4, SIZE // 2, 3 * SIZE // 4):
+        dirs = column_rays(renderer, scene, column)
+        water = dirs[:, 1] < -0.05
+        along = dirs[water][:, [0, 2]] / np.linalg.norm(dirs[water][:, [0, 2]], axis=1, keepdims=True)
+        forward = np.clip(along @ (sun[[0, 2]] / np.linalg.norm(sun[[0, 2]])), 0.0, 1.0) ** 4
+        across = (1.0 + dirs[water, 1]) ** 2
+        amount = (strength * sun_strength * crest * forward * across * (1.0 - schlick(-dirs[water, 1]))
+                  * (1.0 - 0.5 * sun[1]))
+        expected = np.minimum(255.0 * amount[:, None] * SUBSURFACE_COLOR + off[water, column], 255.0) - off[water, column]
+        got = on[water, column] - off[water, column]
+        assert np.abs(got - expected).max() <= 2.0, np.c_[got, expected][:3]
+        if lift > 0.0:
+            assert expected[:, 1].max() > 15.0, "the lobe is there to see"
+    away = apply_overrides(default_scene(), [*base, f"water.subsurface={strength}", f"camera.yaw={sun_yaw + 180.0}"])
+    away_off = apply_overrides(default_scene(), [*base, f"camera.yaw={sun_yaw + 180.0}"])
+    assert np.abs(render_view(renderer, away) - render_view(renderer, away_off)).max() <= 1.0
 
 
 # -- fog ------------------------------------------------------------------------------------------
@@ -157,11 +203,42 @@ def test_refraction_lands_in_the_water_over_an_object_below_it(renderer, box_obj
     assert np.abs(shown[~target] - no_box[~target]).max(axis=1).mean() < 1.0, "the rest of the water is untouched"
 
 
+def test_objects_land_where_the_projection_puts_them_in_a_non_square_frame(renderer, box_obj):
+    """A 96 x 48 frame from the default camera (level, looking down -Z, vertical field of view
+    72 degrees): a point (x, y, -d) from the eye lands at column W / 2 (1 + x / (d tan(fov / 2) W / H))
+    and row H / 2 (1 - y / (d tan(fov / 2))), the pinhole's similar triangles with the frame's aspect
+    W / H. Two 3 m boxes up in the sky, right and left, are drawn there (their pixels' centre
+    within a pixel), so a width/height mix-up, which squeezes the view sideways, fails."""
+    width, height = 96, 48
+    eye = np.array([0.0, 4.0, 70.0])
+    centres = [np.array([8.0, 9.0, 40.0]), np.array([-11.0, 7.5, 44.0])]
+    scene = apply_overrides(default_scene(), [*FLAT, *OPEN_SEA])
+    boxes = dataclasses.replace(scene, objects=[ObjectParams(path=box_obj, position=tuple(c), scale=(3.0, 3.0, 3.0),
+                                                             color=(0.9, 0.1, 0.1)) for c in centres])
+    tan_half = math.tan(math.radians(scene.camera.fov) / 2.0)
+    renderer.resize(width, height)
+    try:
+        shown, empty = renderer.render(boxes)[..., :3].astype(float), renderer.render(scene)[..., :3].astype(float)
+    finally:
+        renderer.resize(SIZE, SIZE)
+    assert shown.shape == (height, width, 3)
+    drawn = np.abs(shown - empty).max(axis=2) > 30
+    drawn[height // 2:] = False  # the sky half: the boxes' reflections lie below the horizon
+    rows, columns = np.nonzero(drawn)
+    for c in centres:
+        x, y, d = c[0] - eye[0], c[1] - eye[1], eye[2] - c[2]
+        expected = (width / 2 * (1 + x / (d * tan_half * width / height)), height / 2 * (1 - y / (d * tan_half)))
+        mine = (columns >= width / 2) == (x > 0)
+        assert mine.sum() > 10, "the box is in view"
+        got = (columns[mine].mean() + 0.5, rows[mine].mean() + 0.5)
+        assert np.hypot(got[0] - expected[0], got[1] - expected[1]) < 1.0, (got, expected)
+
+
 # -- the sky cube ---------------------------------------------------------------------------------
 
 
 def read_cube(renderer) -> np.ndarray:
-    """The sky cube's six faces (6, size, size, 4) float32, linear light."""
+    """The sky cube's six faces (6, size, size, 4) float32, display values (what the layers blend)."""
     texture = renderer.targets.textures["sky_cube"]
     size = texture.size[0]
     data = renderer.device.queue.read_texture({"texture": texture, "origin": (0, 0, 0)},
@@ -239,6 +316,7 @@ def sky_layers(scene, size: int) -> tuple[np.ndarray, np.ndarray]:
     d = (n @ light)[..., None]
     atmosphere = np.where(d >= 0.0, horizon + (peak - horizon) * d, horizon * (1.0 - np.abs(d) * (1.0 - abs(light[1]))))
     atmosphere = atmosphere + np.where(d > 0.0, sky.sun_strength * np.maximum(d, 0.0) ** sky.sun_shininess, 0.0)
+    atmosphere = np.minimum(atmosphere, 1.0)  # each layer is drawn into an 8-bit framebuffer, which clamps it
     alpha = np.maximum((light[1] + 1.0) / 1.1 if light[1] < 0.1 else 1.0, (d + 1.0) / 2.0)
     stars = face_bilinear(assets.asset("stars", size=star_size(size), seed=sky.seed), size)
     color = stars + (atmosphere - stars) * np.clip(alpha, 0.0, 1.0)
@@ -263,7 +341,8 @@ def sky_layers(scene, size: int) -> tuple[np.ndarray, np.ndarray]:
     ["sky.time_of_day=12", "sky.overcast=0.5", "sky.cloud_proportion=0.8"],
     ["sky.time_of_day=17.5", "sky.sun_shininess=20", "fog.color=[0.9, 0.7, 0.5, 0.3]"],
     ["sky.time_of_day=0.5"],
-], ids=["9h", "6.3h dark horizon", "noon overcast", "17.5h fog", "night"])
+    ["sky.time_of_day=7"],
+], ids=["9h", "6.3h dark horizon", "noon overcast", "17.5h fog", "night", "7h low sun under the veil"])
 def test_sky_cube_is_the_four_layers_of_the_spec(renderer, overrides):
     """Every sky texel against the spec's stars, atmosphere and sun, clouds and fog, evaluated in
     float64 from the same assets (face interiors: the GPU filters across face borders)."""
@@ -280,6 +359,27 @@ def test_sky_cube_is_the_four_layers_of_the_spec(renderer, overrides):
     error = np.abs(gpu - expected).max(axis=-1)[keep]
     assert keep.mean() > 0.8
     assert error.max() < 1.0 / 255, (error.max() * 255, np.argwhere(np.abs(gpu - expected).max(axis=-1) * keep > 1 / 255)[:5])
+
+
+def test_a_low_sun_behind_the_veil_is_a_grey_disc(renderer):
+    """At 7 a.m. the sun's lobe is past white; the original's 8-bit face held it as white (1), so the
+    grey cloud (0.259, the sun's height) and grey fog over it leave a neutral grey disc:
+    ((1 - a) + a * 0.259) (1 - 0.1) + 0.1 * 0.259 for the cloud alpha a there, not the white (or
+    peach) a sun of 2 under the same veil would give."""
+    from wgpu_ocean import assets
+
+    size = 64
+    scene = apply_overrides(default_scene(), [f"sky.cubemap_size={size}", "sky.time_of_day=7"])
+    renderer.render(scene)
+    gpu = read_cube(renderer)[..., :3].astype(np.float64)
+    _, c = sky_layers(scene, size)
+    light = spec_sun(7.0)
+    disc = assets.cube_face_directions(size) @ light > math.cos(math.radians(2.0))
+    assert 2 <= disc.sum() <= 8
+    alpha = np.clip((c[disc] - 0.4) / 0.6, 0.0, 1.0)
+    assert alpha.min() > 0.1  # the veil does lie over the sun in this draw of the clouds
+    grey = ((1.0 - alpha) + alpha * light[1]) * 0.9 + 0.1 * light[1]
+    assert np.all(np.abs(gpu[disc] - grey[:, None]) < 1.5 / 255), (gpu[disc] * 255, grey * 255)
 
 
 # -- the projected grid ---------------------------------------------------------------------------

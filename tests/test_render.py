@@ -285,6 +285,24 @@ def test_under_water_the_view_is_through_water(renderer):
     assert np.all(np.abs(bottom.mean(axis=0) - expected) < 1.5), (bottom.mean(axis=0), expected)
 
 
+@pytest.mark.parametrize("crest, offset, under", [(1, -0.01, True), (1, 0.01, False), (-1, 0.01, False),
+                                                   (-1, -0.01, True)],
+                         ids=["under a crest", "over a crest", "over a trough", "under a trough"])
+def test_the_eye_is_under_the_waves_over_it_not_the_rest_level(renderer, crest, offset, under):
+    """One Gerstner wave y = A sin(k x0 + phi t) (GPU Gems 1, ch. 1): where its phase is +-pi/2 the
+    sideways shift Q A cos(...) is 0, so the crest (or trough) at height +-A stands right over x0.
+    An eye 1 cm under a crest 0.5 m above the rest level is under the water, one 1 cm over a trough
+    0.5 m below it above, whatever the sign of its height."""
+    amplitude, k, phi, x0 = 0.5, 0.5, 1.0, 7.0
+    t = ((crest * math.pi / 2 - k * x0) % (2 * math.pi)) / phi
+    eye_y = crest * amplitude + offset
+    scene = apply_overrides(default_scene(), [
+        f"waves.0.amplitude={amplitude}", f"waves.0.frequency={k}", f"waves.0.speed={phi}", "waves.0.steepness=0.6",
+        "waves.0.direction=1,0", "waves.1.amplitude=0", "water.bump_height=0", "water.bounce_amplitude=0",
+        "terrain.enabled=false", f"camera.position={x0},{eye_y},3", f"time={t!r}"])
+    assert renderer.frame(scene).underwater == under
+
+
 def water_normals(renderer, scene) -> tuple[np.ndarray, np.ndarray]:
     """The `normals` view's world normal per pixel (n * 0.5 + 0.5 in 8 bits) and where water is."""
     renderer.view_mode = "normals"
@@ -369,21 +387,32 @@ def fake_context(adapter_type: str, max_buffer: int = 2**31 - 1):
 
 
 def test_size_budget_counts_every_target(monkeypatch):
-    """Per texture: the padded bytes against max-buffer-size; on a CPU adapter, all targets against host memory."""
+    """Per texture: the padded bytes against max-buffer-size; on a CPU adapter, all targets against host
+    memory. Only the arithmetic runs: nothing is allocated, and the host memory each case has is
+    given to it (a test that needed the 6.5 GiB it budgets would fail on a busy healthy machine)."""
     from wgpu_ocean import renderer as module
     from wgpu_ocean import targets
 
-    module.check_size(fake_context("CPU"), 11584, 11584)  # rgba32float: 2,147,024,896 bytes, just under 2 GiB
+    def host_memory(available):
+        monkeypatch.setattr(targets, "available_host_memory", lambda: available)
+
+    # At local scale 1 the targets hold 44 bytes a pixel (side padded to 64), the read-back 8 more.
+    side = 11584  # a multiple of 64: rgba32float 2,147,024,896 bytes, just under the 2 GiB a texture may have
+    host_memory(52 * side * side)
+    module.check_size(fake_context("CPU"), side, side)
+    host_memory(52 * side * side - 1)
+    with pytest.raises(ValueError, match=r"its targets need 6\.50 GiB of memory, and 6\.50 GiB is available"):
+        module.check_size(fake_context("CPU"), side, side)
+    host_memory(None)  # unknown: the per-texture limit alone
     with pytest.raises(ValueError, match="water_surface"):
-        module.check_size(fake_context("CPU"), 11585, 11584)  # padded to 11648 columns: over
+        module.check_size(fake_context("CPU"), side + 1, side)  # padded to 11648 columns: over
     with pytest.raises(ValueError, match="at most about 2048x2048"):
         module.check_size(fake_context("DiscreteGPU", max_buffer=2**26), 4096, 4096)
-    # 1024x1024 at local scale 1: 44 bytes a pixel in targets, 8 more for the read-back.
-    monkeypatch.setattr(targets, "available_host_memory", lambda: 52 * 2**20 - 1)
+    host_memory(52 * 2**20 - 1)
     with pytest.raises(ValueError, match="GiB of memory"):
         module.check_size(fake_context("CPU"), 1024, 1024)
     module.check_size(fake_context("DiscreteGPU"), 1024, 1024)  # GPU memory is not host memory: not counted
-    monkeypatch.setattr(targets, "available_host_memory", lambda: 52 * 2**20)
+    host_memory(52 * 2**20)
     module.check_size(fake_context("CPU"), 1024, 1024)
 
 

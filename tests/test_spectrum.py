@@ -17,6 +17,7 @@ import pytest
 from wgpu_ocean.params import FoamParams, ParamError, SpectrumParams, apply_overrides, default_scene, param_specs
 from wgpu_ocean.passes.spectrum_fft import Foam, SpectrumFFT, expand_unrolled, live_blocks
 from wgpu_ocean.spectrum import SpectrumModel, band_edges, jacobian, surface_normals, tick
+from wgpu_ocean.spectrum.cascades import patch_lengths
 from wgpu_ocean.spectrum import bench as spectrum_bench
 from wgpu_ocean.spectrum import physics
 from wgpu_ocean.spectrum.readback import SpectrumReadback
@@ -94,20 +95,17 @@ def bilinear(model, grids, xz, level: int = 0) -> np.ndarray:
 # -- physics -----------------------------------------------------------------------------------
 
 
-def test_jonswap_fetch_laws_and_shape():
-    # Hasselmann et al. 1973: x = g F / U^2, alpha = 0.076 x^-0.22, omega_p = 22 (g / U) x^-0.33.
+def test_jonswap_shape_at_its_parameters():
+    """S(omega) is the JONSWAP form at the wind sea's (alpha, omega_p, gamma): written out here."""
     u, fetch = 12.0, 5e4
-    x = physics.GRAVITY * fetch / u**2
-    alpha, omega_p = physics.jonswap_parameters(u, fetch)
-    assert alpha == pytest.approx(0.076 * x**-0.22) and omega_p == pytest.approx(22.0 * physics.GRAVITY / u * x**-0.33)
-    w = np.linspace(0.3 * omega_p, 3.0 * omega_p, 20001)
+    sea = physics.wind_sea(u, fetch, 3.3)
+    w = np.linspace(0.3 * sea.omega_p, 3.0 * sea.omega_p, 20001)
     s = physics.jonswap(w, u, fetch, 3.3, depth=1e4)
-    assert w[np.argmax(s)] == pytest.approx(omega_p, rel=1e-3)
-    pm = physics.jonswap(np.array([omega_p]), u, fetch, 1.0, depth=1e4)
-    assert s.max() / pm[0] == pytest.approx(3.3, rel=1e-3), "gamma is the peak's enhancement over Pierson-Moskowitz"
-    # Fully developed: past the cap the fetch no longer changes the sea, and alpha is Phillips'.
-    assert physics.jonswap_parameters(u, 1e9) == physics.jonswap_parameters(u, 1e10)
-    assert physics.jonswap_parameters(u, 1e9)[0] == pytest.approx(physics.FULLY_DEVELOPED_ALPHA)
+    sigma = np.where(w <= sea.omega_p, 0.07, 0.09)
+    expected = (sea.alpha * 9.81**2 * w**-5 * np.exp(-1.25 * (sea.omega_p / w) ** 4)
+                * sea.gamma ** np.exp(-((w - sea.omega_p) ** 2) / (2 * sigma**2 * sea.omega_p**2)))
+    assert s == pytest.approx(expected, rel=1e-9)
+    assert w[np.argmax(s)] == pytest.approx(sea.omega_p, rel=1e-3)
     # Shallow water takes energy out (TMA): a 2 m deep sea is lower than the open ocean.
     shallow = physics.jonswap(w, u, fetch, 3.3, depth=2.0)
     assert np.all(shallow <= s) and shallow.sum() < 0.5 * s.sum()
@@ -162,7 +160,7 @@ def test_wavenumber_spectrum_keeps_the_variance(depth):
 def test_cascades_partition_the_wavenumbers_and_sum_to_the_total():
     params = spectrum(resolution=128, cascades=4)
     model = SpectrumModel(params)
-    edges = band_edges(params.patch_lengths, params.resolution)
+    edges = band_edges(patch_lengths(params), params.resolution)
     assert all(a < b for a, b in zip(edges, edges[1:]))
     for c in model.cascades:
         assert c.band == (edges[c.index], edges[c.index + 1]), "each band starts where the previous one ends"
@@ -173,7 +171,9 @@ def test_cascades_partition_the_wavenumbers_and_sum_to_the_total():
     per_cascade = [model.sea.band_variance(*c.band) for c in model.cascades]
     assert sum(per_cascade) == pytest.approx(total, rel=1e-6)
     discrete = sum(c.variance for c in model.cascades)
-    assert discrete == pytest.approx(total, rel=0.01), "the modes' S dk^2 sample the continuous spectrum"
+    assert discrete == pytest.approx(total, rel=0.05), "the modes' S dk^2 sample the continuous spectrum (a 128 lattice)"
+    realised = [float(np.sum(np.abs(c.h0) ** 2 + np.abs(c.h0_mirror) ** 2)) for c in model.cascades]
+    assert realised == pytest.approx(per_cascade, rel=1e-9), "each cascade holds its band's variance, at any seed"
 
 
 def test_significant_wave_height_of_the_generated_field():
@@ -332,6 +332,66 @@ def test_gpu_fields_match_the_twin(fft, n):
         assert np.all(error[3:] <= SLOPE_TOLERANCE), f"slopes and Jacobian terms at t={t}"
 
 
+def drawn_heights(fft, params, t: float) -> np.ndarray:
+    """The first cascade's height texture (N, N), [z texel, x texel], as the GPU drew it at ``t``."""
+    update(fft, params, t)
+    return read_level(fft, fft.displacement, 0)[0, :, :, 1]
+
+
+def travel_direction(before: np.ndarray, after: np.ndarray, dt: float, length: float) -> float:
+    """The energy-weighted mean direction of travel (degrees, 0 = +X, 90 = +Z) of a height field
+    drawn twice, ``dt`` apart, on a periodic patch of side ``length``.
+
+    A snapshot cannot tell k from -k (a real field's spectrum is symmetric); its time derivative
+    can. With H(k) = A e^{-i w t} + B e^{i w t}, A the wave travelling along +k and B the one along
+    -k, Im(conj(H) dH/dt) = -w (|A|^2 - |B|^2): the energy flux along +k over w, with the deep-water
+    w = sqrt(g k) (the cascades' patches are far shallower than the 1000 m depth). Summed over k
+    with the unit vectors k / |k|, it points the way the sea travels."""
+    n = before.shape[0]
+    spectrum_now = np.fft.fft2(0.5 * (before + after))
+    rate = np.fft.fft2(after - before) / dt
+    axis = 2.0 * math.pi * np.fft.fftfreq(n, d=length / n)
+    kx, kz = np.meshgrid(axis, axis)  # [z, x] as the texture
+    k = np.hypot(kx, kz)
+    k[0, 0] = 1.0  # the mean: no wave, and no flux below
+    flux = -np.imag(np.conj(spectrum_now) * rate) / np.sqrt(physics.GRAVITY * k)
+    return math.degrees(math.atan2(np.sum(flux * kz / k), np.sum(flux * kx / k)))
+
+
+# The wind sea (U10 = 10 m/s, peak wavelength about 57 m) on a 400 m patch of 64^2, the swell (10 s,
+# 156 m) on a 4000 m patch of 128^2: each patch holds its sea's peak with room to spare, one cascade.
+WIND_SEA = dict(cascades=1, patch_lengths=(400.0, 35.0, 5.0, 0.75), resolution=64, wind_speed=10.0, swell_height=0.0)
+SWELL_ONLY = dict(cascades=1, patch_lengths=(4000.0, 35.0, 5.0, 0.75), resolution=128, wind_speed=0.0,
+                  swell_height=2.0, swell_period=10.0, choppiness=0.0)
+
+
+@pytest.mark.parametrize("sea, key, degrees", [(WIND_SEA, "wind_direction", 30.0), (WIND_SEA, "wind_direction", -120.0),
+                                               (SWELL_ONLY, "swell_direction", 200.0)],
+                         ids=["wind 30", "wind -120", "swell 200"])
+def test_the_drawn_sea_travels_where_its_direction_says(fft, sea, key, degrees):
+    """The drawn heights' mean direction of travel is the wind's (or the swell's) direction: the
+    spreading is symmetric about it. Random amplitudes put the one-seed estimate within 1.7 degrees
+    (one standard deviation over 32 seeds, the wind sea; 0.5 the swell): the mean of two seeds is
+    held to 5. A degrees-for-radians slip moves these seas by 84 to 111 degrees."""
+    angles = []
+    for seed in (1, 2):
+        params = spectrum(**sea, seed=seed, **{key: degrees})
+        length = params.patch_lengths[0]
+        angles.append(travel_direction(drawn_heights(fft, params, 19.98), drawn_heights(fft, params, 20.02), 0.04, length))
+    mean = math.degrees(math.atan2(np.mean(np.sin(np.radians(angles))), np.mean(np.cos(np.radians(angles)))))
+    assert abs((mean - degrees + 180.0) % 360.0 - 180.0) < 5.0, angles
+
+
+def test_the_drawn_swell_has_the_significant_height_asked_for(fft):
+    """Hs = 4 sqrt(m0) of the swell's drawn heights is swell_height: m0 the heights' variance over
+    the periodic patch, averaged over 8 seeds and 2 times. The patch's modes sample the swell's
+    peak finely (their S dk^2 sum to its m0 within 1e-12), so what scatters is the random draw:
+    energies spread over about 230 modes' worth of Gaussian amplitudes, 7.8 % of m0 for one seed
+    at one time; over 64 seeds the 8-seed Hs has a standard deviation of 0.9 %: 3 % is asked."""
+    variances = [drawn_heights(fft, spectrum(**SWELL_ONLY, seed=seed), t).var() for seed in range(8) for t in (0.0, 250.0)]
+    assert 4.0 * math.sqrt(np.mean(variances)) == pytest.approx(SWELL_ONLY["swell_height"], rel=0.03)
+
+
 def test_mip_levels_are_block_means(fft):
     params = spectrum(resolution=64, cascades=2)
     update(fft, params, 3.0)
@@ -367,8 +427,8 @@ def test_every_mip_level_of_every_texture_is_the_mean_of_the_level_above(fft):
     # The foam has a mip chain of its own (spectrum_mips.wgsl's downsample_foam).
     resolution = 64
     params = spectrum(resolution=resolution, cascades=2, wind_speed=20.0, choppiness=1.5)
-    fft.record(encoder := fft.device.create_command_encoder(), params, 3.0,
-               foam=Foam.of(FoamParams(threshold=0.9), params.loop_period))
+    fft.update(params)
+    fft.record(encoder := fft.device.create_command_encoder(), params, 3.0, foam=Foam.of(FoamParams(), fft.model))
     fft.device.queue.submit([encoder.finish()])
     for texture in (fft.displacement, fft.derivatives, fft.foam):
         above = read_level(fft, texture, 0).astype(np.float32)

@@ -22,8 +22,10 @@ import numpy as np
 import pytest
 
 from wgpu_ocean.camera import forward_vector
-from wgpu_ocean.params import CameraParams, load_scene
-from wgpu_ocean.viewer import CameraController, ScriptError, load_script
+from wgpu_ocean.params import CameraParams, load_scene, param_specs
+from wgpu_ocean.viewer import CameraController, ScriptError, load_script, window
+from wgpu_ocean.viewer.controls import MAX_STEP
+from wgpu_ocean.viewer.panel import acts_on, label_of
 
 ROOT = Path(__file__).resolve().parents[1]
 TOLERANCE = 1  # 8-bit levels per channel between a viewer screenshot and render's image
@@ -78,7 +80,7 @@ def image(path):
 
 def rendered(display, tmp_path, width, height, *args):
     out = tmp_path / "render.png"
-    wgpu_ocean(display, "render", "--width", width, "--height", height, "--out", out, *args)
+    wgpu_ocean(display, "render", "--size", f"{width}x{height}", "--out", out, *args)
     return image(out)
 
 
@@ -120,8 +122,39 @@ def test_drag_and_scroll():
     assert controller.scroll(camera, 10).fov == 105.0
 
 
+def test_the_clock_steps_by_real_time_up_to_a_second_or_by_the_scripts_dt(monkeypatch):
+    """At 2 frames a second the camera still moves its speed a second: a frame's step is the time it
+    took up to MAX_STEP (1 s), not the 0.1 s that held it to a fifth (the _step of a bare Viewer)."""
+    assert MAX_STEP >= 0.5
+    ticks = iter([10.0, 10.5, 11.0, 11.5, 13.5])
+    monkeypatch.setattr(window.time, "perf_counter", lambda: next(ticks))
+    viewer = object.__new__(window.Viewer)
+    viewer.fixed_step, viewer.last_tick, viewer.clock = None, None, 0.0
+    assert [viewer._step() for _ in range(5)] == [0.0, 0.5, 0.5, 0.5, MAX_STEP]
+    assert viewer.clock == 1.5 + MAX_STEP
+    viewer.fixed_step, viewer.last_tick, viewer.clock = 0.05, None, 0.0
+    ticks = iter([0.0, 7.0, 9.0])
+    assert [viewer._step() for _ in range(3)] == [0.0, 0.05, 0.05]
+
+
+def test_the_panel_shows_what_acts_on_the_scene_labelled_from_the_docs():
+    gerstner, storm = load_scene("default"), load_scene("storm")
+    shown = {name: {s.key for s in param_specs(scene) if acts_on(s, scene)} for name, scene in
+             (("gerstner", gerstner), ("storm", storm))}
+    assert "waves.0.amplitude" in shown["gerstner"] and "water.bump_height" in shown["gerstner"]
+    assert not any(k.startswith("spectrum.") or k in ("foam.whitecaps", "foam.coverage") for k in shown["gerstner"])
+    assert "spectrum.wind_speed" in shown["storm"] and "foam.lifetime" in shown["storm"]
+    assert not any(k.startswith("waves.") or k.startswith("water.bounce") for k in shown["storm"])
+    assert {"sky.time_of_day", "foam.shore", "camera.fov"} <= shown["gerstner"] & shown["storm"]
+    docs = {s.key: s.doc for s in param_specs(storm)}
+    assert label_of("sky.time_of_day", docs["sky.time_of_day"]) == "time of day (hours)"
+    assert label_of("spectrum.wind_speed", docs["spectrum.wind_speed"]) == "wind speed (U10)"
+    assert label_of("water.soft_edge_depth", docs["water.soft_edge_depth"]) == "soft edge depth"
+
+
 @pytest.mark.parametrize("text, message", [
     ('[[events]]\nt = 0\ntype = "jump"', "type = 'jump' is not allowed"),
+    ('[[events]]\nt = 0\ntype = "scene"\nname = "stormy"', "events.0. .scene.: stormy: no such scene file"),
     ('[[events]]\nt = -1\ntype = "quit"', "t = -1 is not allowed"),
     ('[[events]]\nt = 0\ntype = "drag"\ndx = 3', "field 'dy' is missing"),
     ('[[events]]\nt = 0\ntype = "resize"\nwidth = 0\nheight = 5', "both > 0, or 0x0"),
@@ -194,6 +227,44 @@ events = [
     assert np.allclose(cams["run"].position, (0.0, 4.0, 70.0 - speed * 1.0 - speed * fast * 0.5))
     assert (cams["drag"].yaw, cams["drag"].pitch) == (-70.0, 10.0)
     assert cams["narrow"].fov == 15.0 and cams["wide"].fov == 105.0
+
+
+def test_a_script_without_dt_runs_on_real_time(display, tmp_path):
+    """No dt: each frame steps the clock by the time it took, so the key held from t = 0 to 1 moved the
+    camera its speed times the scene time that passed, at whatever frame rate lavapipe drew."""
+    saved = tmp_path / "walk.toml"
+    run_script(display, tmp_path, f"""
+events = [
+  {{ t = 0.0, type = "key_down", key = "w" }},
+  {{ t = 1.0, type = "key_up", key = "w" }},
+  {{ t = 1.0, type = "save_scene", path = "{saved}" }},
+  {{ t = 1.0, type = "quit" }},
+]
+""", "--size", "96x96", "--no-panel", *FAST)
+    scene = load_scene(saved)
+    assert 1.0 <= scene.time <= 1.0 + MAX_STEP
+    assert np.allclose(scene.camera.position, (0.0, 4.0, 70.0 - CameraController().speed * scene.time))
+
+
+def test_the_scene_picker_and_reset(display, tmp_path):
+    """The `scene` and `reset` events take the panel's picker and Reset: a shipped scene's frame is
+    render's, and Reset brings back the scene the viewer started with."""
+    shots = {name: tmp_path / f"{name}.png" for name in ("first", "calm", "reset")}
+    still = [*FAST, "--set", "water.animate=false"]
+    run_script(display, tmp_path, f"""
+dt = 0.05
+events = [
+  {{ t = 0.0, type = "screenshot", path = "{shots['first']}" }},
+  {{ t = 0.05, type = "scene", name = "calm" }},
+  {{ t = 0.05, type = "screenshot", path = "{shots['calm']}" }},
+  {{ t = 0.1, type = "reset" }},
+  {{ t = 0.1, type = "screenshot", path = "{shots['reset']}" }},
+  {{ t = 0.1, type = "quit" }},
+]
+""", "--size", "96x64", *still)
+    assert_same(image(shots["calm"]), rendered(display, tmp_path, 96, 64, "--scene", "calm"))
+    assert_same(image(shots["reset"]), image(shots["first"]))
+    assert np.abs(image(shots["calm"]) - image(shots["first"])).mean() > 3
 
 
 def test_set_changes_next_frame_and_saved_scene_reproduces(display, tmp_path):

@@ -9,19 +9,22 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import sys
-import tempfile
 import time
 from pathlib import Path
 
-from .arguments import (EXIT_USAGE, OneLineParser, UsageError, add_scene_arguments, at_least, positive_size,
-                        scene_from_args, window_size)
+from . import __version__
+from .arguments import (EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_USAGE, OneLineParser, Terminated, UsageError,
+                        add_scene_arguments, add_size_argument, at_least, ending, scene_from_args)
+from .extras import MissingExtra
 from .gpu import AdapterError
 from .io import check_output, write_png, write_text
 from .keyframes import Animation
-from .params import ParamError, override_keys
+from .params import ParamError, override_keys, scene_description, shipped_scenes
 
 MAX_ERROR_CHARS = 400  # an error is one readable line, whatever value it quotes
+TRACEBACK_ENV = "WGPU_OCEAN_TRACEBACK"
 
 
 def animation_from_args(args) -> Animation:
@@ -41,25 +44,34 @@ def cmd_render(args) -> int:
 
     wireframe = {part.strip() for part in args.wireframe.split(",") if part.strip()} if args.wireframe else set()
     check_modes(args.view, wireframe)
-    renderer = Renderer(args.width, args.height, adapter=args.adapter)
+    width, height = args.size
+    start = time.perf_counter()
+    renderer = Renderer(width, height, adapter=args.adapter)
     renderer.view_mode, renderer.wireframe = args.view, wireframe
     print(f"adapter: {renderer.ctx.description}")
+    built = time.perf_counter()
     image = renderer.render(scene)
-    # The first frame pays for one-off work (pipelines, assets, the sky cube); time a second one.
+    first = time.perf_counter()
+    print(f"start-up: {first - start:.2f} s (renderer {built - start:.2f} s, first frame {first - built:.2f} s: "
+          "pipelines, assets, the sky cube)")
+    made = renderer.stats  # the frame written: every pass it needed drew in it
+    # The first frame pays for one-off work (pipelines, assets, the sky cube); time a second one,
+    # reported apart: a still frame again, whose passes mostly kept what the first drew.
     start = time.perf_counter()
-    image = renderer.render(scene)
+    renderer.render(scene)
     frame_ms = (time.perf_counter() - start) * 1000.0
+    timed = renderer.stats
     write_png(args.out, image[..., :3], "--out")
-    stats = renderer.stats
-    kept = f"; kept: {', '.join(stats.kept)}" if stats.kept else ""
-    print(f"frame: {frame_ms:.1f} ms ({args.width}x{args.height}, passes: {', '.join(stats.passes)}{kept})")
+    again = f"; kept: {', '.join(timed.kept)}" if timed.kept else ""
+    print(f"frame: {frame_ms:.1f} ms ({width}x{height}, drawn: {', '.join(made.passes)}; "
+          f"the timed frame again: {', '.join(timed.passes)}{again})")
     print(f"wrote {args.out}")
     if args.stats:
-        # The timed frame is the second, a still one: the passes whose targets held it already
-        # (the sky cube, and with nothing moving the objects' passes) drew only in the first.
-        report = {"adapter": renderer.ctx.description, "width": args.width, "height": args.height,
-                  "view": args.view, "passes": stats.passes, "kept": stats.kept, "timing": stats.timing,
-                  "pass_ms": stats.pass_ms, "frame_cpu_ms": frame_ms}
+        report = {"adapter": renderer.ctx.description, "width": width, "height": height,
+                  "view": args.view, "passes": made.passes, "kept": made.kept, "timing": made.timing,
+                  "pass_ms": made.pass_ms, "frame_cpu_ms": made.cpu_ms,
+                  "timed_frame": {"passes": timed.passes, "kept": timed.kept, "pass_ms": timed.pass_ms,
+                                  "frame_cpu_ms": frame_ms}}
         write_text(args.stats, json.dumps(report, indent=2) + "\n", "--stats", ".json")
         print(f"wrote {args.stats}")
     return 0
@@ -73,9 +85,7 @@ def cmd_view(args) -> int:
         check_output(args.screenshot, "--screenshot", ".png")
     from . import viewer
 
-    missing = viewer.missing_modules()
-    if missing:
-        raise UsageError(f"view needs {' and '.join(missing)}: pip install 'wgpu-ocean[viewer]'")
+    viewer.require_modules()
     no_window = viewer.window_system_error()
     if no_window:
         raise UsageError(f"view: {no_window}")
@@ -107,16 +117,24 @@ def cmd_sweep(args) -> int:
     return sweep.run(args, animation_from_args(args))
 
 
+def cmd_scenes(args) -> int:
+    scenes = shipped_scenes()
+    width = max(map(len, scenes))
+    for name, path in scenes.items():
+        print(f"{name:<{width}}  {scene_description(path)}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(prog="wgpu-ocean", description="Real-time ocean renderer on wgpu.")
+    parser.add_argument("--version", action="version", version=f"wgpu-ocean {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     render = sub.add_parser("render", help="render one frame to a PNG")
     add_scene_arguments(render)
-    render.add_argument("--width", type=positive_size, default=1024)
-    render.add_argument("--height", type=positive_size, default=1024)
-    render.add_argument("--out", type=Path, default=Path("ocean.png"), help="PNG to write (default ocean.png)")
+    add_size_argument(render)
+    render.add_argument("--out", type=Path, default=Path("ocean.png"), help="PNG to write")
     render.add_argument("--view", default="final",
-                        help="final (default), or a debug view: reflection, refraction (the local targets), "
+                        help="final, or a debug view: reflection, refraction (the local targets), "
                              "depth (the depth pre-pass), normals, fresnel, alpha (the water's soft edges), "
                              "foam (whitecaps and shoreline foam)")
     render.add_argument("--wireframe", default="", metavar="PARTS",
@@ -126,8 +144,7 @@ def build_parser() -> argparse.ArgumentParser:
     render.set_defaults(run=cmd_render)
     view = sub.add_parser("view", help="open the interactive viewer window")
     add_scene_arguments(view)
-    view.add_argument("--size", type=window_size, default=(1024, 1024), metavar="WxH",
-                      help="window size in pixels (default 1024x1024)")
+    add_size_argument(view, what="window size in pixels")
     view.add_argument("--frames", type=at_least(1), metavar="N", help="draw N frames, then exit")
     view.add_argument("--screenshot", type=Path, metavar="PATH.png",
                       help="with --frames: save the last frame's 3-D image (no panel) as PNG")
@@ -151,23 +168,9 @@ def build_parser() -> argparse.ArgumentParser:
     add_scene_arguments(sweep_parser)
     sweep.add_arguments(sweep_parser)
     sweep_parser.set_defaults(run=cmd_sweep)
+    scenes_parser = sub.add_parser("scenes", help="list the shipped scenes (--scene NAME), one line each")
+    scenes_parser.set_defaults(run=cmd_scenes)
     return parser
-
-
-def private_runtime_dir() -> None:
-    """Give the process an XDG_RUNTIME_DIR where it has none that works: the Vulkan loader and
-    lavapipe's window-system code print "XDG_RUNTIME_DIR is invalid" several times on every
-    start otherwise, which breaks the promise of one line per error (scripts/setup.sh does the
-    same for the tests)."""
-    current = os.environ.get("XDG_RUNTIME_DIR")
-    if current and os.path.isdir(current) and os.access(current, os.W_OK | os.X_OK):
-        return
-    folder = Path(tempfile.gettempdir()) / f"wgpu-ocean-runtime-{os.getuid() if hasattr(os, 'getuid') else 0}"
-    try:
-        folder.mkdir(mode=0o700, exist_ok=True)
-    except OSError:
-        return  # nowhere to make one: the warnings are all that is lost
-    os.environ["XDG_RUNTIME_DIR"] = str(folder)
 
 
 def one_line(error: Exception) -> str:
@@ -175,15 +178,40 @@ def one_line(error: Exception) -> str:
     return text if len(text) <= MAX_ERROR_CHARS else text[:MAX_ERROR_CHARS - 3] + "..."
 
 
+def _terminate(signum, frame):
+    raise Terminated
+
+
 def main(argv: list[str] | None = None) -> int:
-    private_runtime_dir()
+    """Run a command. Whatever goes wrong ends in one line on stderr, never a traceback: bad input or
+    a result file that cannot be written (a disk that fills, a folder made read-only during the
+    work: status 2), any other failure of the machine (1), a Ctrl-C or SIGTERM (130).
+    WGPU_OCEAN_TRACEBACK=1 lets an unexpected error's traceback through, for a bug report."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    previous = {signum: signal.getsignal(signum) for signum in (signal.SIGINT, signal.SIGTERM)}
+    signal.signal(signal.SIGTERM, _terminate)
     try:
         return args.run(args)
-    except (ParamError, AdapterError, UsageError, ValueError) as error:
+    except (ParamError, AdapterError, UsageError, ValueError, MissingExtra) as error:
         print(f"wgpu-ocean: error: {one_line(error)}", file=sys.stderr)
         return EXIT_USAGE
+    except OSError as error:
+        print(f"wgpu-ocean: error: {one_line(error)}", file=sys.stderr)
+        return EXIT_FAILURE
+    except (KeyboardInterrupt, Terminated):
+        ending()
+        print("wgpu-ocean: interrupted: nothing written (any earlier file is as it was)", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except Exception as error:
+        if os.environ.get(TRACEBACK_ENV):
+            raise
+        print(f"wgpu-ocean: internal error: {type(error).__name__}: {one_line(error)} "
+              f"(set {TRACEBACK_ENV}=1 for the traceback)", file=sys.stderr)
+        return EXIT_FAILURE
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
 
 
 if __name__ == "__main__":

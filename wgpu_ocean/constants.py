@@ -14,6 +14,8 @@ MAX_WAVES = 4
 # Beyond this distance along a view ray the per-pixel solve searches nothing (ray_surface.wgsl):
 # float32 positions there are coarser than the waves.
 RAY_FAR = 1.0e7
+# m/s^2: the spectrum's dispersion, the floating objects' buoyancy, the steepest swell allowed.
+GRAVITY = 9.81
 # Invocations per workgroup of the one-point-per-invocation compute shaders (the read-back).
 WORKGROUP_SIZE = 64
 

@@ -1,5 +1,6 @@
-"""Rewrite the README's generated sections (parameters, passes, layers, views) from the code:
-``python -m wgpu_ocean.docs`` (tests/test_readme.py checks they are current)."""
+"""Rewrite the documentation's generated sections (parameters, passes, layers, views) from the code:
+``python -m wgpu_ocean.docs`` (tests/test_readme.py checks they are current). Each section sits
+between ``<!-- NAME:begin -->`` and ``<!-- NAME:end -->`` in the file of docs/ whose text it belongs to."""
 
 from __future__ import annotations
 
@@ -11,20 +12,28 @@ from . import views
 from .params import params_markdown
 from .passes import layers_markdown, passes_markdown
 
-SECTIONS = {"params": params_markdown, "passes": passes_markdown, "layers": layers_markdown, "views": views.markdown}
+# name -> (the file holding it, relative to the repository root, the function that writes it)
+SECTIONS = {
+    "params": ("docs/parameters.md", params_markdown),
+    "passes": ("docs/architecture.md", passes_markdown),
+    "layers": ("docs/architecture.md", layers_markdown),
+    "views": ("docs/architecture.md", views.markdown),
+}
 
 
-def rewrite(text: str) -> str:
-    for name, make in SECTIONS.items():
+def rewrite(text: str, names) -> str:
+    for name in names:
+        make = SECTIONS[name][1]
         text = re.sub(rf"(<!-- {name}:begin -->\n).*?(<!-- {name}:end -->)",
                       lambda m, make=make: m.group(1) + make() + m.group(2), text, flags=re.S)
     return text
 
 
-def main(readme: str = "README.md") -> int:
-    path = Path(readme)
-    path.write_text(rewrite(path.read_text()))
-    print(f"rewrote the generated sections of {path}")
+def main(root: str = ".") -> int:
+    for file in dict.fromkeys(file for file, _ in SECTIONS.values()):
+        path = Path(root) / file
+        path.write_text(rewrite(path.read_text(), [name for name, (f, _) in SECTIONS.items() if f == file]))
+        print(f"rewrote the generated sections of {path}")
     return 0
 
 

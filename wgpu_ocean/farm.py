@@ -3,7 +3,7 @@
 A job is a resolved scene (no keyframes left: keyframes.Animation.scene_at); its result is the
 frame as PNG bytes (io.png_bytes), small enough to send back to the client, which writes or
 encodes them; so workers need no shared file system. Each process keeps one Renderer per adapter
-choice (``_RENDERERS``) and resizes it, so a worker creates its device, pipelines and assets once
+choice (``renderer.shared_renderer``) and resizes it, so a worker creates its device, pipelines and assets once
 for all its frames. A frame is a pure function of its scene, so any worker, in any order, gives
 the bytes a serial render gives (on the same adapter and driver).
 
@@ -17,9 +17,12 @@ from __future__ import annotations
 import contextlib
 import itertools
 import logging
+import signal
 import uuid
 from collections.abc import Iterable, Iterator
 
+from .arguments import Terminated
+from .extras import require
 from .io import png_bytes
 from .params import Scene
 
@@ -27,18 +30,11 @@ RETRIES = 2
 IN_FLIGHT_PER_THREAD = 3
 CONNECT_TIMEOUT_S = 10
 
-_RENDERERS: dict = {}  # adapter choice -> Renderer, one per process (a Dask worker is a process)
-
-
 def render_png(scene: Scene, width: int, height: int, adapter: str | None) -> bytes:
-    """One frame as PNG bytes, on this process's Renderer (created on first use)."""
-    renderer = _RENDERERS.get(adapter)
-    if renderer is None:
-        from .renderer import Renderer
+    """One frame as PNG bytes, on this process's Renderer (renderer.shared_renderer)."""
+    from .renderer import shared_renderer
 
-        renderer = _RENDERERS[adapter] = Renderer(width, height, adapter=adapter)
-    renderer.resize(width, height)
-    return png_bytes(renderer.render(scene)[..., :3])
+    return png_bytes(shared_renderer(width, height, adapter).render(scene)[..., :3])
 
 
 class FarmError(ValueError):
@@ -65,23 +61,39 @@ class Farm:
 
     def __enter__(self) -> Farm:
         if self.client is None and (self.workers or self.scheduler):
-            from distributed import Client, LocalCluster
-
+            distributed = require("distributed", "distributed")
             try:
                 if self.scheduler:
-                    self.client = self._stack.enter_context(Client(self.scheduler, timeout=CONNECT_TIMEOUT_S))
+                    self.client = self._stack.enter_context(distributed.Client(self.scheduler, timeout=CONNECT_TIMEOUT_S))
                 else:
-                    # One thread a worker: a Renderer is used by one frame at a time. No dashboard: no port to claim.
-                    cluster = self._stack.enter_context(LocalCluster(
-                        n_workers=self.workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                        silence_logs=logging.ERROR))
-                    self.client = self._stack.enter_context(Client(cluster))
+                    # The workers start with SIGINT ignored (a process keeps that through exec): a
+                    # Ctrl-C at the terminal reaches the whole process group, and each worker would
+                    # print its traceback; this process alone stops and closes the cluster.
+                    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+                    try:
+                        # One thread a worker: a Renderer is used by one frame at a time. The dashboard on
+                        # a free port (":0"): Dask's own 8787 may be taken, and it would warn so on stderr.
+                        cluster = self._stack.enter_context(distributed.LocalCluster(
+                            n_workers=self.workers, threads_per_worker=1, processes=True, dashboard_address=":0",
+                            silence_logs=logging.ERROR))
+                    finally:
+                        signal.signal(signal.SIGINT, previous)
+                    self.client = self._stack.enter_context(distributed.Client(cluster))
             except (OSError, TimeoutError) as e:
                 self._stack.close()
                 raise FarmError(f"cannot render {self.description}: {e}") from None
         return self
 
-    def __exit__(self, *exc) -> None:
+    @property
+    def dashboard(self) -> str | None:
+        """The Dask dashboard's address, when frames render on a cluster that has one."""
+        return getattr(self.client, "dashboard_link", None) if self.client is not None else None
+
+    def __exit__(self, kind, error, trace) -> None:
+        if kind is not None and issubclass(kind, (KeyboardInterrupt, Terminated)):
+            # Interrupted (Ctrl-C, SIGTERM): the cluster is closed with frames still running, and its loggers
+            # would report each stopped task; the one line about the interruption says it all.
+            logging.getLogger("distributed").setLevel(logging.CRITICAL)
         self._stack.close()
 
     def render(self, jobs: Iterable[tuple[int, Scene]], width: int, height: int,

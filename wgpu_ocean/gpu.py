@@ -1,14 +1,19 @@
 """Adapter and device choice: the one place that knows which GPU we run on and what it offers.
 
 The best adapter is the one a user would pick: a discrete GPU, then an integrated one, then
-anything else, with software Vulkan (Mesa lavapipe) last, and native backends (Vulkan, Metal,
-D3D12) before OpenGL. ``--adapter gpu|cpu`` or ``WGPU_OCEAN_ADAPTER`` forces a kind.
+anything else, with software Vulkan (Mesa lavapipe) last. Only native backends (Vulkan, Metal,
+D3D12) are taken: wgpu's OpenGL backend cannot translate the renderer's shaders (a textureLoad
+from a depth texture has no GLSL form), and where the Vulkan driver is missing it is all that is
+left, so taking it meant a pipeline error many lines long instead of the hint to install one.
+``--adapter gpu|cpu`` or ``WGPU_OCEAN_ADAPTER`` forces a kind.
 """
 
 from __future__ import annotations
 
 import os
+import tempfile
 from dataclasses import dataclass
+from pathlib import Path
 
 import wgpu
 
@@ -24,7 +29,7 @@ OPTIONAL_FEATURES = (
 )
 
 _TYPE_RANK = {"DiscreteGPU": 0, "IntegratedGPU": 1, "VirtualGPU": 2, "Unknown": 3, "CPU": 4}
-_BACKEND_RANK = {"Vulkan": 0, "Metal": 0, "D3D12": 0, "OpenGL": 1}
+NATIVE_BACKENDS = ("Vulkan", "Metal", "D3D12")
 
 INSTALL_HINT = (
     "install a Vulkan driver; without a GPU use Mesa's software one: "
@@ -62,22 +67,39 @@ def choose_adapter(preference: str | None = None):
         raise AdapterError(
             f"adapter preference {preference!r} is not allowed: choose one of {', '.join(ADAPTER_CHOICES)}"
         )
-    adapters = list(wgpu.gpu.enumerate_adapters_sync())
+    found = list(wgpu.gpu.enumerate_adapters_sync())
+    adapters = [a for a in found if a.info["backend_type"] in NATIVE_BACKENDS]
     if not adapters:
-        raise AdapterError(f"no WebGPU adapter found: {INSTALL_HINT}")
+        only = f" (only {', '.join(sorted({a.info['backend_type'] for a in found}))}, which cannot run the renderer's shaders)" if found else ""
+        raise AdapterError(f"no Vulkan, Metal or D3D12 adapter found{only}: {INSTALL_HINT}")
     if preference == "gpu":
         adapters = [a for a in adapters if not _is_cpu(a)]
     elif preference == "cpu":
         adapters = [a for a in adapters if _is_cpu(a)]
     if not adapters:
         raise AdapterError(f"no {preference.upper()} adapter found (use --adapter auto to take any); {INSTALL_HINT}")
-    adapters.sort(
-        key=lambda a: (_TYPE_RANK.get(a.info["adapter_type"], 3), _BACKEND_RANK.get(a.info["backend_type"], 2))
-    )
+    adapters.sort(key=lambda a: _TYPE_RANK.get(a.info["adapter_type"], 3))
     return adapters[0]
 
 
+def private_runtime_dir() -> None:
+    """Give the process an XDG_RUNTIME_DIR where it has none that works: the Vulkan loader and
+    lavapipe's window-system code print "XDG_RUNTIME_DIR is invalid" several times on every
+    start otherwise: noise in library use, and more than the one line an error gets in the CLI
+    (scripts/setup.sh does the same for the tests). Called before the first adapter is asked for."""
+    current = os.environ.get("XDG_RUNTIME_DIR")
+    if current and os.path.isdir(current) and os.access(current, os.W_OK | os.X_OK):
+        return
+    folder = Path(tempfile.gettempdir()) / f"wgpu-ocean-runtime-{os.getuid() if hasattr(os, 'getuid') else 0}"
+    try:
+        folder.mkdir(mode=0o700, exist_ok=True)
+    except OSError:
+        return  # nowhere to make one: the warnings are all that is lost
+    os.environ["XDG_RUNTIME_DIR"] = str(folder)
+
+
 def create_context(preference: str | None = None) -> GpuContext:
+    private_runtime_dir()
     adapter = choose_adapter(preference)
     features = [f for f in OPTIONAL_FEATURES if f in adapter.features]
     device = adapter.request_device_sync(required_features=features, label="wgpu-ocean")

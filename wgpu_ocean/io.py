@@ -10,11 +10,15 @@ Every file the CLI, the viewer and the bench write goes through here:
 * :func:`check_output` runs before any rendering: the name has the right suffix, its folder exists
   and is writable, and the name is not a folder or a device (``/dev/full``), so a bad ``--out`` is
   found before minutes of work, not after.
-* :func:`write_bytes` and the helpers on top of it write to a temporary file in the same folder and
-  move it over the target with ``os.replace``: a failed write (a full disk, an interrupt) leaves no
-  half-written file and an existing one untouched. The new file gets the mode any other tool
-  would give it: an existing file's mode when overwriting, else 0666 less the umask (a temporary
-  file alone would be 0600).
+* :func:`write_bytes` and the helpers on top of it write to a temporary file in the same folder,
+  read it back, and move it over the target with ``os.replace`` only if it holds what was meant:
+  a failed write (a full disk, an interrupt) leaves no half-written file and an existing one
+  untouched. The new file gets the mode any other tool would give it: an existing file's mode
+  when overwriting, else 0666 less the umask (a temporary file alone would be 0600).
+* Temporary files are named ``.<name>.<pid>.<random>.tmp`` (:func:`temporary_beside`): what a
+  killed process (SIGKILL, a power cut) leaves is removed by the next one to write in that folder.
+* Names are checked against the file system's own limit (``NAME_MAX``, less what the temporary
+  name adds), so a too-long name fails in the check, not after the work.
 
 Failures are :class:`InputError` and :class:`OutputError`, whose str is one line naming the file
 and the reason.
@@ -22,7 +26,10 @@ and the reason.
 
 from __future__ import annotations
 
+import contextlib
+import errno
 import os
+import re
 import stat
 import sys
 import tempfile
@@ -35,6 +42,12 @@ else:
 
 NEW_FILE_MODE = 0o666  # before the umask, as open(..., "w") creates files
 MAX_INPUT_BYTES = 16 * 2**20  # a scene or script file; the default scene is 3 KB
+# What a temporary name adds to its target's: ".", ".", the pid (pid_max is at most 2^22, 7
+# digits) and mkstemp's "." + 8 random characters + ".tmp".
+TEMPORARY_SUFFIX = ".tmp"
+TEMPORARY_EXTRA = len("..") + 7 + len(".abcdefgh") + len(TEMPORARY_SUFFIX)
+_TEMPORARY = re.compile(r"^\..+\.(\d+)\.[a-z0-9_]{8}\.tmp$")
+_SWEPT: set[str] = set()  # folders whose stale temporaries this process has removed
 
 
 class InputError(ValueError):
@@ -74,6 +87,15 @@ def parse_toml(text: str) -> dict:
         raise InputError(f"invalid TOML: {e}") from e
     except RecursionError:
         raise InputError("invalid TOML: nested too deeply") from None
+    except ValueError:  # Python's own limit on the digits of an int (4300 by default)
+        limit = sys.get_int_max_str_digits()
+        found = re.search(rf"\d{{{limit + 1},}}", text)
+        where = ""
+        if found:
+            start = text.rfind("\n", 0, found.start()) + 1
+            key = text[start:found.start()].partition("=")[0].strip()
+            where = f" at line {text.count(chr(10), 0, found.start()) + 1}" + (f" ({key})" if key else "")
+        raise InputError(f"invalid TOML{where}: a number of more than {limit} digits: allowed at most {limit}") from None
 
 
 def read_toml(path: str | os.PathLike, what: str, error: type[Exception] = InputError) -> dict:
@@ -94,6 +116,7 @@ def check_output(path: str | os.PathLike, option: str, suffix: str) -> Path:
     path = Path(os.path.abspath(path))
     if path.suffix.lower() != suffix:
         raise OutputError(f"{option} {path} is not allowed: the file name must end in {suffix}")
+    check_name_length(path, option)
     if path.is_dir():
         raise OutputError(f"{option} {path} is a folder: name a {suffix} file to write")
     if path.exists() and not path.is_file():
@@ -103,6 +126,21 @@ def check_output(path: str | os.PathLike, option: str, suffix: str) -> Path:
     if not os.access(path.parent, os.W_OK | os.X_OK):
         raise OutputError(f"{option} {path}: folder {path.parent} is not writable")
     return path
+
+
+def check_name_length(path: Path, option: str) -> None:
+    """An OutputError if ``path``'s name (with its temporary's additions) is longer than its file system allows."""
+    try:
+        name_max = os.pathconf(path.parent, "PC_NAME_MAX")
+        path_max = os.pathconf(path.parent, "PC_PATH_MAX")
+    except (OSError, ValueError):
+        name_max, path_max = 255, 4096  # what POSIX systems have where they cannot say
+    name, whole = len(os.fsencode(path.name)), len(os.fsencode(str(path)))
+    if name + TEMPORARY_EXTRA > name_max:
+        raise OutputError(f"{option} {path.name[:40]}...: the name is {name} bytes long: allowed up to "
+                          f"{name_max - TEMPORARY_EXTRA} bytes here ({name_max} less {TEMPORARY_EXTRA} for its temporary file)")
+    if whole + TEMPORARY_EXTRA > path_max:
+        raise OutputError(f"{option}: the path is {whole} bytes long: allowed up to {path_max - TEMPORARY_EXTRA} bytes here")
 
 
 def _current_umask() -> int:
@@ -125,14 +163,53 @@ def move_into_place(temporary: str | os.PathLike, path: Path) -> None:
     os.replace(temporary, path)
 
 
+def _running(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:
+        return True  # another user's process: there, but not ours to signal
+    return True
+
+
+def remove_stale_temporaries(folder: Path) -> None:
+    """Remove the temporary files of ``folder`` (as :func:`temporary_beside` names them) whose
+    process no longer runs; once per folder and process (a PNG sequence writes thousands)."""
+    key = os.path.abspath(folder)
+    if key in _SWEPT:
+        return
+    _SWEPT.add(key)
+    with contextlib.suppress(OSError), os.scandir(folder) as entries:
+        for entry in entries:
+            match = _TEMPORARY.match(entry.name)
+            if match and int(match.group(1)) != os.getpid() and not _running(int(match.group(1))):
+                with contextlib.suppress(OSError):
+                    os.unlink(entry.path)
+
+
+def temporary_beside(path: Path) -> tuple[int, str]:
+    """(fd, name) of a new temporary file in ``path``'s folder, named after ``path`` and this process."""
+    remove_stale_temporaries(path.parent)
+    return tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=TEMPORARY_SUFFIX, dir=path.parent)
+
+
+def read_back(name: str | os.PathLike, data: bytes) -> None:
+    """An OSError unless the file ``name`` holds exactly ``data`` (a short or lost write shows here)."""
+    with open(name, "rb") as f:
+        if f.read(len(data) + 1) != data:
+            raise OSError(errno.EIO, "the written file does not read back as written")
+
+
 def write_atomic(path: Path, data: bytes) -> None:
     """``data`` at ``path``: either all of it or, if writing fails (OSError), the file as it was."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    fd, tmp = temporary_beside(path)
     try:
         with os.fdopen(fd, "wb") as f:
             f.write(data)
             f.flush()
             os.fsync(f.fileno())  # a full disk may only show here
+        read_back(tmp, data)
         move_into_place(tmp, path)
     finally:
         if os.path.exists(tmp):

@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from .params import KEYFRAMES, ParamError, Scene, keyframe_motion, set_params
+from .params import KEYFRAMES, ParamError, Scene, keyframe_motion, set_in_place, set_params
 
 CATMULL_ROM_ALPHA = 0.5  # centripetal: knot spacing grows with the square root of the distance
 FULL_TURN = 360.0
@@ -182,11 +182,26 @@ class Animation:
                 raise ParamError(f"{option} {key}: the scene's keyframes animate {key}: allowed only keys "
                                  "no keyframe names (change the keyframes instead)")
 
+    def _values_at(self, t: float, values: dict | None) -> dict:
+        return {**{track.key: track(t) for track in self.tracks}, **(values or {}), "time": t}
+
+    def _at(self, t: float, error: ParamError) -> ParamError:
+        return ParamError(f"{KEYFRAMES} at t = {t:g}: {error}" if self.tracks else str(error))
+
     def scene_at(self, t: float, values: dict | None = None) -> Scene:
         """The scene at time ``t`` (its ``time`` set to t) with every keyframed parameter resolved and
         ``values`` (keys no keyframe names) set; validated."""
-        resolved = {track.key: track(t) for track in self.tracks}
         try:
-            return set_params(self.scene, {**resolved, **(values or {}), "time": t})
+            return set_params(self.scene, self._values_at(t, values))
         except ParamError as e:
-            raise ParamError(f"{KEYFRAMES} at t = {t:g}: {e}" if self.tracks else str(e)) from None
+            raise self._at(t, e) from None
+
+    def check(self, times) -> None:
+        """The ParamError ``scene_at`` would raise at the first of ``times`` whose scene is not valid,
+        found on one scratch scene: only what the keyframes change is checked again each time."""
+        scratch = copy.deepcopy(self.scene)
+        for t in times:
+            try:
+                set_in_place(scratch, self._values_at(t, None))
+            except ParamError as e:
+                raise self._at(t, e) from None

@@ -22,7 +22,7 @@ import numpy as np
 
 from . import assets
 from .floating import float_pose
-from .obj import ObjError, read_obj
+from .obj import ObjError, mesh_type, read_obj
 from .params import ParamError
 from .vertex_order import grid_stride
 
@@ -244,25 +244,30 @@ def obj_key(path: str, mirrored: bool, where: str) -> tuple:
     try:
         info = os.stat(path)
     except OSError as e:
-        raise ParamError(f"{where} = {path!r}: cannot read OBJ file: {e.strerror or e}") from e
+        raise ParamError(f"{where} = {path!r}: cannot read mesh file: {e.strerror or e}") from e
     if not stat.S_ISREG(info.st_mode):
-        raise ParamError(f"{where} = {path!r}: not a regular file: allowed an OBJ file")
+        raise ParamError(f"{where} = {path!r}: not a regular file: allowed a mesh file (OBJ, glTF)")
     if info.st_size > MAX_OBJ_BYTES:
         raise ParamError(f"{where} = {path!r}: {info.st_size:,} bytes is too large: allowed up to {MAX_OBJ_BYTES:,}")
     return (OBJ_KEY, path, info.st_mtime_ns, info.st_size, mirrored)
 
 
 def load_obj(path: str, where: str = "object") -> Geometry:
-    """Triangles and normals of an OBJ file (obj.py: trimesh); a missing or malformed file is a one-line ParamError."""
+    """Triangles and normals of a mesh file (OBJ or glTF, obj.py: trimesh); a missing or malformed file is a
+    one-line ParamError."""
+    try:
+        file_type = mesh_type(path)
+    except ObjError as e:
+        raise ParamError(f"{where} = {path!r}: {e}") from e
     try:
         with open(path, "rb") as f:
             data = f.read(MAX_OBJ_BYTES + 1)
     except OSError as e:
-        raise ParamError(f"{where} = {path!r}: cannot read OBJ file: {e.strerror or e}") from e
+        raise ParamError(f"{where} = {path!r}: cannot read mesh file: {e.strerror or e}") from e
     try:
-        positions, normals, triangles = read_obj(data)
+        positions, normals, triangles = read_obj(data, file_type, os.path.dirname(path))
     except ObjError as e:
-        raise ParamError(f"{where} = {path!r}: malformed OBJ file ({e})") from e
+        raise ParamError(f"{where} = {path!r}: malformed {file_type.upper()} file ({e})") from e
     indices = triangles.astype(np.uint32).ravel()
     return Geometry(positions, normals, indices, (float(positions[:, 1].min()), float(positions[:, 1].max())),
                     *single_tile(indices, positions))

@@ -1,4 +1,5 @@
-"""Wavefront OBJ meshes: read by trimesh, then checked for what trimesh lets through.
+"""Mesh files (Wavefront OBJ, glTF 2.0 as .glb or .gltf): read by trimesh (the meshes extra), then
+checked for what trimesh lets through.
 
 trimesh parses the file (polygons, ``v/vt/vn`` corners, relative indices, any text encoding through
 charset-normalizer) and gives the vertex normals: the file's own where it has them, else the
@@ -8,15 +9,19 @@ back to a loop that is quadratic in the mesh size, hence the declared dependency
 What trimesh accepts silently and the renderer must not: a face index 0 (OBJ counts from 1, or back
 from -1; trimesh reads 0 as the last vertex and drops a corner), coordinates that overflow float32
 (the GPU's type: they would draw as infinities), and a file without triangles. Each is an
-:class:`ObjError`, one line.
+:class:`ObjError`, one line. A glTF file's scene is flattened into one mesh, its nodes' transforms
+applied (glTF is +Y up, as the renderer); a ``.gltf`` reads its buffers from beside it.
 """
 
 from __future__ import annotations
 
 import io
+import os
 import re
 
 import numpy as np
+
+from .extras import require
 
 FLOAT32_MAX = float(np.finfo(np.float32).max)
 # A face line holding a corner index (vertex, texture or normal) written as 0.
@@ -27,16 +32,30 @@ class ObjError(ValueError):
     """A malformed OBJ file; its str is one line."""
 
 
-def read_obj(data: bytes) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(positions (n, 3) float64, unit vertex normals (n, 3) float64, triangles (m, 3) int64) of an OBJ file."""
-    import trimesh
+# File name ending -> trimesh's file type.
+MESH_TYPES = {".obj": "obj", ".glb": "glb", ".gltf": "gltf"}
 
-    zero = _ZERO_INDEX.search(data)
+
+def mesh_type(path: str) -> str:
+    """trimesh's file type for a mesh file, or an ObjError naming the endings allowed."""
+    suffix = os.path.splitext(path)[1].lower()
+    if suffix not in MESH_TYPES:
+        raise ObjError(f"{suffix or 'no ending'} is not a mesh file type: allowed {', '.join(MESH_TYPES)}")
+    return MESH_TYPES[suffix]
+
+
+def read_obj(data: bytes, file_type: str = "obj", folder: str | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(positions (n, 3) float64, unit vertex normals (n, 3) float64, triangles (m, 3) int64) of a mesh
+    file's bytes; ``folder``: where a .gltf's buffers are."""
+    trimesh = require("meshes", "trimesh", "scipy")
+
+    zero = _ZERO_INDEX.search(data) if file_type == "obj" else None
     if zero:
         line = data.count(b"\n", 0, zero.start()) + 1
         raise ObjError(f"line {line}: a face index 0 is not allowed (OBJ counts from 1, or back from -1)")
+    resolver = trimesh.resolvers.FilePathResolver(folder) if folder and file_type == "gltf" else None
     try:
-        mesh = trimesh.load(io.BytesIO(data), file_type="obj", force="mesh", process=False)
+        mesh = trimesh.load(io.BytesIO(data), file_type=file_type, force="mesh", process=False, resolver=resolver)
     except Exception as error:  # trimesh raises whatever its parser meets on a broken file
         raise ObjError(f"{type(error).__name__}: {error}") from error
     positions = np.asarray(getattr(mesh, "vertices", np.zeros((0, 3))), dtype=np.float64)

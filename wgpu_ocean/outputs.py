@@ -5,25 +5,31 @@ file equals ``render``'s file byte for byte). A sequence is named by a printf pa
 (``frames/%05d.png``); each frame is written to a temporary file beside it and renamed, so a frame
 file is either complete or absent, and a rerun skips the frames that are there (``is_complete``).
 A video goes to a temporary file in the target's folder and replaces the target only when every
-frame is in; an interrupted or failed encode leaves the target as it was.
+frame is in, ffmpeg has exited cleanly and the file, opened again, holds every frame at the frame
+rate asked for; an interrupted or failed encode (a disk that fills while the trailer is written)
+leaves the target as it was, and says why in one line.
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
 import struct
+import subprocess
 import tempfile
 from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
 
-from .io import OutputError, move_into_place, write_atomic
+from .extras import require
+from .io import OutputError, move_into_place, temporary_beside, write_atomic
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 PNG_END = b"\x00\x00\x00\x00IEND\xaeB`\x82"  # the IEND chunk: empty, and its CRC
 FRAME_NUMBER = re.compile(r"%0?\d*d")
+HASHES = re.compile(r"#+")  # frame_####.png, as render tools write it: %04d
 H264_CRF = 18  # x264's constant-quality scale, 0 lossless .. 51; 18 is visually lossless
 VIDEO_PIXELS = "yuv420p"  # what players expect of H.264; it needs even sizes (chroma is halved)
 
@@ -44,15 +50,24 @@ def is_complete(path: Path, width: int, height: int) -> bool:
             and struct.unpack(">II", head[16:24]) == (width, height) and tail == PNG_END)
 
 
+def frame_pattern(text: str) -> str:
+    """A printf pattern from ``frames/%05d.png`` (as it is) or ``frames/#####.png`` (one run of #, as many
+    digits as it has #)."""
+    if "%" in text or len(HASHES.findall(text)) != 1:
+        return text
+    return HASHES.sub(lambda run: f"%0{len(run.group())}d", text)
+
+
 class PngSequence:
-    """Frames ``pattern % index``; ``pattern`` holds exactly one printf integer field (``%05d``).
-    The caller checks that the folder exists (io.check_output on ``path(0)``)."""
+    """Frames ``pattern % index``; ``pattern`` holds exactly one frame-number field (``%05d``, or
+    ``#####``: frame_pattern). The caller checks that the folder exists (io.check_output on ``path(0)``)."""
 
     def __init__(self, pattern: str, option: str, width: int, height: int):
+        pattern = frame_pattern(pattern)
         fields = FRAME_NUMBER.findall(pattern.replace("%%", ""))
         if len(fields) != 1 or pattern.replace("%%", "").count("%") != 1:
             raise OutputError(f"{option} {pattern} is not allowed: a PNG sequence needs one frame-number "
-                              "field, e.g. frames/%05d.png")
+                              "field, e.g. frames/%05d.png or frames/#####.png")
         self.pattern, self.width, self.height = pattern, width, height
 
     def path(self, index: int) -> Path:
@@ -62,7 +77,11 @@ class PngSequence:
         return is_complete(self.path(index), self.width, self.height)
 
     def write(self, index: int, png: bytes) -> None:
-        write_atomic(self.path(index), png)
+        path = self.path(index)
+        try:
+            write_atomic(path, png)
+        except OSError as error:
+            raise OutputError(f"--out: cannot write {path}: {error.strerror or error}") from None
 
 
 def check_video_size(option: str, width: int, height: int) -> None:
@@ -75,28 +94,71 @@ class Mp4Writer:
     """An H.264 mp4 at ``path``, fed frames in order; in place only after ``close(complete=True)``."""
 
     def __init__(self, path: Path, width: int, height: int, fps: float):
-        import imageio_ffmpeg
-
-        self.path, self.size = path, (width, height)
-        fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".mp4")
+        imageio_ffmpeg = require("video", "imageio_ffmpeg")
+        self.path, self.size, self.fps, self.frames = path, (width, height), Fraction(fps).limit_denominator(), 0
+        fd, name = temporary_beside(path)
         os.close(fd)
         self.temporary = Path(name)
-        # macro_block_size=1: imageio-ffmpeg would otherwise rescale sizes that are not multiples of 16.
-        self.encoder = imageio_ffmpeg.write_frames(
-            str(self.temporary), self.size, fps=Fraction(fps).limit_denominator(), codec="libx264",
-            pix_fmt_in="rgb24", pix_fmt_out=VIDEO_PIXELS, quality=None, macro_block_size=1,
-            ffmpeg_log_level="error", output_params=["-crf", str(H264_CRF)],
-        )
-        self.encoder.send(None)
+        self.log = tempfile.TemporaryFile()  # ffmpeg's errors: kept for the one line, never on the terminal
+        command = [imageio_ffmpeg.get_ffmpeg_exe(), "-y", "-v", "error", "-f", "rawvideo", "-vcodec", "rawvideo",
+                   "-s", f"{width}x{height}", "-pix_fmt", "rgb24", "-r", str(self.fps), "-i", "-", "-an",
+                   "-vcodec", "libx264", "-pix_fmt", VIDEO_PIXELS, "-crf", str(H264_CRF), "-f", "mp4",
+                   str(self.temporary)]
+        # Its own session: a Ctrl-C reaches this process, which stops ffmpeg itself.
+        self.encoder = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=self.log,
+                                        start_new_session=True)
 
     def add(self, image: np.ndarray) -> None:
-        self.encoder.send(np.ascontiguousarray(image[..., :3]))
+        try:
+            self.encoder.stdin.write(np.ascontiguousarray(image[..., :3]).tobytes())
+        except OSError:
+            self.encoder.wait()
+            raise OutputError(f"--out: cannot write {self.path}: {self._ffmpeg_error()}") from None
+        self.frames += 1
+
+    def _ffmpeg_error(self) -> str:
+        self.log.seek(0)
+        # Its lines start with the reporting component, "[out#0/mp4 @ 0x55d0...] ": no help to a reader.
+        lines = [re.sub(r"^\[[^]]*\]\s*", "", line.strip())
+                 for line in self.log.read().decode("utf-8", "replace").splitlines() if line.strip()]
+        return f"ffmpeg exited with status {self.encoder.returncode}" + (f": {lines[-1]}" if lines else "")
+
+    def _check(self) -> None:
+        """An OutputError unless ffmpeg succeeded and the file holds every frame at self.fps."""
+        import imageio_ffmpeg
+
+        if self.encoder.returncode != 0:
+            raise OutputError(f"--out: cannot write {self.path}: {self._ffmpeg_error()}")
+        try:
+            frames, seconds = imageio_ffmpeg.count_frames_and_secs(str(self.temporary))
+        except (OSError, RuntimeError) as error:
+            # ffmpeg's message is its banner and configuration, then the reason, last.
+            reason = [line.strip() for line in str(error).splitlines() if line.strip()][-1:] or [type(error).__name__]
+            raise OutputError(f"--out: cannot write {self.path}: the encoded video does not open ({reason[0]})") from None
+        # ffmpeg reports the length to 10 ms; a frame's time either way is the container's rounding.
+        if frames != self.frames or abs(seconds - self.frames / self.fps) > 1.5 / self.fps + 0.02:
+            raise OutputError(f"--out: cannot write {self.path}: the encoded video holds {frames} frames in "
+                              f"{seconds:g} s, not {self.frames} at {float(self.fps):g} fps")
 
     def close(self, complete: bool) -> None:
-        """Finish the file and move it into place, or (``complete=False``) throw it away."""
+        """Finish the file, check it and move it into place, or (``complete=False``) throw it away."""
         try:
-            self.encoder.close()
             if complete:
-                move_into_place(self.temporary, self.path)
+                with contextlib.suppress(OSError):  # ffmpeg has gone: its status says why
+                    self.encoder.stdin.close()
+                self.encoder.wait()
+                self._check()
+                try:
+                    with open(self.temporary, "rb") as f:
+                        os.fsync(f.fileno())  # on the disk before it replaces anything
+                    move_into_place(self.temporary, self.path)
+                except OSError as error:
+                    raise OutputError(f"--out: cannot write {self.path}: {error.strerror or error}") from None
         finally:
+            if self.encoder.poll() is None:
+                self.encoder.kill()
+                self.encoder.wait()
+            with contextlib.suppress(OSError):
+                self.encoder.stdin.close()
+            self.log.close()
             self.temporary.unlink(missing_ok=True)

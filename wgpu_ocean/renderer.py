@@ -287,3 +287,45 @@ class Renderer:
         )
         image = np.frombuffer(data, dtype=dtype).reshape(self.height, self.width, channels).copy()
         return image if channels > 1 else image[..., 0]
+
+
+_SHARED: dict = {}  # adapter choice -> Renderer, one per process (render_array, and each Dask worker's frames)
+
+
+def shared_renderer(width: int, height: int, adapter: str | None = None) -> Renderer:
+    """This process's Renderer for ``adapter`` (made on first use), resized to ``width`` x ``height``: the
+    device, pipelines and assets are made once for all the frames it renders."""
+    renderer = _SHARED.get(adapter)
+    if renderer is None:
+        renderer = _SHARED[adapter] = Renderer(width, height, adapter=adapter)
+    renderer.resize(width, height)
+    return renderer
+
+
+class Picture(np.ndarray):
+    """A numpy array that shows itself as a picture in Jupyter and IPython (``_repr_png_``): what
+    render_array returns. Everything else about it is the array's."""
+
+    def _repr_png_(self) -> bytes | None:
+        from .io import png_bytes
+
+        # A slice or a sum is a Picture too; only an image is shown as one (None: the array's repr).
+        image = self.ndim == 3 and self.shape[2] in (3, 4) and self.dtype == np.uint8
+        return png_bytes(np.asarray(self)[..., :3]) if image else None
+
+
+def render_array(scene="default", size: tuple[int, int] = (512, 512), adapter: str | None = None) -> Picture:
+    """One frame as an (height, width, 3) uint8 array of display (sRGB) values: a Picture, which
+    shows itself in a notebook.
+
+    ``scene``: a Scene, a shipped scene's name (``"storm"``) or a TOML file; its keyframes are
+    resolved at its ``time``. ``size``: (width, height) in pixels. ``adapter``: "gpu", "cpu" or None
+    (the best). Frames share one Renderer per adapter (shared_renderer)."""
+    from .keyframes import Animation
+    from .params import Scene, load_scene
+
+    if not isinstance(scene, Scene):
+        scene = load_scene(scene)
+    width, height = size
+    image = shared_renderer(width, height, adapter).render(Animation(scene).scene_at(scene.time))[..., :3]
+    return np.ascontiguousarray(image).view(Picture)

@@ -13,14 +13,15 @@ from __future__ import annotations
 import argparse
 import itertools
 import json
+import math
 import os
 from pathlib import Path
 
 from .animate import add_farm_arguments, open_output, render_sequence, run_farm, sequence_state
-from .arguments import positive_size
-from .io import check_output, write_atomic
+from .arguments import add_size_argument
+from .io import check_output, write_text
 from .outputs import PngSequence
-from .params import ParamError, parse_value_list
+from .params import ParamError, check_surface_keys, find_scene, parse_value_list, surface_of
 
 INDEX_NAME = "index.json"
 
@@ -28,8 +29,7 @@ INDEX_NAME = "index.json"
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--vary", action="append", required=True, metavar="KEY=V1,V2,...",
                         help="values of one parameter, e.g. sky.time_of_day=6,9,12 or camera.position=[0,4,70],[0,10,50]")
-    parser.add_argument("--width", type=positive_size, default=1024)
-    parser.add_argument("--height", type=positive_size, default=1024)
+    add_size_argument(parser)
     parser.add_argument("--out", required=True, metavar="DIR/%03d.png", help="PNG pattern of the images")
     parser.add_argument("--index", type=Path, metavar="FILE.json",
                         help=f"where the JSON index goes (default: {INDEX_NAME} beside the images)")
@@ -64,7 +64,13 @@ def _set_text(value) -> str:
 def run(args, animation) -> int:
     varied = parse_vary(args.vary)
     animation.refuse(varied, "--vary")
-    sequence = open_output(args.out, args.width, args.height)
+    # What --set refuses, --vary does too: a key that acts on none of the surface models the images
+    # have (the scene's, or those --vary water.surface gives).
+    surfaces = varied.get("water.surface", [animation.scene.water.surface])
+    for key in varied:
+        if not any(surface_of(key) in (None, surface) for surface in surfaces):
+            check_surface_keys(animation.scene, [key], "--vary ")
+    sequence = open_output(args.out, *args.size, math.prod(len(v) for v in varied.values()))
     if not isinstance(sequence, PngSequence):
         raise ParamError(f"--out {args.out} is not allowed: sweep writes PNG images, e.g. sweep/%03d.png")
     index_path = check_output(args.index or sequence.path(0).parent / INDEX_NAME, "--index", ".json")
@@ -76,16 +82,16 @@ def run(args, animation) -> int:
         except ParamError as e:
             raise ParamError(f"--vary {', '.join(f'{k}={_set_text(v)}' for k, v in values.items())}: {e}") from None
     index = {
-        "scene": str(args.scene.resolve()) if args.scene else None, "set": args.overrides,
-        "width": args.width, "height": args.height, "vary": varied,
+        "scene": str(find_scene(args.scene).resolve()) if args.scene else None, "set": args.overrides,
+        "width": args.size[0], "height": args.size[1], "vary": varied,
         "images": [{"file": os.path.relpath(sequence.path(i), index_path.parent), "values": values,
                     "set": [f"{k}={_set_text(v)}" for k, v in values.items()]}
                    for i, values in enumerate(combinations)],
     }
-    what = f"{len(scenes)} images ({' x '.join(str(len(v)) for v in varied.values())}, {args.width}x{args.height}) to {args.out}"
+    what = f"{len(scenes)} images ({' x '.join(str(len(v)) for v in varied.values())}, {args.size[0]}x{args.size[1]}) to {args.out}"
     code = run_farm(args, lambda farm: render_sequence(farm, scenes, sequence, args, "sweep"), what,
-                    lambda: sequence_state(sequence, len(scenes)))
+                    lambda: sequence_state(sequence, range(len(scenes))), len(scenes))
     if code == 0:
-        write_atomic(index_path, (json.dumps(index, indent=2) + "\n").encode())
+        write_text(index_path, json.dumps(index, indent=2) + "\n", "--index", ".json")
         print(f"wrote {index_path}")
     return code

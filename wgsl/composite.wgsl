@@ -24,11 +24,14 @@ struct Shading {
     pad0: u32,
     pad1: u32,
     foam_color: vec4<f32>,          // foam in full sunlight (display values)
-    foam_origin: vec2<f32>,         // the render origin modulo the shore foam pattern's period
+    foam_origin: vec2<f32>,         // the render origin modulo the foam lace's period
     whitecaps: f32,                 // opacity of the whitecaps
     shore: f32,                     // opacity of the shoreline foam
     shore_depth: f32,               // depth difference over which the shoreline foam fades out
+    subsurface: f32,                // strength of the light through the crests
+    crest_height: f32,              // height above the rest level where a crest is thinnest (m)
     pad2: f32,
+    whitecap_origin: vec2<f32>,     // the render origin modulo the whitecaps' coarse lace's period
     pad3: f32,
     pad4: f32,
 }
@@ -97,6 +100,42 @@ fn sky(direction: vec3<f32>) -> vec3<f32> {
 // Foam is diffuse: half-Lambert lit by the sun, as the objects.
 fn foam_lit(w: ptr<function, WaterPixel>) -> vec3<f32> {
     return shading.foam_color.rgb * (dot((*w).n, frame.sun_dir.xyz) + 1.0) * 0.5;
+}
+
+// The lace foam breaks into: value noise fixed in the world (the render origin reduced modulo
+// its period on the CPU, composite.FOAM_LACE_PERIOD), two octaves, 0..1.
+const FOAM_LACE_CELLS: i32 = 64;      // noise cells per period
+const FOAM_LACE_CELL: f32 = 0.25;     // world units per cell
+
+fn foam_lace_hash(cell: vec2<i32>) -> f32 {
+    let c = vec2<u32>(((cell % FOAM_LACE_CELLS) + FOAM_LACE_CELLS) % FOAM_LACE_CELLS);
+    var h = c.x * 1597334677u ^ c.y * 3812015801u;
+    h = (h ^ (h >> 16u)) * 2246822519u;
+    h = h ^ (h >> 13u);
+    return f32(h & 0xffffu) / 65535.0;
+}
+
+// Smoothly interpolated value noise 0..1 at p cells, repeating every FOAM_LACE_CELLS.
+fn foam_lace_noise(p: vec2<f32>) -> f32 {
+    let i = vec2<i32>(floor(p));
+    let f = p - floor(p);
+    let s = f * f * (3.0 - 2.0 * f);
+    let a = mix(foam_lace_hash(i), foam_lace_hash(i + vec2<i32>(1, 0)), s.x);
+    let b = mix(foam_lace_hash(i + vec2<i32>(0, 1)), foam_lace_hash(i + vec2<i32>(1, 1)), s.x);
+    return mix(a, b, s.y);
+}
+
+fn foam_lace(rest: vec2<f32>) -> f32 {
+    let cells = (rest + shading.foam_origin) / FOAM_LACE_CELL;
+    return 0.65 * foam_lace_noise(cells) + 0.35 * foam_lace_noise(cells * 2.0 + vec2<f32>(17.0, 5.0));
+}
+
+// The same noise WHITECAP_LACE_CELL world units a cell (its period composite.WHITECAP_LACE_PERIOD):
+// the patches a whitecap breaks into, between its texels (metres) and the lace (a quarter metre).
+const WHITECAP_LACE_CELL: f32 = 1.5;
+
+fn whitecap_lace(rest: vec2<f32>) -> f32 {
+    return foam_lace_noise((rest + shading.whitecap_origin) / WHITECAP_LACE_CELL);
 }
 
 {{LAYERS}}

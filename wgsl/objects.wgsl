@@ -23,12 +23,41 @@ struct Model {
 struct ObjectPass {
     scale: vec4<f32>,           // applied to world positions: (1, -1, 1) mirror, (1, 0.75, 1) refraction
     clip_side: f32,             // keep side * world y >= 0 (before the scale); 0 keeps everything
-    pad0: f32,
+    sink_border: f32,           // 1: the terrain's border band sinks away (the passes whose depth the water reads)
     pad1: f32,
     pad2: f32,
+    pad3: f32,
 }
 
 {{BINDINGS}}
+
+// The heightfield ends at its square's border, 4 m under the water, where the open sea has no
+// floor: the water's tint and clarity, which read the depth of what lies behind it, would step
+// there from a shallow shelf to the bottomless deep. So the shelf's outer ring sinks away: its
+// depth is pushed out by far x TERRAIN_SINK s / (1 - s), s rising from 0 to 1 across the band, to
+// infinity at the ring's rim (reversed-Z 0, what the open sea's depth is cleared to), as if the shelf
+// fell off into the deep: the tint turns deep over the band's first third (the depth behind
+// reaches tint_depth there) and the refracted seabed fades over the rest, so the water's colour is
+// continuous across the border. Only the depth moves, only under the water (the band is never
+// seen but through it), in the passes whose depth the water reads (pass_info.sink_border).
+const TERRAIN_BORDER_BAND: f32 = 0.4;      // of the heightfield's half side
+const TERRAIN_SINK: f32 = 0.1;             // of far, at s = 1/2
+const TERRAIN_SINK_BELOW: vec2<f32> = vec2<f32>(-0.5, -2.0);  // world y over which sinking starts
+
+// The band's s: 0 near the island, rising to 1 on the circle inscribed in the heightfield's square
+// (local x, z in [-0.5, 0.5]; the corners beyond it sunk away whole, so no square shows), 0
+// above TERRAIN_SINK_BELOW.
+fn terrain_border(local: vec3<f32>, world_y: f32) -> f32 {
+    let reach = 2.0 * length(local.xz);
+    return smoothstep(1.0 - TERRAIN_BORDER_BAND, 1.0, reach) * smoothstep(TERRAIN_SINK_BELOW.x, TERRAIN_SINK_BELOW.y, world_y);
+}
+
+// Clip z of a point at view depth clip.w moved further by far x TERRAIN_SINK s / (1 - s):
+// reversed-Z depth is near / distance, so clip.z scales by w / (w + added).
+fn sunk_clip_z(clip: vec4<f32>, s: f32) -> f32 {
+    let kept = clip.w * (1.0 - s);
+    return clip.z * kept / max(kept + frame.far * TERRAIN_SINK * s, 1e-30);
+}
 
 // True where the adapter lacks clip-distances: the fragment discards instead.
 override discard_clip: bool = false;
@@ -62,6 +91,10 @@ fn vs_main(in: VertexIn) -> VertexOut {
     let p = world * pass_info.scale.xyz;
     var out: VertexOut;
     out.clip = frame.view_proj * vec4<f32>(p, 1.0);
+    let terrain = select(0.0, 1.0, model.color.a == 0.0);
+    // From under the water the seabed is seen directly, not through the water: it stays where it is.
+    let above = select(0.0, 1.0, frame.eye.y > 0.0);
+    out.clip.z = sunk_clip_z(out.clip, terrain * above * pass_info.sink_border * terrain_border(in.position, world.y));
     out.position = p;
     // Normals of a scaled mesh follow the inverse scale. Written as its cofactor (the inverse times
     // the determinant, signed back), so a zero scale component, a flattened object, gives the

@@ -1,5 +1,6 @@
 // Sky cube: the original's four blended layers, composed in one fragment per cube texel.
-// The layers blend display values, as in the original's 8-bit framebuffer, and the face stores
+// The layers blend display values, as in the original's 8-bit framebuffer, each layer's colour
+// clamped to 0..1 as that framebuffer clamps every draw before blending it, and the face stores
 // them (rgba16float: finer steps than 8 bits, so the magnified cube does not band).
 #include "common.wgsl"
 
@@ -40,7 +41,9 @@ fn atmosphere(n: vec3<f32>, l: vec3<f32>) -> vec4<f32> {
         color += vec3<f32>(sky.sun_strength * pow(d, sky.sun_shininess));
     }
     let night = select(1.0, (l.y + 1.0) / 1.1, l.y < 0.1);
-    return vec4<f32>(color, max(night, (d + 1.0) / 2.0));
+    // The sun's lobe goes past 1; the original's 8-bit face held it as white, so the clouds over the
+    // sun grey it as they grey any white (a low sun behind the veil is a grey disc, not a white one).
+    return vec4<f32>(min(color, vec3<f32>(1.0)), max(night, (d + 1.0) / 2.0));
 }
 
 // Layer 3: clouds where the nebula's grey intensity exceeds 1 - proportion; overcast greys the rest.

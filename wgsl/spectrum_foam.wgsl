@@ -1,5 +1,6 @@
-// Whitecaps of the spectrum sea (wgpu_ocean/passes/spectrum_fft.py): where a cascade's crests fold
-// (its Jacobian below foam.threshold), and the trail they leave, as a pure function of time.
+// Whitecaps of the spectrum sea (wgpu_ocean/passes/spectrum_fft.py): where the breaking cascade's
+// crests break (its Jacobian below foam.threshold, see spectrum/foam.py), and the trail they leave,
+// as a pure function of time. The other cascades make no foam.
 // Included by spectrum_fft.wgsl, whose row transform hands each level-0 texel's fields, as they
 // are stored, straight to these functions (so the foam costs no second read of the texels).
 //
@@ -15,21 +16,27 @@
 const FOAM_ONE: f32 = 65536.0;     // spectrum/foam.py's FOAM_ONE
 
 struct SpectrumFoam {
+    cascade: u32,       // the cascade whose crests break (0xffffffff: none)
     threshold: f32,     // Jacobian below which foam forms
     ramp: f32,          // the Jacobian drop from the threshold to full foam
     decay_now: f32,     // the history's decay since its last lattice time, in FOAM_ONE units
     decay_step: u32,    // decay per lattice step, in FOAM_ONE units
+    pad0: u32,
+    pad1: u32,
+    pad2: u32,
 }
 
 @group(0) @binding(7) var<uniform> foam: SpectrumFoam;
 @group(0) @binding(8) var<storage, read_write> history: array<u32>;      // per level-0 texel
 @group(0) @binding(9) var<storage, read_write> foam_texels: array<Texel>;
 
-// The folding of a texel, 0..1 in FOAM_ONE units: the cascade's own Jacobian
-// (1 + dDx/dx)(1 + dDz/dz) - (dDx/dz)^2 below the threshold, over the ramp.
+// The breaking of a texel, 0..1 in FOAM_ONE units: the cascade's own Jacobian
+// (1 + dDx/dx)(1 + dDz/dz) - (dDx/dz)^2 below the threshold, over the ramp; 0 but on the
+// breaking cascade.
 fn fold(displacement: vec4<f32>, derivatives: vec4<f32>) -> u32 {
     let jacobian = (1.0 + derivatives.z) * (1.0 + derivatives.w) - displacement.w * displacement.w;
-    return u32(round(clamp((foam.threshold - jacobian) / foam.ramp, 0.0, 1.0) * FOAM_ONE));
+    let breaking = u32(round(clamp((foam.threshold - jacobian) / foam.ramp, 0.0, 1.0) * FOAM_ONE));
+    return select(0u, breaking, of_cascade.cascade == foam.cascade);
 }
 
 fn advance_history(i: u32, fold_now: u32) {

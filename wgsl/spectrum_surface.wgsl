@@ -109,14 +109,15 @@ fn surface_probe(xz: vec2<f32>, footprint: f32) -> SurfaceProbe {
     return SurfaceProbe(vec3<f32>(xz.x + d.x, d.y, xz.y + d.z), t[0], t[1]);
 }
 
-// Whitecap coverage 0..1 at rest position xz for a pixel of `footprint` world units: each
-// cascade's foam (its crests folding now, and the trail of those that folded in the last
-// foam.lifetime seconds), combined as independent coverages.
+// The one cascade that foams (spectrum/foam.py's breaking cascade; every other's foam is 0, so
+// it alone is sampled): SpectrumSurface.constants.
+override spectrum_foam_cascade: u32 = 0u;
+
+// Whitecap coverage 0..1 at rest position xz for a pixel of `footprint` world units: the breaking
+// cascade's foam (its crests breaking now, and the trail of those that broke in the last
+// foam.lifetime seconds).
 fn surface_whitecaps(xz: vec2<f32>, footprint: f32) -> f32 {
-    var clear = 1.0;
-    for (var i = 0u; i < spectrum_cascades; i++) {
-        let foam = textureSampleLevel(spectrum_foam_texture, spectrum_sampler, spectrum_uv(i, xz), i, spectrum_lod(i, footprint)).x;
-        clear *= 1.0 - clamp(foam, 0.0, 1.0);
-    }
-    return 1.0 - clear;
+    let i = spectrum_foam_cascade;
+    let foam = textureSampleLevel(spectrum_foam_texture, spectrum_sampler, spectrum_uv(i, xz), i, spectrum_lod(i, footprint)).x;
+    return clamp(foam, 0.0, 1.0);
 }

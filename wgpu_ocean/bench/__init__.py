@@ -12,7 +12,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from ..arguments import at_least, window_size
+from ..arguments import add_size_argument, at_least
+from ..extras import require
 from ..io import check_output, write_text
 from ..params import apply_overrides
 from .harness import CreationCounter, FlatFloor, print_times, time_alternating, time_frames
@@ -36,11 +37,9 @@ def check_arguments(args) -> None:
         raise ValueError("--plot needs --sweep: it plots the sweeps run")
     if args.soak and (args.sweep or args.savings or args.compare_faithful or args.compare_grid or args.layers):
         raise ValueError("--soak runs alone: leave out --sweep, --savings, --compare-faithful, --compare-grid and --layers")
+    require("bench", "tqdm")
     if args.sweep or args.plot:
-        try:
-            import matplotlib  # noqa: F401  (the sweep plots; checked before minutes of sweeping)
-        except ImportError:
-            raise ValueError("--sweep and --plot need matplotlib: pip install 'wgpu-ocean[bench]'") from None
+        require("bench", "matplotlib")  # the sweep plots; checked before minutes of sweeping
     if args.json:
         check_output(args.json, "--json", ".json")
     if args.plot:
@@ -144,10 +143,10 @@ def run(args, scene) -> int:
             table = sweep_markdown(name, rows, context)
             print(table)
             write_text(results_dir / f"sweep_{name}.md", table, "--results", ".md")
-            plot_sweeps({name: rows}, results_dir / f"sweep_{name}.png", "--results")
+            plot_sweeps({name: rows}, results_dir / f"sweep_{name}.png", "--results", context)
         report["sweeps"] = sweeps
         if args.plot:
-            plot_sweeps(sweeps, Path(args.plot), "--plot")
+            plot_sweeps(sweeps, Path(args.plot), "--plot", context)
     if args.json:
         print(f"wrote {write_text(args.json, json.dumps(report, indent=2, default=float), '--json', '.json')}")
     return 0
@@ -164,9 +163,9 @@ def print_frame(label: str, timed: dict) -> None:
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument("--size", type=window_size, default=(1024, 1024), help="WxH (default 1024x1024)")
-    parser.add_argument("--frames", type=at_least(1), default=30, help="timed frames per measurement (default 30)")
-    parser.add_argument("--warmup", type=at_least(0), default=5, help="untimed frames first (default 5)")
+    add_size_argument(parser)
+    parser.add_argument("--frames", type=at_least(1), default=30, help="timed frames per measurement")
+    parser.add_argument("--warmup", type=at_least(0), default=5, help="untimed frames first")
     parser.add_argument("--soak", type=at_least(2), metavar="N",
                         help="instead of timing: N frames, reporting the resident memory every 1000 and its growth")
     parser.add_argument("--json", help="write the results as JSON here (a .json file)")

@@ -17,7 +17,8 @@ import time
 
 import numpy as np
 import wgpu
-from tqdm import tqdm
+
+from ..extras import require
 
 FRAME_DT = 1.0 / 60.0
 CREATE_METHODS = ("create_buffer", "create_buffer_with_data", "create_texture", "create_sampler", "create_bind_group",
@@ -109,7 +110,7 @@ def animated_frames(scene, frames: int, warmup: int, label: str, turn: float = 0
     progress bar; timed is False in the warm-up."""
     scene = copy.deepcopy(scene)
     start_time, start_yaw = scene.time, scene.camera.yaw
-    with tqdm(total=warmup + frames, desc=label, unit="frame", file=sys.stderr) as progress:
+    with require("bench", "tqdm").tqdm(total=warmup + frames, desc=label, unit="frame", file=sys.stderr) as progress:
         for i in range(warmup + frames):
             scene.time = start_time + i * FRAME_DT
             scene.camera.yaw = start_yaw + i * turn

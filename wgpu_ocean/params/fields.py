@@ -9,7 +9,7 @@ from dataclasses import fields
 from typing import Any, get_args, get_origin, get_type_hints
 
 from ..constants import MAX_WAVES
-from .schema import KEYFRAMES, Scene
+from .schema import KEYFRAMES, SURFACE_SECTIONS, Scene
 
 
 class ParamError(ValueError):
@@ -64,6 +64,18 @@ def leaves(scene: Scene):
         else:
             for g in fields(value):
                 yield f"{f.name}.{g.name}", value, g
+
+
+def surface_of(key: str) -> str | None:
+    """The surface model (water.surface) that the parameter ``key`` acts on alone; None if it acts on
+    every model. ``key`` may name a whole section (``waves``)."""
+    parts = key.split(".")
+    if parts[0] in SURFACE_SECTIONS:
+        return SURFACE_SECTIONS[parts[0]]
+    f = named_field(Scene, parts[0], key, "")
+    if len(parts) != 2 or is_param(f):
+        return None
+    return named_field(type_hints(Scene)[f.name], parts[1], key, f.name).metadata.get("surface")
 
 
 def named_field(cls: type, name: str, key: str, where: str):

@@ -8,7 +8,7 @@ from typing import Any
 from ..io import InputError, parse_toml
 from .fields import ParamError, field_kind, is_param, leaves, locate, shown
 from .schema import ObjectParams, Scene, default_scene
-from .values import choices_text, coerce, number_text, range_text, validate
+from .values import check_surface_keys, choices_text, coerce, number_text, range_text, validate, validate_rules
 
 
 def get_param(scene: Scene, key: str) -> Any:
@@ -28,18 +28,31 @@ def _set_in_place(scene: Scene, key: str, value: Any) -> None:
     setattr(owner, f.name, coerce(key, value, cls, f))
 
 
-def set_params(scene: Scene, values: dict[str, Any]) -> Scene:
-    """A validated copy of ``scene`` with each key set to its value."""
+def set_params(scene: Scene, values: dict[str, Any], acting_only: bool = False) -> Scene:
+    """A validated copy of ``scene`` with each key set to its value. ``acting_only``: a ParamError for
+    a key that does nothing on the scene's surface model (check_surface_keys: what a user sets, in
+    the viewer or on the command line; a tool such as the spectrum bench may set them on purpose)."""
     new = copy.deepcopy(scene)
     for key, value in values.items():
         _set_in_place(new, key, value)
     validate(new)
+    if acting_only:
+        check_surface_keys(new, values)
     return new
 
 
-def set_param(scene: Scene, key: str, value: Any) -> Scene:
-    """A validated copy of ``scene`` with ``key`` set to ``value``."""
-    return set_params(scene, {key: value})
+def set_in_place(scene: Scene, values: dict[str, Any]) -> None:
+    """Set each key of a valid ``scene`` (changed in place): each value checked against its field,
+    then the cross-field rules; what :func:`set_params` checks, without copying or re-checking the
+    values that did not change (an hour's clip checks 108,000 frames' scenes before it starts)."""
+    for key, value in values.items():
+        _set_in_place(scene, key, value)
+    validate_rules(scene)
+
+
+def set_param(scene: Scene, key: str, value: Any, acting_only: bool = False) -> Scene:
+    """A validated copy of ``scene`` with ``key`` set to ``value`` (``acting_only``: as set_params)."""
+    return set_params(scene, {key: value}, acting_only)
 
 
 def _parse_value(key: str, text: str) -> Any:
@@ -75,11 +88,11 @@ def override_keys(overrides: list[str]) -> list[str]:
     return [item.partition("=")[0].strip() for item in overrides]
 
 
-def apply_overrides(scene: Scene, overrides: list[str]) -> Scene:
+def apply_overrides(scene: Scene, overrides: list[str], acting_only: bool = False) -> Scene:
     """A validated copy of ``scene`` with each ``dotted.key=value`` applied in order.
 
     Cross-field rules (fog.near <= fog.far) are checked after all items, so their order
-    does not matter.
+    does not matter. ``acting_only``: as set_params (the command line's --set passes True).
     """
     new = copy.deepcopy(scene)
     for item in overrides:
@@ -88,7 +101,21 @@ def apply_overrides(scene: Scene, overrides: list[str]) -> Scene:
             raise ParamError(f"malformed override {shown(item)}: allowed KEY=VALUE, e.g. sky.time_of_day=18")
         _set_in_place(new, key.strip(), _parse_value(key.strip(), text.strip()))
     validate(new)
+    if acting_only:
+        # After every item, so that water.surface=spectrum may come before or after the spectrum's keys.
+        check_surface_keys(new, override_keys(overrides))
     return new
+
+
+def changed_keys(scene: Scene) -> list[str]:
+    """The keys whose values differ from the default scene's; the waves (which a scene replaces as a
+    list) as the one key ``waves``; objects, which the default scene has none of, left out."""
+    defaults = default_scene()
+    changed = ["waves"] if scene.waves != defaults.waves else []
+    for key, owner, f in leaves(scene):
+        if not key.startswith(("waves.", "objects.")) and getattr(owner, f.name) != get_param(defaults, key):
+            changed.append(key)
+    return changed
 
 
 # --- specs for the panel and the README ------------------------------------------------

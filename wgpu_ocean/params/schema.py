@@ -21,6 +21,10 @@ from typing import Any
 # Beyond this the eye's height (which reaches the GPU in float32) costs the sky and water their
 # precision; x and z are camera-relative and would go further, but one range holds all three.
 MAX_CAMERA_COORDINATE = 1e6
+# Positions, scales and directions of everything else: the renderer squares them (lengths,
+# distances, matrix products) in float32, whose 3.4e38 a 1e300 overflows into inf and NaN (the
+# object vanished without a word); at 1e6 float32 still resolves 1/16 m and the squares are 1e12.
+MAX_WORLD_COORDINATE = 1e6
 
 # How a keyframed parameter moves between its keyframes (keyframes.py implements each).
 MOTIONS = {
@@ -33,10 +37,12 @@ KEYFRAMES = "keyframes"  # the Scene field that holds them
 
 
 def param(default: Any, doc: str, lo: float | None = None, hi: float | None = None, motion: str = "smooth",
-          choices: tuple[str, ...] | None = None) -> Any:
+          choices: tuple[str, ...] | None = None, surface: str | None = None) -> Any:
     """A parameter field; ``default=MISSING`` makes it required. ``motion``: one of MOTIONS.
-    ``choices``: the values a string parameter may take."""
-    return field(default=default, metadata={"doc": doc, "range": (lo, hi), "motion": motion, "choices": choices})
+    ``choices``: the values a string parameter may take. ``surface``: the one surface model
+    (SURFACE_MODELS) it acts on, if it does nothing under the other (see also SURFACE_SECTIONS)."""
+    return field(default=default, metadata={"doc": doc, "range": (lo, hi), "motion": motion, "choices": choices,
+                                            "surface": surface})
 
 
 @dataclass
@@ -61,7 +67,7 @@ class SkyParams:
     sun_strength: float = param(1.0, "brightness of the sun disc and of its highlight on the water", 0.0, 1.0)
     animate: bool = param(False, "advance the time of day in the viewer")
     seconds_per_hour: float = param(1.0, "real seconds per simulated hour while animating", 0.0, 60.0)
-    cubemap_size: int = param(256, "sky cubemap face size in texels (the original used 2048; 256 is where the error curve flattens, see README)", 64, 2048)
+    cubemap_size: int = param(256, "sky cubemap face size in texels (the original used 2048; 256 is where the error curve flattens, see docs/performance.md)", 64, 2048)
     seed: int = param(6, "seed of the procedural star and nebula cubemaps (6: its clouds veil the default view as the original's did)", 0)
 
 
@@ -76,6 +82,8 @@ class FogParams:
 
 # The water's surface models (wgpu_ocean/surface/): the original's Gerstner waves, the FFT spectrum sea.
 SURFACE_MODELS = ("gerstner", "spectrum")
+# Sections whose every parameter acts on one surface model only (single fields say so with param(surface=)).
+SURFACE_SECTIONS = {"waves": "gerstner", "spectrum": "spectrum"}
 
 
 @dataclass
@@ -85,21 +93,23 @@ class WaterParams:
     clarity: float = param(0.3, "how much of the refracted scene shows through the water", 0.0, 1.0)
     tint_depth: float = param(0.1, "depth difference over which the tint goes from shallow to deep", 0.0, 1.0)
     soft_edge_depth: float = param(0.05, "depth difference over which the water fades out at shores", 0.0, 1.0)
-    bump_scale: float = param(0.02, "heightmap noise sample scale (bump roughness)", 0.0, 1.0)
-    bump_height: float = param(1.0, "heightmap displacement scale (bump steepness)", 0.0, 10.0)
-    bounce_amplitude: float = param(0.1, "height of the whole surface's vertical bounce", 0.0, 10.0)
-    bounce_phase: float = param(0.0, "bounce phase in cycles: y += amplitude * sin(2 pi phase)", 0.0, 1.0)
-    bounce_period: float = param(3.0, "seconds per bounce cycle; 0 stops the bounce advancing", 0.0, 60.0)
+    bump_scale: float = param(0.02, "heightmap noise sample scale (bump roughness)", 0.0, 1.0, surface="gerstner")
+    bump_height: float = param(1.0, "heightmap displacement scale (bump steepness)", 0.0, 10.0, surface="gerstner")
+    bounce_amplitude: float = param(0.1, "height of the whole surface's vertical bounce", 0.0, 10.0, surface="gerstner")
+    bounce_phase: float = param(0.0, "bounce phase in cycles: y += amplitude * sin(2 pi phase)", 0.0, 1.0, surface="gerstner")
+    bounce_period: float = param(3.0, "seconds per bounce cycle; 0 stops the bounce advancing", 0.0, 60.0, surface="gerstner")
     geometry: str = param("pixel", "how the water's shape is found: pixel (each pixel's view ray solved against the "
                           "surface in the composite) or grid (the projected grid drawn as triangles, the original's way)",
                           choices=("pixel", "grid"))
     grid: int = param(513, "projected-grid vertices per side (water.geometry = grid)", 2, 2049)
     ray_steps: int = param(64, "probes per pixel of the per-pixel solve at most, marching and refining (water.geometry "
-                           "= pixel; 64: see README, Speed and accuracy)", 4, 256)
+                           "= pixel; 64: see docs/performance.md)", 4, 256)
     animate: bool = param(True, "advance wave time and bounce in the viewer")
-    local_scale: float = param(0.5, "resolution scale of the local reflection/refraction targets (0.5: under 1/255 RMSE, see README)", 0.25, 1.0)
+    local_scale: float = param(0.5, "resolution scale of the local reflection/refraction targets (0.5: under 1/255 RMSE, see docs/performance.md)", 0.25, 1.0)
     vertex_normals: bool = param(False, "the original's normals: finite differences of neighbouring grid vertices "
                                  "(false: exact per-pixel normals, independent of the grid)")
+    subsurface: float = param(0.0, "strength of the sunlight through thin crests, seen towards the sun "
+                              "(0 keeps the original's look)", 0.0, 4.0)
     visibility: float = param(0.2, "seen from under the water: the distance, as a fraction of camera.far, "
                               "over which light falls to 1/e", 0.001, 1.0)
 
@@ -113,7 +123,10 @@ class WaveParams:
     speed: float = param(0.0, "phase constant phi: theta = w (D . xz) + phi t", 0.0, 10.0)
     steepness: float = param(0.0, "steepness Q: 0 gives sine waves, 1 sharp crests", 0.0, 1.0)
     direction: tuple[float, float] = param((1.0, 0.0), "xz travel direction D, any non-zero length (normalised by the renderer)",
-                                           motion="heading")
+                                           -MAX_WORLD_COORDINATE, MAX_WORLD_COORDINATE, motion="heading")
+
+
+MIN_PATCH_LENGTH = 0.25  # m, the smallest cascade patch side set by hand
 
 
 @dataclass
@@ -122,9 +135,10 @@ class SpectrumParams:
 
     wind_speed: float = param(10.0, "U10, wind speed 10 m above the sea in m/s (0: no wind sea, only the swell)", 0.0, 40.0)
     wind_direction: float = param(90.0, "degrees; where the wind and its sea travel towards (0 = +X, 90 = +Z)", -360.0, 360.0)
-    fetch: float = param(1e5, "m of open water the wind has blown over (JONSWAP fetch law; fully developed past "
-                         "about 2.6e4 U10^2 / g)", 100.0, 1e7)
-    gamma: float = param(3.3, "JONSWAP peak enhancement (1: Pierson-Moskowitz, 3.3: the JONSWAP mean)", 1.0, 7.0)
+    fetch: float = param(1e5, "m of open water the wind has blown over (JONSWAP growth laws; fully developed, "
+                         "Pierson-Moskowitz, past about 2.3e4 U10^2 / g)", 100.0, 1e7)
+    gamma: float = param(3.3, "peak enhancement of a young sea (3.3: the JONSWAP mean); it relaxes towards 1 "
+                         "(Pierson-Moskowitz) as the sea develops", 1.0, 7.0)
     spread: float = param(1.0, "angular width of the wind sea relative to Donelan-Banner spreading "
                           "(below 1: longer crests)", 0.1, 4.0)
     swell_height: float = param(0.5, "significant height 4 sqrt(m0) of the swell in m (0: none)", 0.0, 10.0)
@@ -134,10 +148,10 @@ class SpectrumParams:
                                 "75 long-travelled)", 1.0, 200.0)
     depth: float = param(1000.0, "water depth in m: finite-depth dispersion and the TMA depth factor", 0.1, 1e4)
     choppiness: float = param(1.0, "lambda: horizontal displacement scale (0: heights only; crests fold past about 1)", 0.0, 3.0)
-    cascades: int = param(3, "number of FFT cascades (patches), each band-limited to its own wavenumber annulus", 1, 4)
+    cascades: int = param(4, "number of FFT cascades (patches), each band-limited to its own wavenumber annulus", 1, 4)
     patch_lengths: tuple[float, float, float, float] = param(
-        (250.0, 35.0, 5.0, 0.75), "side in m of each cascade's square patch; the first `cascades` must decrease",
-        0.25, 5000.0)
+        (0.0, 0.0, 0.0, 0.0), "side in m of each cascade's square patch, the first `cascades` decreasing, each at "
+        f"least {MIN_PATCH_LENGTH} (all 0: from the spectrum, the largest 8 peak wavelengths)", 0.0, 20000.0)
     resolution: int = param(256, "FFT size N: texels per patch side, a power of two", 64, 512)
     seed: int = param(1, "seed of the initial spectrum's Gaussian amplitudes", 0)
     loop_period: float = param(1000.0, "s after which the sea repeats exactly (frequencies are quantised to it)", 60.0, 1e5)
@@ -147,12 +161,13 @@ class SpectrumParams:
 class FoamParams:
     """Foam on the spectrum sea's folding crests (whitecaps) and where the water is shallow over objects."""
 
-    whitecaps: float = param(1.0, "opacity of the whitecap foam where the spectrum sea's crests fold (0: none; "
-                             "the Gerstner waves make none)", 0.0, 1.0)
-    threshold: float = param(0.3, "Jacobian of the horizontal displacement below which foam forms (1: flat water, "
-                             "0: a crest about to fold, below 0: folded)", -1.0, 1.0)
+    whitecaps: float = param(1.0, "opacity of the whitecap foam where the spectrum sea's crests break (0: none; "
+                             "the Gerstner waves make none)", 0.0, 1.0, surface="spectrum")
+    coverage: float = param(1.0, "whitecap cover relative to the observed W = 3.84e-6 U10^3.41 (Monahan & "
+                            "O'Muircheartaigh 1980; 1 % at 10 m/s, 10 % at 20), trails included (0: no breaking)", 0.0, 10.0,
+                            surface="spectrum")
     lifetime: float = param(2.0, "s a whitecap takes to fade after its crest has passed (the trail behind crests; "
-                            "0: only where a crest folds now)", 0.0, 6.0)
+                            "0: only where a crest breaks now)", 0.0, 6.0, surface="spectrum")
     shore: float = param(0.0, "opacity of the foam where the water is shallow over an object or the shore "
                          "(0 keeps the original's look)", 0.0, 1.0)
     shore_depth: float = param(0.03, "depth difference (fractions of camera.far, as water.tint_depth) over which "
@@ -167,7 +182,8 @@ class TerrainParams:
     seed: int = param(7, "seed of the terrain heightfield", 0)
     height: float = param(12.0, "peak height above the sea floor base", 0.0, 100.0)
     size: float = param(60.0, "side of the square heightfield in world units", 1.0, 1000.0)
-    center: tuple[float, float] = param((0.0, 20.0), "xz centre of the heightfield", motion="path")
+    center: tuple[float, float] = param((0.0, 20.0), "xz centre of the heightfield", -MAX_WORLD_COORDINATE,
+                                        MAX_WORLD_COORDINATE, motion="path")
     resolution: int = param(257, "heightfield vertices per side", 17, 1025)
     detail_error: float = param(1.0, "pixels of height error allowed where the terrain is seen directly: each tile "
                                 "is drawn at the coarsest level within it (0: every vertex everywhere)", 0.0, 100.0)
@@ -178,11 +194,12 @@ class TerrainParams:
 
 @dataclass
 class ObjectParams:
-    """A mesh from an OBJ file. The loader stores ``path`` absolute (see ``scene_from_dict``)."""
+    """A mesh from an OBJ or glTF file. The loader stores ``path`` absolute (see ``scene_from_dict``)."""
 
-    path: str = param(MISSING, "OBJ file; relative paths are resolved against the scene file's folder")
-    position: tuple[float, float, float] = param((0.0, 0.0, 0.0), "world position", motion="path")
-    scale: tuple[float, float, float] = param((1.0, 1.0, 1.0), "per-axis scale")
+    path: str = param(MISSING, "mesh file: OBJ, or glTF (.glb, .gltf); relative paths are resolved against the scene file's folder")
+    position: tuple[float, float, float] = param((0.0, 0.0, 0.0), "world position", -MAX_WORLD_COORDINATE,
+                                                 MAX_WORLD_COORDINATE, motion="path")
+    scale: tuple[float, float, float] = param((1.0, 1.0, 1.0), "per-axis scale", -MAX_WORLD_COORDINATE, MAX_WORLD_COORDINATE)
     color: tuple[float, float, float] = param((0.6, 0.6, 0.6), "base colour (RGB)", 0.0, 1.0)
     mass: float = param(1000.0, "kg, for a floating object: with the water-plane area of its footprint it sets the "
                         "natural period of its heave, pitch and roll (0: it rides the surface exactly)", 0.0, 1e7)

@@ -1,5 +1,6 @@
 """Scenes from and to TOML: the loader (defaults filled in, relative object paths made absolute,
-keyframe tables flattened) and the writer whose output loads back to an equal Scene."""
+keyframe tables flattened), the writer whose output loads back to an equal Scene, and the shipped
+scenes (scenes/*.toml, package data in a wheel), found by name."""
 
 import os
 from dataclasses import MISSING, fields, is_dataclass
@@ -9,9 +10,11 @@ from typing import Any
 import tomli_w
 
 from ..io import read_toml
+from ..resources import data_dir
 from .fields import ParamError, is_param, list_item_class, named_field, shown, type_hints
 from .schema import KEYFRAMES, Keyframe, Scene
-from .values import coerce, keyframe_time, keyframe_values, validate
+from .keys import changed_keys
+from .values import check_surface_keys, coerce, keyframe_time, keyframe_values, validate
 
 
 def _flatten(table: dict, prefix: str = ""):
@@ -89,12 +92,49 @@ def scene_from_dict(data: dict, base_dir: Path | None = None) -> Scene:
     for i, keyframe in enumerate(scene.keyframes):
         keyframe.values = keyframe_values(scene, i, keyframe)
     validate(scene)
+    # What the file sets to no effect (a template may spell out every default, so only changed values count).
+    check_surface_keys(scene, changed_keys(scene))
+    for i, keyframe in enumerate(scene.keyframes):
+        check_surface_keys(scene, keyframe.values, f"keyframes.{i}: ")
     return scene
 
 
+def shipped_scenes() -> dict[str, Path]:
+    """The shipped scenes by name (``storm`` for scenes/storm.toml), sorted."""
+    return {path.stem: path for path in sorted(data_dir("scenes").glob("*.toml"))}
+
+
+def scene_description(path: Path) -> str:
+    """The first sentence of the comment a scene file opens with (its own description)."""
+    words = []
+    for line in path.read_text(encoding="utf-8").splitlines():
+        # The opening comment; an indented comment line is an example command, where the description ends.
+        if not line.startswith("#") or line.startswith("#  "):
+            break
+        words.append(line.lstrip("#").strip())
+    text = " ".join(words)
+    end = text.find(". ")
+    return text if end < 0 else text[:end + 1]
+
+
+def find_scene(name: str | os.PathLike) -> Path:
+    """The scene file ``name`` names: a TOML file that exists, else a shipped scene by name (``storm``,
+    ``storm.toml`` or ``scenes/storm.toml``, so the README's commands work from an installed wheel
+    anywhere), else a ParamError naming the shipped scenes."""
+    path = Path(name)
+    if path.exists():
+        return path
+    shipped = shipped_scenes()
+    if path.stem in shipped and path.suffix in ("", ".toml") and path.parent.name in ("", "scenes"):
+        return shipped[path.stem]
+    raise ParamError(f"{name}: no such scene file, and not a shipped scene: allowed a TOML file or one of "
+                     f"{', '.join(shipped)} (wgpu-ocean scenes lists them)")
+
+
 def load_scene(path: str | os.PathLike) -> Scene:
-    """A validated Scene from a TOML file; every failure is a ParamError naming the file."""
-    path = Path(path)
+    """A validated Scene from a TOML file or a shipped scene's name (find_scene); every failure is a
+    ParamError naming the file."""
+    path = find_scene(path)
     data = read_toml(path, "scene file", ParamError)
     try:
         return scene_from_dict(data, base_dir=path.resolve().parent)

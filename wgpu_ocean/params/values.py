@@ -7,12 +7,17 @@ import numbers
 from dataclasses import fields
 from typing import Any
 
-from .fields import ParamError, field_kind, is_param, leaves, list_item_class, locate, named_field, shown, type_hints
-from ..constants import MAX_WAVES
-from .schema import Keyframe, Scene, SpectrumParams
+from .fields import (ParamError, field_kind, is_param, leaves, list_item_class, locate, named_field, shown, surface_of,
+                     type_hints)
+from ..constants import GRAVITY, MAX_WAVES
+from .schema import MIN_PATCH_LENGTH, Keyframe, Scene, SpectrumParams
 
 # Below this length a wave direction cannot be normalised reliably (float32 on the GPU).
 _MIN_DIRECTION_LENGTH = 1e-6
+# The steepest a wave of water can stand, height over length, before its crest breaks: Michell
+# (1893), H/L = 0.142, about 1/7, in deep water (Miche 1944 extends it to finite depth with a tanh(kd)
+# factor). Steeper, the FFT sea folds over itself into noise (pixel geometry) or a grey sheet (grid).
+MAX_WAVE_STEEPNESS = 1.0 / 7.0
 
 
 def number_text(x: float) -> str:
@@ -114,6 +119,13 @@ def validate(scene: Scene) -> None:
         # Lists would break Scene equality (and so the TOML round trip); store tuples.
         if field_kind(type(owner), f)[0] is tuple and not isinstance(value, tuple):
             raise ParamError(f"{key} = {shown(value)} is not a tuple: allowed a tuple of numbers")
+    validate_rules(scene)
+    check_keyframes(scene)
+
+
+def validate_rules(scene: Scene) -> None:
+    """The cross-field rules alone, for a scene whose every value is already checked in range
+    (keys.set_in_place: an animation's frames, where only the keyframed values change)."""
     if scene.fog.near > scene.fog.far:
         raise ParamError(
             f"fog.near = {shown(scene.fog.near)} is greater than fog.far = {shown(scene.fog.far)}: allowed fog.near <= fog.far"
@@ -124,17 +136,41 @@ def validate(scene: Scene) -> None:
             raise ParamError(
                 f"waves.{i}.direction = {shown(wave.direction)} has zero length: allowed any finite non-zero xz vector"
             )
-    check_keyframes(scene)
 
 
 def validate_spectrum(spectrum: SpectrumParams) -> None:
+    # The swell's peak wavelength from the deep-water dispersion omega^2 = g k: L = g T^2 / (2 pi).
+    length = GRAVITY * spectrum.swell_period ** 2 / (2.0 * math.pi)
+    if spectrum.swell_height > MAX_WAVE_STEEPNESS * length:
+        raise ParamError(
+            f"spectrum.swell_height = {shown(spectrum.swell_height)} at spectrum.swell_period = "
+            f"{shown(spectrum.swell_period)} is steeper than water can stand: a {spectrum.swell_period:g} s swell is "
+            f"{length:.3g} m long (deep water) and breaks above H/L = 1/7: allowed swell_height <= "
+            f"{MAX_WAVE_STEEPNESS * length:.3g} m, or swell_period >= "
+            f"{math.sqrt(spectrum.swell_height * 2.0 * math.pi / (MAX_WAVE_STEEPNESS * GRAVITY)):.3g} s")
     n = spectrum.resolution
     if n & (n - 1):
         raise ParamError(f"spectrum.resolution = {n!r} is not a power of two: allowed 64, 128, 256 or 512")
     used = spectrum.patch_lengths[: spectrum.cascades]
+    if not any(used):
+        return  # from the spectrum
+    if min(used) < MIN_PATCH_LENGTH:
+        raise ParamError(f"spectrum.patch_lengths = {spectrum.patch_lengths!r} has a patch under {MIN_PATCH_LENGTH} m "
+                         f"in the first {spectrum.cascades} (spectrum.cascades): allowed all of them 0 (from the "
+                         f"spectrum) or each at least {MIN_PATCH_LENGTH}")
     if any(b >= a for a, b in zip(used, used[1:])):
         raise ParamError(f"spectrum.patch_lengths = {spectrum.patch_lengths!r} do not decrease over the first "
                          f"{spectrum.cascades} (spectrum.cascades): allowed each patch shorter than the one before")
+
+
+def check_surface_keys(scene: Scene, keys, where: str = "") -> None:
+    """A ParamError for the first of ``keys`` that does nothing on the scene's surface model (a
+    spectrum setting on the Gerstner waves, a wave on the spectrum sea), naming the model it acts on."""
+    for key in keys:
+        model = surface_of(key)
+        if model is not None and model != scene.water.surface:
+            raise ParamError(f"{where}{key} has no effect on this scene's {scene.water.surface} surface: it acts on "
+                             f"the {model} surface only (set water.surface={model} as well to use it)")
 
 
 # --- keyframes -----------------------------------------------------------------------

@@ -44,8 +44,10 @@ SKY_OVER_CLEAR = {
     "color": {"src_factor": "one-minus-dst-alpha", "dst_factor": "one", "operation": "add"},
     "alpha": {"src_factor": "one-minus-dst-alpha", "dst_factor": "one", "operation": "add"},
 }
-# World units after which the shoreline foam's lace repeats (layers/shore_foam.wgsl: 64 cells of 0.25).
-SHORE_LACE_PERIOD = 16.0
+# World units after which the foam's lace repeats (composite.wgsl: 64 cells of 0.25), and the
+# whitecaps' coarse lace (64 cells of 1.5).
+FOAM_LACE_PERIOD = 16.0
+WHITECAP_LACE_PERIOD = 96.0
 
 
 @dataclass(frozen=True)
@@ -63,7 +65,8 @@ LAYERS = (
     Layer("sun", "the sun's highlight around the reflected direction"),
     Layer("local_reflection", "the local reflection target over the sky", (texture("local_reflection"),)),
     Layer("fresnel", "Schlick Fresnel (F0 = 0.02) between transmission and reflection"),
-    Layer("whitecaps", "foam where the spectrum sea's crests fold, trailing behind them (foam.whitecaps)"),
+    Layer("subsurface", "sunlight through the thin crests towards the eye, seen against the sun (water.subsurface)"),
+    Layer("whitecaps", "foam where the spectrum sea's crests break, trailing behind them (foam.whitecaps)"),
     Layer("shore_foam", "a lace of foam where the water is shallow over objects, by the depth delta (foam.shore)"),
     Layer("soft_edges", "alpha fading out where the water meets geometry"),
     Layer("fog", "towards the fog colour with distance"),
@@ -90,16 +93,21 @@ def shading_uniforms(frame) -> np.ndarray:
     u["vertex_normals"] = int(water.vertex_normals)
     foam = frame.scene.foam
     u["foam_color"] = (*foam.color, 1.0)
-    u["foam_origin"] = [math.fmod(o, SHORE_LACE_PERIOD) for o in frame.camera.origin[[0, 2]]]
+    u["foam_origin"] = [math.fmod(o, FOAM_LACE_PERIOD) for o in frame.camera.origin[[0, 2]]]
+    u["whitecap_origin"] = [math.fmod(o, WHITECAP_LACE_PERIOD) for o in frame.camera.origin[[0, 2]]]
     u["whitecaps"], u["shore"], u["shore_depth"] = foam.whitecaps, foam.shore, foam.shore_depth
+    # A crest lets the most light through from this high up: two standard deviations of the spectrum
+    # sea's height, Hs / 2 (a third of its 6-sigma reach); a third of the Gerstner waves' reach.
+    u["subsurface"], u["crest_height"] = water.subsurface, frame.surface.vertical / 3.0
     return u
 
 
 def layer_constants(frame, layers=LAYERS) -> dict:
-    """The foam layers' pipeline constants (for those in ``layers``): on only where they add
+    """The optional layers' pipeline constants (for those in ``layers``): on only where they add
     something, so the water's shading costs nothing more when they do not."""
     foam = frame.scene.foam
-    constants = {"whitecaps": ("foam_whitecaps", foam.whitecaps > 0.0 and frame.surface_model.has_whitecaps),
+    constants = {"subsurface": ("water_subsurface", frame.scene.water.subsurface > 0.0),
+                 "whitecaps": ("foam_whitecaps", foam.whitecaps > 0.0 and frame.surface_model.has_whitecaps),
                  "shore_foam": ("foam_shore", foam.shore > 0.0)}
     return {constants[layer.name][0]: float(constants[layer.name][1]) for layer in layers if layer.name in constants}
 

@@ -100,6 +100,9 @@ class SceneObjects:
             u = np.zeros((), dtype=struct_dtype("ObjectPass", "objects.wgsl"))
             u["scale"] = (*scale, 0.0)
             u["clip_side"] = side
+            # What lies behind the water (its depth) is read from these two: there the terrain's
+            # border sinks away (objects.wgsl, TERRAIN_BORDER_BAND).
+            u["sink_border"] = float(name in ("main", "depth"))
             buffer = device.create_buffer_with_data(data=u.tobytes(), usage=UNIFORM)
             self.pass_groups[name] = PASS_BINDINGS.group(device, pass_layout, {"frame": frame_buffer, "pass_info": buffer},
                                                          f"objects {name}")

@@ -1,6 +1,6 @@
 """Spectrum FFT: the spectrum sea's fields for this frame's time, in textures the water samples.
 
-Reads: the spectrum parameters (``scene.spectrum``), the time, the foam's threshold and lifetime.
+Reads: the spectrum parameters (``scene.spectrum``), the time, the foam's coverage and lifetime.
 Writes: ``displacement``, ``derivatives`` and ``foam``, float 2-D arrays (one layer per cascade,
 N x N, full mip chain): displacement texel (dx, h, dz, dDx/dz), derivatives texel (dh/dx, dh/dz,
 dDx/dx, dDz/dz), the choppiness lambda already applied, foam texel (whitecap coverage, 0, 0, 0);
@@ -38,7 +38,7 @@ import wgpu
 from ..bindings import COMPUTE
 from ..shaders import load_wgsl, struct_dtype
 from ..spectrum import SpectrumModel
-from ..spectrum.foam import FOLD_RAMP, MAX_STEPS, FoamLattice
+from ..spectrum.foam import MAX_STEPS, Breaking, FoamLattice, breaking_threshold
 
 FIRST_RADIX = 16  # step one of each line's transform; step two has N / 16 points
 # Eight invocations a line, one line a workgroup from N = 128 up: llvmpipe runs a workgroup as
@@ -49,6 +49,7 @@ INVOCATIONS_PER_WORKGROUP = 8  # lines are packed until a workgroup has this man
 MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side
 COPY_ROW_ALIGNMENT = 256  # bytes_per_row of a buffer-to-texture copy
 UNIFORM_OFFSET_ALIGNMENT = 256
+NO_CASCADE = 0xFFFFFFFF  # spectrum_foam.wgsl's SpectrumFoam.cascade when no crest breaks
 TEXEL_BYTES = {wgpu.TextureFormat.rgba32float: 16, wgpu.TextureFormat.rgba16float: 8}
 # spectrum_fft.wgsl's foam_step, what both transforms make: the frame without foam, the frame with it,
 # a foam lattice time (the Jacobian's terms alone, folded into the history).
@@ -209,14 +210,18 @@ def surface_uniforms(model: SpectrumModel, origin_xz=(0.0, 0.0)) -> np.ndarray:
 
 @dataclasses.dataclass(frozen=True)
 class Foam:
-    """What the whitecaps of one frame depend on (foam.py): the threshold and the history's lattice."""
+    """What the whitecaps of one frame depend on (foam.py): where crests break and the history's lattice."""
 
-    threshold: float
+    breaking: Breaking
     lattice: FoamLattice
 
     @classmethod
-    def of(cls, foam_params, loop_period: float) -> "Foam":
-        return cls(float(foam_params.threshold), FoamLattice.of(loop_period, foam_params.lifetime))
+    def of(cls, foam_params, model: SpectrumModel) -> "Foam":
+        """The foam of ``foam_params`` on ``model``'s sea (its breaking threshold calibrated once per
+        sea, choppiness, lifetime and coverage)."""
+        lattice = FoamLattice.of(model.params.loop_period, foam_params.lifetime)
+        key = ("breaking", len(model.cascades), float(model.params.choppiness), lattice, float(foam_params.coverage))
+        return cls(model.memo(key, lambda: breaking_threshold(model, lattice, foam_params.coverage)), lattice)
 
 
 class SpectrumFFT:
@@ -327,9 +332,10 @@ class SpectrumFFT:
         self.device.queue.write_buffer(self.evolve_uniforms, 0, slots.tobytes())
         writes = timer.writes(self.name) if timer is not None else None
         cpass = encoder.begin_compute_pass(label=self.name, timestamp_writes=writes)
+        breaking = [] if foam is None or foam.breaking.cascade is None else [foam.breaking.cascade]
         for slot in range(1, len(slots)):
-            self._transform(cpass, slot, cascades, "fold only")
-        self._transform(cpass, 0, cascades, "texels only" if foam is None else "texels and foam")
+            self._transform(cpass, slot, breaking, "fold only")
+        self._transform(cpass, 0, range(cascades), "texels only" if foam is None else "texels and foam")
         mip_chains = [(self.mip_pipeline, self._mip_groups)]
         if foam is not None:
             mip_chains.append((self.foam_mip_pipeline, self._foam_mip_groups))
@@ -351,19 +357,19 @@ class SpectrumFFT:
         self._recorded_state = state
         return True
 
-    def _transform(self, cpass, slot: int, cascades: int, foam_step: str) -> None:
-        """Evolve + FFT along z (wavenumber columns that hold waves), then along x, of the first
-        ``cascades``, to the time of evolve slot ``slot``: level 0 of the texel buffers and the foam
-        as ``foam_step`` (a FOAM_STEPS key) says."""
+    def _transform(self, cpass, slot: int, cascades, foam_step: str) -> None:
+        """Evolve + FFT along z (wavenumber columns that hold waves), then along x, of the
+        ``cascades`` (indices), to the time of evolve slot ``slot``: level 0 of the texel buffers and
+        the foam as ``foam_step`` (a FOAM_STEPS key) says."""
         rows = self.resolution // fft_layout(self.resolution)["LINES"]
-        cascade_pipelines = self._cascade_pipelines[:cascades]
-        for (columns_pipelines, _), group, count in zip(cascade_pipelines, self._columns_groups, self._live_column_groups):
+        for c in cascades:
+            columns_pipelines, rows_pipelines = self._cascade_pipelines[c]
             cpass.set_pipeline(columns_pipelines[foam_step])
-            cpass.set_bind_group(0, group, [slot * UNIFORM_OFFSET_ALIGNMENT])
-            cpass.dispatch_workgroups(count)
-        for (_, rows_pipelines), group in zip(cascade_pipelines, self._rows_groups):
-            cpass.set_pipeline(rows_pipelines[foam_step])
-            cpass.set_bind_group(0, group)
+            cpass.set_bind_group(0, self._columns_groups[c], [slot * UNIFORM_OFFSET_ALIGNMENT])
+            cpass.dispatch_workgroups(self._live_column_groups[c])
+        for c in cascades:
+            cpass.set_pipeline(self._cascade_pipelines[c][1][foam_step])
+            cpass.set_bind_group(0, self._rows_groups[c])
             cpass.dispatch_workgroups(rows)
 
     def _advance_history(self, encoder, params, t: float, cascades: int, foam: Foam) -> list[int]:
@@ -376,7 +382,9 @@ class SpectrumFFT:
         if fresh:
             encoder.clear_buffer(self._history_buffer)
         u = np.zeros((), dtype=struct_dtype("SpectrumFoam", "spectrum_foam.wgsl"))
-        u["threshold"], u["ramp"] = foam.threshold, FOLD_RAMP
+        breaking = foam.breaking
+        u["cascade"] = NO_CASCADE if breaking.cascade is None else breaking.cascade
+        u["threshold"], u["ramp"] = breaking.threshold, breaking.ramp
         u["decay_now"], u["decay_step"] = lattice.decay_since(t), lattice.decay
         self.device.queue.write_buffer(self.foam_uniforms, 0, u.tobytes())
         self._history = (key, lattice.index(t))

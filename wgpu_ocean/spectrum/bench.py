@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..arguments import EXIT_USAGE, OneLineParser, UsageError, add_scene_arguments, positive_size, scene_from_args
+from ..arguments import EXIT_USAGE, OneLineParser, UsageError, add_scene_arguments, add_size_argument, positive_size, scene_from_args
 from ..bench.harness import FRAME_DT, percentiles
 from ..bench.memory import resident_mb
 from ..io import OutputError, check_output, write_text
@@ -48,6 +48,7 @@ from ..gpu import AdapterError, create_context
 from ..params import ParamError
 from ..passes.spectrum_fft import SpectrumFFT
 from ..timing import PassTimer
+from .cascades import patch_lengths
 from .readback import SpectrumReadback
 
 SWEEP_RESOLUTIONS = (64, 128, 256, 512)
@@ -119,7 +120,7 @@ def sample_heights(fft: SpectrumFFT, readback: SpectrumReadback, params, points:
 def sweep(ctx, params, resolutions=SWEEP_RESOLUTIONS, cascade_counts=SWEEP_CASCADES, updates: int = 10) -> list[dict]:
     """Each (N, cascades): the update's time and the sampled height's errors (module docstring)."""
     rng = np.random.default_rng(SWEEP_SEED)
-    points = rng.uniform(0.0, params.patch_lengths[0], (SWEEP_POINTS, 2))
+    points = rng.uniform(0.0, patch_lengths(params)[0], (SWEEP_POINTS, 2))
     t = 10.0
     fft = SpectrumFFT(ctx.device)
     readback = SpectrumReadback(fft)
@@ -190,14 +191,13 @@ def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(prog="python -m wgpu_ocean.spectrum.bench",
                            description="time the spectrum sea's FFT update; sweep N and the cascade count")
     add_scene_arguments(parser)
-    parser.add_argument("--updates", type=positive_size, default=30, help="timed updates (default 30)")
-    parser.add_argument("--warmup", type=positive_size, default=3, help="untimed updates first (default 3)")
+    parser.add_argument("--updates", type=positive_size, default=30, help="timed updates")
+    parser.add_argument("--warmup", type=positive_size, default=3, help="untimed updates first")
     parser.add_argument("--sweep", action="store_true", help="also sweep N 64..512 and 1..4 cascades")
     parser.add_argument("--sweep-updates", type=positive_size, default=10, help="timed updates per sweep row")
     parser.add_argument("--image-sweep", action="store_true",
                         help="also render the scene at each N and cascade count: image error and frame time")
-    parser.add_argument("--width", type=positive_size, default=IMAGE_SIZE[0], help="image sweep width")
-    parser.add_argument("--height", type=positive_size, default=IMAGE_SIZE[1], help="image sweep height")
+    add_size_argument(parser, f"{IMAGE_SIZE[0]}x{IMAGE_SIZE[1]}", "image sweep size in pixels")
     parser.add_argument("--json", type=Path, metavar="FILE.json", help="write the results as JSON here")
     return parser
 
@@ -205,7 +205,8 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        scene = scene_from_args(args)
+        # The spectrum section is what this bench times, whatever surface the scene draws.
+        scene = scene_from_args(args, acting_only=False)
         params = copy.deepcopy(scene.spectrum)
         out = check_output(args.json, "--json", ".json") if args.json else None
         ctx = create_context(args.adapter)
@@ -220,7 +221,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.sweep:
             report["sweep"] = sweep(ctx, params, updates=args.sweep_updates)
         if args.image_sweep:
-            report["image_sweep"] = image_sweep(ctx, scene, (args.width, args.height))
+            report["image_sweep"] = image_sweep(ctx, scene, args.size)
         if out:
             print(f"wrote {write_text(out, json.dumps(report, indent=2) + chr(10), '--json', '.json')}")
     except (ParamError, AdapterError, UsageError, OutputError, ValueError) as error:

@@ -12,6 +12,21 @@ The finest patch stops at its Nyquist circle |k| < pi N / L (a circle, not the s
 direction is favoured). If the patches are more than about N / (4 BOUNDARY_FUNDAMENTALS) times
 apart in size, the finer one has no modes just above the boundary and that band is missing.
 
+Patch sides follow from the spectrum unless given (``patch_lengths`` all 0, the default): the
+largest holds PEAK_FUNDAMENTALS wavelengths of the longest peak (the wind sea's or the swell's), so
+the peak lies on a ring of about 2 pi PEAK_FUNDAMENTALS modes and nothing of the sea is longer than
+the patch; each next one is the widest step that keeps BOUNDARY_FUNDAMENTALS of the finer patch
+below the boundary and AUTO_TEXELS_PER_WAVE texels a wave of the coarser one above it (a ratio of
+N / (AUTO_TEXELS_PER_WAVE BOUNDARY_FUNDAMENTALS), 7.1 at N = 256), so the cascades reach as short a
+wave as they can without bilinear filtering blunting the coarser patch's shortest waves, but stop at
+FINEST_PATCH. From above, the largest patch is what repeats: at 8 peak wavelengths it spans
+as much sea as a view 1.5 km up takes in of the storm.
+
+Each cascade's modes are scaled so that their variance is the spectrum's integral over its band:
+a seed's Gaussian amplitudes (and a lattice of modes on a peaked spectrum) give the sea a height
+that scatters by 10 % and more about the one the spectrum states; this way the sea drawn has the
+stated height at any seed, and the seed only chooses which waves are where.
+
 Time: frequencies are quantised to the loop period T, omega_q = n 2 pi / T with an integer n
 per mode (at least 1, so no wave stands still), and time is a tick count m within the loop
 (TICKS_PER_LOOP ticks per period, reduced from t in float64). The phase of a mode is then the
@@ -29,12 +44,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..params import SpectrumParams
-from .physics import SeaState, omega
+from .physics import SeaState, omega, wavenumber
 
 TICK_BITS = 24
 TICKS_PER_LOOP = 1 << TICK_BITS
 BOUNDARY_FUNDAMENTALS = 6
 COARSE_TEXELS_PER_WAVE = 4
+PEAK_FUNDAMENTALS = 8  # wavelengths of the longest peak in the largest patch
+FINEST_PATCH = 0.5  # m: no patch is made smaller than this (its shortest wave is 2 FINEST_PATCH / N)
+AUTO_TEXELS_PER_WAVE = 6  # the coarser patch's shortest wave, in its texels, when the sides are from the spectrum
 # The Gaussian numbers of h0 are drawn for the largest N and looked up by wavenumber index, so a
 # wavenumber keeps its amplitude and phase whatever N is: a finer N only adds shorter waves.
 NOISE_SIZE = next(f for f in dataclasses.fields(SpectrumParams) if f.name == "resolution").metadata["range"][1]
@@ -115,6 +133,10 @@ def make_cascade(sea: SeaState, index: int, length: float, n: int, band: tuple[f
     gauss = rng.standard_normal((2, NOISE_SIZE, NOISE_SIZE))[:, noise_rows[:, None], noise_rows[None, :]]
     h0 = (gauss[0] + 1j * gauss[1]) * np.sqrt(density) * dk / 2.0
     mirror = np.conj(np.roll(np.flip(h0, (0, 1)), 1, (0, 1)))  # h0 at index -i mod N
+    realised = float(np.sum(np.abs(h0) ** 2 + np.abs(mirror) ** 2))
+    if realised > 0.0:  # the band's variance, whatever the seed drew (see the module docstring)
+        scale = math.sqrt(sea.band_variance(*band) / realised)
+        h0, mirror = h0 * scale, mirror * scale
     w0 = 2.0 * math.pi / params.loop_period
     quantised = np.maximum(1, np.round(omega(k, params.depth) / w0)).astype(np.int64)
     frequency_index = np.where(live, quantised, 0)
@@ -122,9 +144,31 @@ def make_cascade(sea: SeaState, index: int, length: float, n: int, band: tuple[f
                    float(np.sum(density) * dk * dk))
 
 
+def peak_wavelength(params) -> float:
+    """The wavelength (m) of the longest of the wind sea's and the swell's peaks (0: neither)."""
+    sea = SeaState(params)
+    peaks = [sea.omega_p] if sea.wind_sea is not None else []
+    if params.swell_height > 0.0:
+        peaks.append(2.0 * math.pi / params.swell_period)
+    return max((2.0 * math.pi / wavenumber(w, params.depth) for w in peaks), default=0.0)
+
+
+def patch_lengths(params) -> tuple[float, ...]:
+    """The sides (m) of the ``params.cascades`` patches: as given, or from the spectrum (all 0)."""
+    given = tuple(params.patch_lengths[: params.cascades])
+    if any(given):
+        return given
+    largest = max(PEAK_FUNDAMENTALS * peak_wavelength(params), FINEST_PATCH)
+    steps = params.cascades - 1
+    widest = params.resolution / (AUTO_TEXELS_PER_WAVE * BOUNDARY_FUNDAMENTALS)
+    ratio = min(widest, (largest / FINEST_PATCH) ** (1.0 / steps)) if steps else 1.0
+    ratio = max(ratio, 1.5)  # patches must decrease, however little there is to cover
+    return tuple(largest / ratio ** i for i in range(params.cascades))
+
+
 def make_cascades(params) -> list[Cascade]:
     """The cascades of ``params`` (a SpectrumParams), with their seeded initial spectra."""
     sea = SeaState(params)
-    lengths = params.patch_lengths[: params.cascades]
+    lengths = patch_lengths(params)
     edges = band_edges(lengths, params.resolution)
     return [make_cascade(sea, i, length, params.resolution, (edges[i], edges[i + 1])) for i, length in enumerate(lengths)]

@@ -103,6 +103,13 @@ class SpectrumModel:
             out.append(self._per_cascade[key])
         return out
 
+    def memo(self, key, compute):
+        """``compute()``, made once per ``key`` for this sea (shared with its views: put what
+        differs between views, cascades and choppiness, in the key)."""
+        if key not in self._per_cascade:
+            self._per_cascade[key] = compute()
+        return self._per_cascade[key]
+
     def tick(self, t: float) -> int:
         return tick(t, self.params.loop_period)
 

@@ -3,17 +3,26 @@
 Everything here is a pure function of the parameters (units: metres, seconds, radians), so the
 GPU side, the float64 twin and the tests all read one definition.
 
-- Wind sea: the JONSWAP spectrum (Hasselmann et al. 1973, "Measurements of wind-wave growth and
-  swell decay during the Joint North Sea Wave Project", Dtsch. Hydrogr. Z. A8(12)), with their
-  fetch laws for the Phillips constant and the peak frequency from U10 and the fetch F:
-      x = g F / U10^2,  alpha = 0.076 x^-0.22,  omega_p = 22 (g / U10) x^-0.33,
+- Wind sea: the JONSWAP spectral form (Hasselmann et al. 1973, "Measurements of wind-wave growth
+  and swell decay during the Joint North Sea Wave Project", Dtsch. Hydrogr. Z. A8(12)),
       S(w) = alpha g^2 w^-5 exp(-5/4 (w_p / w)^4) gamma^exp(-(w - w_p)^2 / (2 sigma^2 w_p^2)),
-      sigma = 0.07 below the peak, 0.09 above.
-  Past the fetch where alpha falls to Phillips' 0.0081 (Pierson & Moskowitz 1964, x ~ 2.6e4)
-  the sea is fully developed and the fetch no longer grows it, so x is capped there.
-  In finite depth the spectrum is the TMA form (Bouws et al. 1985, JGR 90(C1)): JONSWAP times
-  Kitaigorodskii's depth factor Phi(w sqrt(d / g)), which takes energy out of waves that feel
-  the bottom, so a shallow sea is not as high as the open ocean under the same wind.
+      sigma = 0.07 below the peak, 0.09 above,
+  fixed by the sea's energy and peak, not by the Phillips constant: with x = g F / U10^2,
+      energy   g^2 m0 / U10^4 = 1.6e-7 x               (Hasselmann et al. 1973, their fig. 2.4)
+      peak     omega_p U10 / g = 22 x^-0.33            (f_p U10 / g = 3.5 x^-0.33, ibid.)
+  each capped where it reaches the fully developed sea of Pierson & Moskowitz (1964, JGR 69(24)),
+      Hs = 0.21 U19.5^2 / g,  omega_p = 0.877 g / U19.5,
+  taken at the same U10 through U19.5 = 1.075 U10 (the neutral log profile over the sea); alpha is
+  then whatever makes the spectrum hold m0. The Phillips constant of the fetch law, 0.076 x^-0.22,
+  with gamma 3.3 holds 1.16-1.25 times the energy law's m0 and, fully developed, 1.6 times
+  Pierson-Moskowitz's: the measured energy is the law kept. The peak enhancement relaxes as the
+  sea develops: gamma = 1 + 6.0 log10(Omega / Omega_PM), Omega = U10 / c_p the inverse wave age,
+  at most the young sea's gamma (3.3, the JONSWAP mean); the slope is Donelan, Hamilton & Hui's
+  (1985, Phil. Trans. R. Soc. A 315, gamma = 1.7 + 6.0 log10(U10 / c_p)), pinned to
+  Pierson-Moskowitz's gamma = 1 at their fully developed peak.
+  In finite depth the spectrum is the TMA form (Bouws et al. 1985, JGR 90(C1)): the deep-water
+  spectrum times Kitaigorodskii's depth factor Phi(w sqrt(d / g)), which takes energy out of
+  waves that feel the bottom, so a shallow sea is not as high as the open ocean under the same wind.
 - Spreading of the wind sea: Donelan, Hamilton & Hui (1985, Phil. Trans. R. Soc. A 315),
   D = sech^2(beta theta), beta from omega / omega_p, with Banner's (1990, JPO 20) form above
   1.6 omega_p. Chosen over Mitsuyasu's cos^2s because it was fitted to wind seas across the
@@ -29,18 +38,28 @@ GPU side, the float64 twin and the tests all read one definition.
 
 from __future__ import annotations
 
+import functools
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
-GRAVITY = 9.81  # m/s^2
-# JONSWAP fetch laws (Hasselmann et al. 1973).
-ALPHA_COEFFICIENT, ALPHA_EXPONENT = 0.076, -0.22
-PEAK_COEFFICIENT, PEAK_EXPONENT = 22.0, -0.33
+from ..constants import GRAVITY
+
+# JONSWAP growth laws (Hasselmann et al. 1973), in x = g F / U10^2.
+ENERGY_COEFFICIENT = 1.6e-7  # g^2 m0 / U10^4 per unit x
+PEAK_COEFFICIENT, PEAK_EXPONENT = 22.0, -0.33  # omega_p U10 / g = 22 x^-0.33
 SIGMA_BELOW_PEAK, SIGMA_ABOVE_PEAK = 0.07, 0.09
-# Phillips' constant of the fully developed sea (Pierson & Moskowitz 1964): caps the fetch law.
-FULLY_DEVELOPED_ALPHA = 0.0081
-FULLY_DEVELOPED_FETCH = (FULLY_DEVELOPED_ALPHA / ALPHA_COEFFICIENT) ** (1.0 / ALPHA_EXPONENT)
+# Pierson & Moskowitz (1964) at 19.5 m; U19.5 = 1.075 U10 converts their fully developed sea to U10.
+U19_5_PER_U10 = 1.075
+PM_HEIGHT = 0.21  # Hs g / U19.5^2
+PM_PEAK = 0.877  # omega_p U19.5 / g
+FULLY_DEVELOPED_ENERGY = (PM_HEIGHT * U19_5_PER_U10 ** 2 / 4.0) ** 2  # g^2 m0 / U10^4
+FULLY_DEVELOPED_PEAK = PM_PEAK / U19_5_PER_U10  # omega_p U10 / g
+# The fetch (in x) where the energy law reaches Pierson-Moskowitz: past it the sea is fully developed.
+FULLY_DEVELOPED_FETCH = FULLY_DEVELOPED_ENERGY / ENERGY_COEFFICIENT
+# Donelan et al. (1985): gamma grows by this much per decade of inverse wave age.
+GAMMA_PER_DECADE = 6.0
 # Below this wind there is no wind sea (the fetch laws diverge at U10 = 0).
 CALM_WIND = 1e-3  # m/s
 # Donelan et al. 1985 spreading: beta of the sech^2 law; below 0.56 omega_p (outside their
@@ -58,6 +77,18 @@ def omega(k, depth: float):
     return np.sqrt(GRAVITY * k * np.tanh(k * depth))
 
 
+def wavenumber(w: float, depth: float) -> float:
+    """The wavenumber (rad/m) of angular frequency ``w`` in water ``depth`` deep: omega's inverse, by Newton."""
+    k = w * w / GRAVITY  # deep water; finite depth only lengthens the waves, so k grows from here
+    k = max(k, w / math.sqrt(GRAVITY * depth))
+    for _ in range(50):
+        step = (float(omega(k, depth)) - w) / float(omega_derivative(k, depth))
+        k -= step
+        if abs(step) < 1e-12 * k:
+            break
+    return k
+
+
 def omega_derivative(k, depth: float):
     """d omega / d k (the group velocity), finite at k = 0 (where it is sqrt(g d))."""
     k = np.asarray(k, dtype=np.float64)
@@ -70,12 +101,39 @@ def omega_derivative(k, depth: float):
     return np.where(w > 0.0, slope, math.sqrt(GRAVITY * depth))
 
 
-def jonswap_parameters(wind_speed: float, fetch: float) -> tuple[float, float]:
-    """(alpha, omega_p) of the fetch-limited wind sea, fully developed past the cap."""
-    x = min(GRAVITY * fetch / (wind_speed * wind_speed), FULLY_DEVELOPED_FETCH)
-    alpha = ALPHA_COEFFICIENT * x ** ALPHA_EXPONENT
-    omega_p = PEAK_COEFFICIENT * (GRAVITY / wind_speed) * x ** PEAK_EXPONENT
-    return alpha, omega_p
+@dataclass(frozen=True)
+class WindSea:
+    """The wind sea's spectral parameters at one U10 and fetch (deep water)."""
+
+    m0: float  # height variance (m^2): Hs = 4 sqrt(m0)
+    omega_p: float  # peak angular frequency (rad/s)
+    gamma: float  # peak enhancement
+    alpha: float  # the level of the w^-5 tail that makes the spectrum hold m0
+    inverse_wave_age: float  # U10 / c_p, c_p = g / omega_p (0.816 fully developed)
+
+
+def wind_sea(wind_speed: float, fetch: float, young_gamma: float) -> WindSea:
+    """The JONSWAP wind sea of ``wind_speed`` (U10, m/s) over ``fetch`` (m): the energy and peak of the
+    growth laws, capped at Pierson-Moskowitz, with gamma relaxing from ``young_gamma`` towards 1."""
+    x = GRAVITY * fetch / (wind_speed * wind_speed)
+    scale = wind_speed * wind_speed / GRAVITY  # m per unit of g m0^0.5 / U10^2
+    m0 = min(ENERGY_COEFFICIENT * x, FULLY_DEVELOPED_ENERGY) * scale * scale
+    age = max(PEAK_COEFFICIENT * x ** PEAK_EXPONENT, FULLY_DEVELOPED_PEAK)  # U10 / c_p
+    omega_p = age * GRAVITY / wind_speed
+    gamma = min(max(1.0 + GAMMA_PER_DECADE * math.log10(age / FULLY_DEVELOPED_PEAK), 1.0), young_gamma)
+    alpha = m0 * omega_p ** 4 / (GRAVITY * GRAVITY * _shape_integral(gamma))
+    return WindSea(m0, omega_p, gamma, alpha, age)
+
+
+@functools.lru_cache(maxsize=64)
+def _shape_integral(gamma: float) -> float:
+    """The integral over x = w / w_p of x^-5 exp(-5/4 x^-4) gamma^r(x): m0 = alpha g^2 w_p^-4 times it
+    (0.2 exactly for gamma = 1, Pierson-Moskowitz's shape)."""
+    x = np.geomspace(0.3, 60.0, 40001)
+    sigma = np.where(x <= 1.0, SIGMA_BELOW_PEAK, SIGMA_ABOVE_PEAK)
+    y = x ** -5.0 * np.exp(-1.25 * x ** -4.0) * gamma ** np.exp(-((x - 1.0) ** 2) / (2.0 * sigma * sigma))
+    tail = 0.25 * x[-1] ** -4.0  # beyond the last sample the shape is x^-5
+    return float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(x))) + tail
 
 
 def tma_depth_factor(w, depth: float):
@@ -85,11 +143,13 @@ def tma_depth_factor(w, depth: float):
 
 
 def jonswap(w, wind_speed: float, fetch: float, gamma: float, depth: float):
-    """The wind sea's frequency spectrum S(omega) in m^2 s / rad (TMA form; zero without wind)."""
+    """The wind sea's frequency spectrum S(omega) in m^2 s / rad (TMA form; zero without wind);
+    ``gamma`` is the young sea's peak enhancement (see wind_sea)."""
     w = np.asarray(w, dtype=np.float64)
     if wind_speed < CALM_WIND:
         return np.zeros_like(w)
-    alpha, omega_p = jonswap_parameters(wind_speed, fetch)
+    sea = wind_sea(wind_speed, fetch, gamma)
+    omega_p = sea.omega_p
     out = np.zeros_like(w)
     positive = w > 0.0
     wp = w[positive]
@@ -100,7 +160,7 @@ def jonswap(w, wind_speed: float, fetch: float, gamma: float, depth: float):
     sigma = np.where(wl <= omega_p, SIGMA_BELOW_PEAK, SIGMA_ABOVE_PEAK)
     peak = np.exp(-((wl - omega_p) ** 2) / (2.0 * sigma * sigma * omega_p * omega_p))
     values = np.zeros_like(wp)
-    values[live] = alpha * GRAVITY * GRAVITY * wl ** -5.0 * np.exp(-1.25 * rl ** 4) * gamma ** peak
+    values[live] = sea.alpha * GRAVITY * GRAVITY * wl ** -5.0 * np.exp(-1.25 * rl ** 4) * sea.gamma ** peak
     out[positive] = values * tma_depth_factor(wp, depth)
     return out
 
@@ -150,7 +210,8 @@ class SeaState:
         self.params = params
         self.wind_angle = math.radians(params.wind_direction)
         self.swell_angle = math.radians(params.swell_direction)
-        self.omega_p = jonswap_parameters(params.wind_speed, params.fetch)[1] if params.wind_speed >= CALM_WIND else math.inf
+        self.wind_sea = wind_sea(params.wind_speed, params.fetch, params.gamma) if params.wind_speed >= CALM_WIND else None
+        self.omega_p = self.wind_sea.omega_p if self.wind_sea else math.inf
 
     def frequency_spectrum(self, w):
         """S(omega) = the directional spectrum integrated over all directions (m^2 s / rad)."""

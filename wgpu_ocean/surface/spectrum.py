@@ -22,7 +22,7 @@ import numpy as np
 from ..bindings import Bindings, sampler, texture, uniform
 from ..camera import Camera
 from ..passes.spectrum_fft import Foam, SpectrumFFT, surface_uniforms
-from ..spectrum.model import STATISTICAL_REACH, SpectrumModel, field_spectra, surface_normals
+from ..spectrum.model import STATISTICAL_REACH, LiveModes, SpectrumModel, field_spectra, surface_normals
 from ..spectrum.visibility import visible_cascades
 
 CHUNK = "spectrum_surface.wgsl"
@@ -93,21 +93,45 @@ class SpectrumState:
         """(8,) the fields (spectrum.FIELDS) averaged over the rectangle ``rest_xz`` +- ``half_size``
         (camera-relative rest positions), each oscillation e^{i nu t} of the sea multiplied by
         ``transfer(nu)`` first (None: as it is). Every mode is two oscillations:
-        h0 e^{-i w t} and conj(h0(-k)) e^{i w t}."""
+        h0 e^{-i w t} and conj(h0(-k)) e^{i w t}.
+
+        A floating object asks this every frame, so what does not depend on it is made once: each
+        cascade's fields as one (8, modes) matrix (a field is a fixed multiple of h per mode), its
+        distinct frequencies (the transfer is evaluated on those, not on every mode) and, per
+        frame, the modes' two parts at its time. Per object: one matrix-vector product a cascade
+        (about 90 ms an object was eight full field arrays, two transfers and two sincs per mode)."""
         world = self._world(rest_xz)[0]
-        ticks = self.model.tick(self.t)
         step = 2.0 * math.pi / self.model.params.loop_period
+        chop = self.model.params.choppiness
         out = np.zeros(8)
-        for modes in self.model.live_modes():
+        for modes, (matrix, omegas, of_mode), (backward, forward) in zip(
+                self.model.live_modes(), self.model.per_cascade(f"footprint sums {chop!r}", lambda c: _footprint_sums(c, chop)),
+                self._parts()):
             # The mean of e^{i k.x} over the rectangle: its value at the centre times the sincs.
-            at = modes.waves(world[None])[0] * _sinc(modes.kx * half_size[0]) * _sinc(modes.kz * half_size[1])
-            backward, forward = modes.parts(ticks)
+            at = (modes.waves(world[None])[0] * _sinc(modes.axis * half_size[0])[modes.column]
+                  * _sinc(modes.axis * half_size[1])[modes.row])
             if transfer is not None:
-                omega = modes.frequency_index * step
-                backward, forward = backward * transfer(-omega), forward * transfer(omega)
-            spectra = field_spectra(modes.kx, modes.kz, (backward + forward) * at, self.model.params.choppiness)
-            out += [float(np.sum(f).real) for f in spectra]
+                backward = backward * transfer(-omegas * step)[of_mode]
+                forward = forward * transfer(omegas * step)[of_mode]
+            # numpy's own loop, not BLAS: OpenBLAS's threads spinning after the product run against
+            # lavapipe's (the breeze's frame with its buoy took twice as long; see model.FEW_POINTS).
+            out += np.einsum("fm,m->f", matrix, (backward + forward) * at).real
         return out
+
+    def _parts(self) -> list[tuple[np.ndarray, np.ndarray]]:
+        """Each cascade's two travelling parts at this state's time (made once for all its objects)."""
+        if "_parts_at_t" not in self.__dict__:
+            ticks = self.model.tick(self.t)
+            self._parts_at_t = [modes.parts(ticks) for modes in self.model.live_modes()]
+        return self._parts_at_t
+
+
+def _footprint_sums(cascade, choppiness: float):
+    """(fields matrix (8, modes), distinct frequency indices, each mode's index into them) of a cascade."""
+    modes = LiveModes.of(cascade)
+    matrix = np.stack(field_spectra(modes.kx, modes.kz, np.ones(modes.kx.shape, dtype=complex), choppiness))
+    omegas, of_mode = np.unique(modes.frequency_index, return_inverse=True)
+    return matrix, omegas.astype(np.float64), of_mode
 
 
 class SpectrumSurface:
@@ -151,7 +175,7 @@ class SpectrumSurface:
     def foam(self, state: SpectrumState) -> Foam | None:
         """The whitecaps to make this frame (None: none to draw)."""
         scene = state.scene
-        return Foam.of(scene.foam, scene.spectrum.loop_period) if scene.foam.whitecaps > 0.0 else None
+        return Foam.of(scene.foam, state.model) if scene.foam.whitecaps > 0.0 else None
 
     def pending(self, state: SpectrumState) -> bool:
         """Whether the textures need an update for this frame (its time, cascades or foam are new)."""
@@ -170,4 +194,6 @@ class SpectrumSurface:
                 "spectrum_sampler": fft.sampler}
 
     def constants(self, state: SpectrumState) -> dict:
-        return {"spectrum_cascades": state.cascade_count}
+        foam = self.foam(state)
+        breaking = foam.breaking.cascade if foam is not None and foam.breaking.cascade is not None else 0
+        return {"spectrum_cascades": state.cascade_count, "spectrum_foam_cascade": breaking}

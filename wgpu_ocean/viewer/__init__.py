@@ -12,12 +12,12 @@ needs neither rendercanvas nor imgui-bundle: the window and the panel import the
 
 from __future__ import annotations
 
-from .checks import missing_modules, window_system_error
+from .checks import require_modules, window_system_error
 from .controls import CameraController
 from .script import Script, ScriptError, ScriptEvent, load_script
 from .window import Viewer
 
-__all__ = ["CameraController", "Script", "ScriptError", "ScriptEvent", "Viewer", "load_script", "missing_modules",
+__all__ = ["CameraController", "Script", "ScriptError", "ScriptEvent", "Viewer", "load_script", "require_modules",
            "run", "window_system_error"]
 
 

@@ -1,21 +1,15 @@
-"""What the viewer needs before it opens a window: its optional modules and a display."""
+"""What the viewer needs before it opens a window: its optional modules (the viewer extra) and a display."""
 
 from __future__ import annotations
 
-import importlib
+from ..extras import require
 
-VIEWER_MODULES = ("rendercanvas", "imgui_bundle")
+VIEWER_MODULES = ("glfw", "rendercanvas", "imgui_bundle")
 
 
-def missing_modules() -> list[str]:
-    """The viewer's optional dependencies that cannot be imported."""
-    missing = []
-    for name in VIEWER_MODULES:
-        try:
-            importlib.import_module(name)
-        except ImportError:
-            missing.append(name.replace("_", "-"))
-    return missing
+def require_modules() -> None:
+    """MissingExtra (one line, the pip command) unless the viewer's optional modules import."""
+    require("viewer", *VIEWER_MODULES)
 
 
 def window_system_error() -> str | None:

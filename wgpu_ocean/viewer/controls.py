@@ -4,11 +4,14 @@ Controls (the original's keys, made smooth): W/S forward/back along the view dir
 left/right, E/Q up/down, at ``CameraController.speed`` units per second while held (Shift:
 ``fast_factor`` times faster); left-drag rotates by 0.5 degree per pixel; the scroll wheel changes
 the vertical fov by 10 degrees a notch, clamped to 15..105; Esc or closing the window quits (the
-window maps the events onto these methods). Movement is scaled by the frame time, which is capped
-at ``MAX_STEP`` so a stall (or a minimised window) is not a jump.
+window maps the events onto these methods). Movement is scaled by the frame time, so the speed is
+per second at any frame rate; the step is capped at ``MAX_STEP`` so a stall (or a minimised window)
+is not a jump.
 
-Clock: interactively, real time. With ``--frames`` or ``--script`` the clock is fixed-step
-(``dt`` seconds a frame, default 1/60), so a run gives the same frames on any machine.
+Clock: interactively, and for a ``--script`` without ``dt``, real time: a script's times are seconds
+(of the scene's time, which advances with the clock), however fast the frames are drawn. A script
+with ``dt``, and ``--frames`` without a script, step the clock by ``dt`` a frame (default 1/60), so
+a run gives the same frames on any machine.
 """
 
 from __future__ import annotations
@@ -22,7 +25,9 @@ from ..camera import WORLD_UP, forward_vector
 from ..params import MAX_CAMERA_COORDINATE, CameraParams
 
 DEFAULT_STEP = 1.0 / 60.0
-MAX_STEP = 0.1  # seconds; longer frame intervals (stalls, a minimised window) count as this
+# Seconds; longer frame intervals (stalls, a minimised window) count as this. Above the frame time
+# of a slow adapter (lavapipe at 1280x720: about 0.5 s), or a capped step would slow the camera there.
+MAX_STEP = 1.0
 DRAG_DEGREES_PER_PIXEL = 0.5
 FOV_DEGREES_PER_NOTCH = 10.0
 

@@ -1,20 +1,40 @@
-"""The viewer's ImGui panel, generated from the parameter model: every parameter with its range,
-doc and default, the render mode and wireframe, frame-time plots, and the save buttons."""
+"""The viewer's ImGui panel, generated from the parameter model: the parameters that act on the
+scene's surface model, each labelled from its doc (the whole doc, range and default in its tooltip),
+the shipped scenes and a reset, the render mode and wireframe, the FPS and frame-time plots, and
+the save buttons. Its title bar's arrow folds it to one line; F1 hides it."""
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
-from ..params import MAX_WAVES, param_specs
+from ..params import MAX_WAVES, load_scene, param_specs, shipped_scenes, surface_of
 
 PLOT_SECONDS = 5.0
+# The doc's first clause: up to the first "; ", ": ", ", " or " (".
+_CLAUSE = re.compile(r"; |: |, | \(")
+
+
+def label_of(key: str, doc: str) -> str:
+    """A widget's label: the field's name in words and, where the doc opens with a unit or a symbol
+    (one word: "hours", "degrees", "U10"), that word: "time of day (hours)". The whole doc, range and
+    default are the widget's tooltip; a longer label would squeeze the widgets."""
+    name = key.rsplit(".", 1)[-1].replace("_", " ")
+    clause = _CLAUSE.split(doc, maxsplit=1)[0]
+    return name if " " in clause else f"{name} ({clause})"
+
+
+def acts_on(spec, scene) -> bool:
+    """Whether the parameter changes this scene's frame: not one of the other surface model's."""
+    return surface_of(spec.key) in (None, scene.water.surface)
 
 
 class Panel:
     """The ImGui panel: every parameter of ``param_specs`` plus the viewer's own controls, drawn
     into the window of ``viewer`` (a window.Viewer, which makes its panel)."""
 
-    WIDTH = 420
+    WIDTH = 340
 
     def __init__(self, viewer):
         from imgui_bundle import imgui
@@ -25,6 +45,7 @@ class Panel:
         self.gui = ImguiRenderer(viewer.device, viewer.canvas, render_target_format=viewer.surface_format)
         self.gui.set_gui(self.build)
         self.include_panel = False
+        self.picked = 0  # the scene picker's entry; 0: none picked since the start or the last reset
         self.imgui.get_io().set_ini_filename("")
 
     def render(self) -> None:
@@ -35,9 +56,10 @@ class Panel:
         height = viewer.canvas.get_logical_size()[1]
         imgui.set_next_window_pos(imgui.ImVec2(0, 0), imgui.Cond_.first_use_ever)
         imgui.set_next_window_size(imgui.ImVec2(self.WIDTH, min(height, 700)), imgui.Cond_.first_use_ever)
-        imgui.begin("wgpu-ocean")
-        imgui.push_item_width(imgui.get_window_width() * 0.5)
+        imgui.begin("wgpu-ocean (F1 hides)")
+        imgui.push_item_width(imgui.get_window_width() * 0.45)
         self._frame_times()
+        self._scenes()
         self._actions()
         self._render_mode()
         self._parameters()
@@ -47,7 +69,11 @@ class Panel:
     def _frame_times(self) -> None:
         imgui = self.imgui
         samples = self.viewer.frame_times
-        if not samples or not imgui.collapsing_header("frame time", imgui.TreeNodeFlags_.default_open):
+        fps = self.viewer.fps()
+        if fps:
+            imgui.text(f"{fps:.1f} FPS ({1000.0 / fps:.0f} ms a frame) at "
+                       f"{self.viewer.renderer.width}x{self.viewer.renderer.height}")
+        if not samples or not imgui.collapsing_header("frame time", 0):
             return
         self._plot("frame", [ms for _, ms, _, _ in samples], f"frame interval over the last {PLOT_SECONDS:g} s")
         self._plot("cpu", [ms for _, _, ms, _ in samples],
@@ -64,6 +90,20 @@ class Panel:
         imgui.plot_lines(f"##{name}", values, overlay_text=f"{name} {values[-1]:.1f} ms", scale_min=0.0,
                          graph_size=imgui.ImVec2(imgui.get_content_region_avail().x, 28))
         imgui.set_item_tooltip(tooltip)
+
+    def _scenes(self) -> None:
+        imgui, viewer = self.imgui, self.viewer
+        names = list(shipped_scenes())
+        changed, index = imgui.combo("scene##picker", self.picked, ["(pick a shipped scene)", *names])
+        if changed and index > 0:
+            self.picked = index
+            viewer.show_scene(load_scene(names[index - 1]))
+        imgui.set_item_tooltip("the shipped scenes (wgpu-ocean scenes); --scene NAME starts with one")
+        imgui.same_line()
+        if imgui.button("Reset"):
+            self.picked = 0
+            viewer.reset()
+        imgui.set_item_tooltip("back to the scene the viewer started with, camera included")
 
     def _actions(self) -> None:
         imgui, viewer = self.imgui, self.viewer
@@ -100,18 +140,19 @@ class Panel:
     def _parameters(self) -> None:
         imgui, viewer = self.imgui, self.viewer
         open_section = None
-        for spec in param_specs(viewer.scene):
+        for spec in (s for s in param_specs(viewer.scene) if acts_on(s, viewer.scene)):
             parts = spec.key.split(".")
             section = parts[0] if len(parts) > 1 else "scene"
             group = ".".join(parts[:2]) if section in ("waves", "objects") else section
             if group != open_section:
                 open_section = group
-                visible = imgui.collapsing_header(group, imgui.TreeNodeFlags_.default_open if group == "sky" else 0)
+                visible = imgui.collapsing_header(group, 0)  # all folded: the panel opens small
                 if visible and section == "waves":
                     self._wave_buttons(int(parts[1]))
             if visible:
                 self._widget(spec)
-        if len(viewer.scene.waves) < MAX_WAVES and imgui.button("Add wave"):
+        if (viewer.scene.water.surface == surface_of("waves") and len(viewer.scene.waves) < MAX_WAVES
+                and imgui.button("Add wave")):
             viewer.add_wave()
 
     def _wave_buttons(self, index: int) -> None:
@@ -123,7 +164,7 @@ class Panel:
         value = viewer.scene
         for part in spec.key.split("."):
             value = value[int(part)] if part.isdigit() else getattr(value, part)
-        label = f"{spec.key.rsplit('.', 1)[-1]}##{spec.key}"
+        label = f"{label_of(spec.key, spec.doc)}##{spec.key}"
         lo, hi = spec.lo, spec.hi
         if spec.choices:
             changed, index = imgui.combo(label, spec.choices.index(value), list(spec.choices))

@@ -2,9 +2,9 @@
 
 The format (TOML)::
 
-    dt = 0.0166667                      # optional: seconds of viewer time per frame
+    dt = 0.0166667                      # optional: a fixed step, seconds of viewer time per frame
     [[events]]
-    t = 0.0                             # viewer time in seconds; events run in file order
+    t = 0.0                             # seconds from the start; events run in file order
     type = "key_down"                   # key_down | key_up: key = "w", "Shift", "Escape", ...
     key = "w"
     [[events]]
@@ -25,6 +25,13 @@ The format (TOML)::
     type = "set"                        # a parameter, through the panel's code path
     key = "sky.time_of_day"
     value = 18
+    [[events]]
+    t = 1.8
+    type = "scene"                      # a shipped scene (the panel's picker), or a TOML file
+    name = "storm"
+    [[events]]
+    t = 1.9
+    type = "reset"                      # back to the scene the viewer started with (the panel's Reset)
     [[events]]
     t = 2.0
     type = "resize"                     # window size in pixels; 0 x 0 emulates a minimised window
@@ -50,6 +57,9 @@ The format (TOML)::
     t = 3.0
     type = "quit"
 
+Without ``dt`` the clock is real time: frames are drawn as fast as they can and each advances the
+clock by the time it took, so a script of 4 s takes about 4 s on a fast or a slow machine. With
+``dt`` every frame advances it by ``dt`` (the same frames everywhere, however long they take).
 Each frame first advances the clock and moves the camera and animations over the elapsed step
 with the keys held during it, then runs the events due by the new time, then draws; so a key held
 from t = a to t = b moves the camera by speed * (b - a). Without a ``quit`` event the window stays
@@ -68,8 +78,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..io import OutputError, check_output, read_toml
-from ..params import shown
-from .controls import DEFAULT_STEP, MAX_STEP
+from ..params import ParamError, load_scene, shown
+from .controls import MAX_STEP
 
 EVENT_FIELDS = {
     "key_down": {"key": str},
@@ -77,6 +87,8 @@ EVENT_FIELDS = {
     "drag": {"dx": (int, float), "dy": (int, float)},
     "scroll": {"notches": (int, float)},
     "set": {"key": str, "value": object},
+    "scene": {"name": str},
+    "reset": {},
     "resize": {"width": int, "height": int},
     "screenshot": {"path": str},
     "save_scene": {"path": str},
@@ -102,7 +114,7 @@ class ScriptEvent:
 
 @dataclass(frozen=True)
 class Script:
-    dt: float
+    dt: float | None  # seconds a frame; None: real time
     events: tuple[ScriptEvent, ...]
 
 
@@ -113,8 +125,8 @@ def load_script(path: str | os.PathLike) -> Script:
     unknown = set(data) - {"dt", "events"}
     if unknown:
         raise ScriptError(f"{path}: unknown top-level key(s) {shown(sorted(unknown))}: allowed dt, events")
-    dt = data.get("dt", DEFAULT_STEP)
-    if isinstance(dt, bool) or not isinstance(dt, (int, float)) or not 0 < dt <= MAX_STEP:
+    dt = data.get("dt")
+    if dt is not None and (isinstance(dt, bool) or not isinstance(dt, (int, float)) or not 0 < dt <= MAX_STEP):
         raise ScriptError(f"{path}: dt = {shown(dt)} is not allowed: seconds per frame, 0 < dt <= {MAX_STEP}")
     items = data.get("events", [])
     if not isinstance(items, list):
@@ -145,6 +157,11 @@ def load_script(path: str | os.PathLike) -> Script:
             if not math.isfinite(item[name]):
                 raise ScriptError(f"{where} ({kind}): {name} = {item[name]} is not allowed: a finite number")
         data = {k: v for k, v in item.items() if k not in ("t", "type")}
+        if kind == "scene":  # loaded now, so a bad one fails before the first frame
+            try:
+                data["scene"] = load_scene(data.pop("name"))
+            except ParamError as e:
+                raise ScriptError(f"{where} (scene): {e}") from None
         if kind in OUTPUT_SUFFIX:  # checked now, not after the frames before it
             try:
                 data["path"] = check_output(data["path"], kind, OUTPUT_SUFFIX[kind])
@@ -152,7 +169,7 @@ def load_script(path: str | os.PathLike) -> Script:
                 raise ScriptError(f"{where}: {e}") from None
         events.append(ScriptEvent(float(t), kind, data))
     # A stable sort: events at the same time keep their file order.
-    return Script(float(dt), tuple(sorted(events, key=lambda e: e.t)))
+    return Script(None if dt is None else float(dt), tuple(sorted(events, key=lambda e: e.t)))
 
 
 def _type_names(types) -> str:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import collections
 import copy
+import importlib
 import math
 import time
 from datetime import datetime
@@ -24,6 +25,8 @@ from .panel import PLOT_SECONDS, Panel
 from .script import Script, ScriptError, ScriptEvent
 
 WHEEL_UNITS_PER_NOTCH = 100.0  # rendercanvas reports one glfw wheel notch as dy = 100
+PANEL_KEY = "F1"  # shows and hides the panel (its title bar's arrow folds it to one line)
+TITLE_SECONDS = 1.0  # how often the window title's FPS figure is renewed
 TIME_LIMIT = next(spec.hi for spec in param_specs(default_scene()) if spec.key == "time")
 
 
@@ -31,8 +34,11 @@ class Viewer:
     """A window that renders ``scene`` with a Renderer, moves the camera and shows the panel."""
 
     def __init__(self, scene, size=(1024, 1024), adapter=None, panel=True, frames=None, screenshot=None,
-                 script: Script | None = None, vsync=True):
-        from rendercanvas.glfw import RenderCanvas, loop
+                 script: Script | None = None, vsync=True, backend: str = "glfw"):
+        """``backend``: the rendercanvas backend, "glfw" (a window) or "jupyter" (a notebook widget,
+        viewer.notebook)."""
+        backend_module = importlib.import_module(f"rendercanvas.{backend}")
+        RenderCanvas, loop = backend_module.RenderCanvas, backend_module.loop
 
         from ..gpu import create_context
         from ..renderer import Renderer, check_size
@@ -44,14 +50,16 @@ class Viewer:
         self.final_screenshot = screenshot
         self.script = script
         self.fixed_step = script.dt if script else (DEFAULT_STEP if frames else None)
+        self.started_with = copy.deepcopy(scene)  # what the panel's Reset goes back to
         self.pending_events = collections.deque(script.events if script else ())
         self.show_panel = panel
 
         ctx = create_context(adapter)
         # Before the window exists: a surface configured past the device's limits is a Rust panic.
         check_size(ctx, *size, scene.water.local_scale)
+        # A script or a frame count draws as fast as it can: no wait for the display.
         self.canvas = RenderCanvas(size=size, title="wgpu-ocean", update_mode="continuous", max_fps=1000,
-                                   vsync=vsync and self.fixed_step is None)
+                                   vsync=vsync and script is None and frames is None)
         self.device = ctx.device
         self.context = self.canvas.get_wgpu_context()
         self.surface_format = _display_format(self.context.get_preferred_format(ctx.adapter))
@@ -66,6 +74,7 @@ class Viewer:
         self.clock = 0.0
         self.last_tick = None
         self.frames_drawn = 0
+        self.titled_at = 0.0
         self.frame_times = collections.deque()  # (clock, frame interval ms, cpu ms, GPU ms per pass)
         # Files to write after the frame being drawn: (path, include panel, from the panel), (path, from the panel).
         # A failed write from the panel is shown there; from a script or --screenshot it ends the run.
@@ -102,12 +111,31 @@ class Viewer:
     def set_param(self, key: str, value) -> bool:
         """Set one parameter for the next frame; a bad value is kept out and shown in the panel."""
         try:
-            self.scene = set_param(self.scene, key, value)
+            self.scene = set_param(self.scene, key, value, acting_only=True)
         except ParamError as e:
             self.error = str(e)
             return False
         self.error = ""
         return True
+
+    def show_scene(self, scene) -> None:
+        """Show ``scene`` from the next frame on (the panel's scene picker and its Reset)."""
+        validate(scene)
+        self.scene = copy.deepcopy(scene)
+        self.error = ""
+
+    def reset(self) -> None:
+        """Back to the scene the viewer started with (its camera included)."""
+        self.show_scene(self.started_with)
+
+    def _repr_mimebundle_(self, **kwargs):
+        """In a notebook, the viewer shows as its canvas widget (the jupyter backend)."""
+        return self.canvas._repr_mimebundle_(**kwargs)
+
+    def fps(self) -> float | None:
+        """Frames a second over the last second of frame intervals (None before two frames)."""
+        recent = [ms for clock, ms, _, _ in self.frame_times if ms > 0 and clock >= self.clock - 1.0]
+        return 1000.0 / float(np.median(recent)) if recent else None
 
     def add_wave(self) -> None:
         if len(self.scene.waves) < MAX_WAVES:
@@ -128,6 +156,8 @@ class Viewer:
         key = event["key"].lower()
         if key == "escape":
             self.quit()
+        elif key == PANEL_KEY.lower() and self.panel:
+            self.show_panel = not self.show_panel
         self.keys_held.add(key)
 
     def on_key_up(self, event) -> None:
@@ -161,7 +191,7 @@ class Viewer:
                 # handler, which glfw may be running from its event poll) before it would
                 # configure the surface at that size, and run() reports the error.
                 self.failure, self.closing = error, True
-        elif self.fixed_step:
+        elif self.script is not None:
             # rendercanvas draws nothing while minimised; the script clock goes on without frames.
             self.loop.call_later(0.0, self._paused_tick)
 
@@ -169,7 +199,7 @@ class Viewer:
         width, height = self.canvas.get_physical_size()
         if width > 0 and height > 0 or self.canvas.get_closed():
             return
-        self.clock += self.fixed_step
+        self._step()
         if not self._guarded(self._run_due_events):
             self.loop.call_later(0.001, self._paused_tick)
 
@@ -193,6 +223,10 @@ class Viewer:
         elif event.type == "set":
             if not self.set_param(d["key"], d["value"]):
                 raise ScriptError(f"script event at t = {event.t}: {self.error}")
+        elif event.type == "scene":
+            self.show_scene(d["scene"])
+        elif event.type == "reset":
+            self.reset()
         elif event.type == "resize":
             if d["width"] > 0:
                 from ..renderer import check_size
@@ -232,7 +266,8 @@ class Viewer:
 
     # -- the frame -----------------------------------------------------------------------------
 
-    def _advance(self) -> float:
+    def _step(self) -> float:
+        """Advance the clock: by the fixed step, or by the real time since the last step (capped)."""
         now = time.perf_counter()
         if self.fixed_step:
             dt = self.fixed_step if self.last_tick is not None else 0.0
@@ -240,6 +275,10 @@ class Viewer:
             dt = min(now - self.last_tick, MAX_STEP) if self.last_tick is not None else 0.0
         self.last_tick = now
         self.clock += dt
+        return dt
+
+    def _advance(self) -> float:
+        dt = self._step()
         scene = self.scene
         fast = "shift" in self.keys_held
         scene.camera = self.controller.update(scene.camera, dt, self.keys_held, fast)
@@ -302,6 +341,9 @@ class Viewer:
         self.frame_times.append((self.clock, interval, (time.perf_counter() - start) * 1000.0, pass_ms))
         while self.frame_times and self.frame_times[0][0] < self.clock - PLOT_SECONDS:
             self.frame_times.popleft()
+        if time.perf_counter() - self.titled_at >= TITLE_SECONDS and self.fps():
+            self.canvas.set_title(f"wgpu-ocean: {self.fps():.1f} FPS at {self.renderer.width}x{self.renderer.height}")
+            self.titled_at = time.perf_counter()
         if self.frames_left is not None:
             self.frames_left -= 1
             if self.frames_left == 0:

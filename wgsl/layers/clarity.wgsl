@@ -1,4 +1,4 @@
-// Layer 3, depth and clarity: how much of the refracted scene comes through the tint, less with the
+// The depth and clarity layer: how much of the refracted scene comes through the tint, less with the
 // depth behind the water.
 fn layer_clarity(w: ptr<function, WaterPixel>) {
     (*w).transmission = mix((*w).tint, (*w).refraction.rgb,
