@@ -114,6 +114,26 @@ def test_far_terrain_takes_coarser_levels_within_the_screen_space_error(renderer
     assert image_error(image, exact)["rmse"] < 1.0 / 255
 
 
+def test_the_reflection_takes_its_own_error_and_only_the_reflection(renderer):
+    """terrain.reflection_error sets the mirror's levels alone: at the angle the default allows at
+    1024x1024 (4 px of its target) the reflection draws far fewer triangles than with every vertex,
+    the main pass and the refraction as many, at an image error under 1/255; at 0 the mirror draws
+    every vertex whatever terrain.detail_error allows the main pass."""
+    scale = SIZE / 1024
+
+    def frame(*overrides):
+        image = renderer.render(apply_overrides(default_scene(), list(overrides)))[..., :3]
+        return image, dict(renderer.objects.triangles)
+
+    exact, exact_drawn = frame("terrain.detail_error=0", "terrain.reflection_error=0")
+    image, drawn = frame("terrain.detail_error=0", f"terrain.reflection_error={4 * scale}")
+    assert drawn["reflection"] < 0.5 * exact_drawn["reflection"]
+    assert (drawn["main"], drawn["refraction"]) == (exact_drawn["main"], exact_drawn["refraction"])
+    assert 0.0 < image_error(image, exact)["rmse"] < 1.0 / 255
+    _, finest_mirror = frame("terrain.detail_error=4", "terrain.reflection_error=0")
+    assert finest_mirror["reflection"] == exact_drawn["reflection"] and finest_mirror["main"] < exact_drawn["main"]
+
+
 def test_each_pass_keeps_exactly_the_tiles_on_its_side_of_the_water(renderer):
     """Seen from high above, every tile is in view: the main pass keeps them all, the mirror those
     rising above the water, the refraction those reaching below it (finest level: ``pixel`` None)."""

@@ -25,7 +25,7 @@ from .sweeps import SWEEPS, run_sweep, sweep_markdown
 
 # The original's cost choices; its sky was also re-rendered every frame (see run()).
 FAITHFUL = ["sky.cubemap_size=2048", "water.geometry=grid", "water.grid=513", "water.vertex_normals=true",
-            "terrain.through_water_error=0.5"]
+            "terrain.through_water_error=0.5", "terrain.reflection_error=1"]
 TURN = 0.1  # degrees of yaw a frame in the moving camera's timing (6 degrees a second at 60 Hz)
 FAITHFUL_LABEL = ("sky every frame at 2048, 513 projected grid, finite-difference vertex normals, "
                   "the terrain as fine under the water as above")

@@ -1,5 +1,5 @@
-"""Sweeps (``--sweep grid cubemap local_scale waves geometry terrain terrain_detail``): each setting rendered, timed and
-compared with the highest setting.
+"""Sweeps (``--sweep grid cubemap local_scale waves geometry terrain terrain_detail terrain_reflection``):
+each setting rendered, timed and compared with the highest setting.
 
 The image error is the RMSE in linear RGB and the PSNR; the grid and geometry sweeps also measure
 the geometric error: the rendered depth along sampled view rays against the first crossings of the
@@ -29,6 +29,7 @@ SWEEPS = {
     "waves": ("active waves", [0, 1, 2, 3, 4]),
     "terrain": ("terrain.through_water_error", [256.0, 64.0, 16.0, 4.0, 1.0, 0.5]),
     "terrain_detail": ("terrain.detail_error", [8.0, 4.0, 2.0, 1.0, 0.5, 0.0]),
+    "terrain_reflection": ("terrain.reflection_error", [16.0, 8.0, 4.0, 2.0, 1.0, 0.0]),
 }
 # A scene for the wave-count sweep: four waves, all active; fewer drops the smallest first.
 FOUR_WAVES = [
@@ -39,7 +40,7 @@ FOUR_WAVES = [
 GEOMETRY_SAMPLES = 24  # sampled pixels per side for the geometric error
 GEOMETRIC = ("grid", "geometry")  # the sweeps that measure it
 # The sweeps whose settings change no cached target, timed a frame of each in turn.
-ALTERNATED = (*GEOMETRIC, "terrain", "terrain_detail")
+ALTERNATED = (*GEOMETRIC, "terrain", "terrain_detail", "terrain_reflection")
 # The geometry sweep's settings: how the water is found, and the grid's size or the solve's probes.
 GEOMETRY_KNOB = {"grid": "water.grid", "pixel": "water.ray_steps"}
 

@@ -190,6 +190,9 @@ class TerrainParams:
     through_water_error: float = param(16.0, "pixels of height error allowed where the terrain is seen only through "
                                        "the water (the refraction, the seabed below the waves): coarser levels "
                                        "are drawn up to it (elsewhere terrain.detail_error)", 0.0, 1000.0)
+    reflection_error: float = param(4.0, "pixels of height error allowed in the water's local reflection (pixels of "
+                                    "its target, water.local_scale of the screen), which the waves distort and the "
+                                    "Fresnel term dims: coarser levels are drawn up to it", 0.0, 1000.0)
 
 
 @dataclass

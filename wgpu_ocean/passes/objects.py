@@ -8,7 +8,8 @@ tiles inside the view and, for the local passes, on their side of the water (lav
 sets up every triangle it is given, on one thread, visible or not), each at the coarsest of its
 levels (meshes.LEVEL_STEPS) whose largest height error, seen from the eye at the tile's nearest
 point, stays under terrain.detail_error pixels of the target drawn (``pixel``: a pixel's size at unit
-distance there): the local targets, a fraction of the screen, and far tiles take coarser ones.
+distance there; terrain.reflection_error in the reflection, terrain.through_water_error where only the
+water shows it): the local targets, a fraction of the screen, and far tiles take coarser ones.
 One shader (wgsl/objects.wgsl), four pipelines:
 
     main         lit and fogged, depth tested and written
@@ -55,6 +56,8 @@ UNIFORM = wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST
 # tiles below the water's lowest point, seen from above) terrain.through_water_error pixels are
 # allowed instead: the water shows them under its tint, by the depth behind it, mixed by clarity,
 # so their error shows far less (`wgpu-ocean bench --sweep terrain`, bench/results/sweep_terrain.md).
+# The local reflection allows terrain.reflection_error pixels of its target: the water shows it
+# moved about by the waves' normals and dimmed by the Fresnel term (`--sweep terrain_reflection`).
 # Group 0: what a draw variant shares; group 1: one mesh's placement.
 PASS_BINDINGS = Bindings(uniform("frame", "Frame"), uniform("pass_info", "ObjectPass"), visibility=VERTEX | FRAGMENT)
 MODEL_BINDINGS = Bindings(uniform("model", "Model"), group=1, visibility=VERTEX | FRAGMENT)
@@ -115,7 +118,7 @@ class SceneObjects:
         self.tile_hidden = []
         self._hidden = {}  # the last tiles hidden, by eye and placement
         self.view_proj, self.eye, self.near = np.eye(4), np.zeros(3), 1.0
-        self.water_below, self.detail_px, self.through_water_px = None, 0.0, 0.0
+        self.water_below, self.detail_px, self.through_water_px, self.reflection_px = None, 0.0, 0.0, 0.0
         self.triangles = {}  # by variant: how many the last draw of it recorded (the bench's sweep)
         self.model_bytes = []  # per slot: its Model uniform this frame
 
@@ -169,6 +172,7 @@ class SceneObjects:
         self.water_below = water_below
         self.detail_px = scene.terrain.detail_error
         self.through_water_px = scene.terrain.through_water_error
+        self.reflection_px = scene.terrain.reflection_error
         self.tile_corners = []  # per slot: its tiles' box corners, camera-relative world
         self.tile_hidden = []  # per slot: the tiles its own heightfield hides from the eye
         self.model_bytes = [model_uniforms(p, scene, origin).tobytes() for p in placements]
@@ -237,7 +241,8 @@ class SceneObjects:
              hidden: np.ndarray | None = None) -> list[tuple[int, int, int]]:
         """(level, first index, index count) of the draws of one mesh in ``variant``: its tiles in
         view, each at the coarsest level whose height error, at the tile's nearest point to the eye,
-        stays under terrain.detail_error pixels (terrain.through_water_error where only the water shows it);
+        stays under terrain.detail_error pixels (terrain.through_water_error where only the water shows it,
+        terrain.reflection_error in the reflection);
         nearest first, neighbouring tiles of one level in one draw. ``hidden``: the tiles the mesh
         hides from the eye itself, left out of the unmirrored draws."""
         scale, side, _ = VARIANTS[variant]
@@ -256,7 +261,8 @@ class SceneObjects:
             if self.water_below is not None:
                 through_water |= variant == "refraction"
                 through_water |= (variant in ("main", "depth")) & (corners[..., 1].max(axis=1) < self.water_below)
-            tolerance = np.where(through_water, self.through_water_px, self.detail_px)
+            seen = self.reflection_px if variant == "reflection" else self.detail_px
+            tolerance = np.where(through_water, self.through_water_px, seen)
             allowed = tolerance * distance * pixel / abs(placement.scale[1] * scale[1])
             for k, coarser in enumerate(mesh.levels[1:], start=1):
                 level = np.where(coarser.errors <= allowed, k, level)
