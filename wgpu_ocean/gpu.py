@@ -99,7 +99,10 @@ def private_runtime_dir() -> None:
 
 
 def create_context(preference: str | None = None) -> GpuContext:
+    from . import cffi_types
+
     private_runtime_dir()
+    cffi_types.warm()  # wgpu-py's C types, parsed at once (seconds, one by one)
     adapter = choose_adapter(preference)
     features = [f for f in OPTIONAL_FEATURES if f in adapter.features]
     device = adapter.request_device_sync(required_features=features, label="wgpu-ocean")
