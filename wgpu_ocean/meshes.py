@@ -143,8 +143,13 @@ def cell_boxes(h: np.ndarray, c: np.ndarray, cuts: list) -> np.ndarray:
 
 def tiled_level(h: np.ndarray, stride: int, spans: list, step: int) -> Level:
     """The level through every ``step``-th vertex of the tiles ``spans`` (first and end row, first
-    and end column of each), tile after tile."""
-    parts = [tile_triangles(stride, span, step) for span in spans]
+    and end column of each), tile after tile. Tiles of one size have the same triangles but for an
+    offset of their first vertex's id: each size is made once (64 tiles, one or two sizes)."""
+    by_size = {}
+    for r0, r1, c0, c1 in spans:
+        if (r1 - r0, c1 - c0) not in by_size:
+            by_size[r1 - r0, c1 - c0] = tile_triangles(stride, (0, r1 - r0, 0, c1 - c0), step)
+    parts = [by_size[r1 - r0, c1 - c0] + np.uint32(r0 * stride + c0) for r0, r1, c0, c1 in spans]
     counts = np.array([len(part) for part in parts])
     errors = np.array([level_error(h[r0:r1 + 1, c0:c1 + 1], step) for r0, r1, c0, c1 in spans])
     return Level(step, np.concatenate(parts), np.stack([np.cumsum(counts) - counts, counts], axis=1), errors)
