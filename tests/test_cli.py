@@ -56,5 +56,9 @@ def test_render_reports_start_up_apart_from_the_frame(tmp_path, capsys):
     out = tmp_path / "x.png"
     assert cli.main(["render", "--size", "16x16", "--out", str(out)]) == 0
     lines = capsys.readouterr().out.splitlines()
-    assert lines[1].startswith("start-up: ") and " s (renderer " in lines[1] and ", first frame " in lines[1]
+    assert lines[1].startswith("start-up: ") and " s to the PNG (imports and scene " in lines[1]
+    steps = dict(part.rsplit(" ", 1) for part in lines[1].split("(", 1)[1].split(" s;")[0].split(", "))
+    assert list(steps) == ["imports and scene", "device", "renderer", "first frame", "PNG"]
+    total = float(lines[1].split()[1])
+    assert abs(sum(map(float, steps.values())) - total) <= 0.01 + 0.005 * len(steps)
     assert lines[2].startswith("frame: ") and " ms (16x16, drawn: " in lines[2] and "the timed frame again: " in lines[2]

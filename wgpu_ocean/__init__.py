@@ -19,7 +19,9 @@ stays light.
 from __future__ import annotations
 
 import importlib
+import time
 
+IMPORTED_AT = time.perf_counter()  # the CLI's start-up figure counts its imports from here
 __version__ = "0.1.0"  # the one place the version is written: pyproject.toml reads it from here
 
 # Public name -> the module it lives in.

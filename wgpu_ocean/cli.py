@@ -14,7 +14,7 @@ import sys
 import time
 from pathlib import Path
 
-from . import __version__
+from . import IMPORTED_AT, __version__
 from .arguments import (EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_USAGE, OneLineParser, Terminated, UsageError,
                         add_scene_arguments, add_size_argument, at_least, ending, scene_from_args)
 from .extras import MissingExtra
@@ -40,20 +40,32 @@ def cmd_render(args) -> int:
     check_output(args.out, "--out", ".png")
     if args.stats:
         check_output(args.stats, "--stats", ".json")
+    from .gpu import create_context
     from .renderer import Renderer, check_modes
 
     wireframe = {part.strip() for part in args.wireframe.split(",") if part.strip()} if args.wireframe else set()
     check_modes(args.view, wireframe)
     width, height = args.size
-    start = time.perf_counter()
-    renderer = Renderer(width, height, adapter=args.adapter)
+    clock = [time.perf_counter()]  # each step's end
+
+    def step() -> float:
+        clock.append(time.perf_counter())
+        return clock[-1] - clock[-2]
+
+    steps = {"imports and scene": args.imports_s + clock[0] - args.started}
+    ctx = create_context(args.adapter)
+    steps["device"] = step()
+    renderer = Renderer(width, height, ctx=ctx)
     renderer.view_mode, renderer.wireframe = args.view, wireframe
+    steps["renderer"] = step()
     print(f"adapter: {renderer.ctx.description}")
-    built = time.perf_counter()
     image = renderer.render(scene)
-    first = time.perf_counter()
-    print(f"start-up: {first - start:.2f} s (renderer {built - start:.2f} s, first frame {first - built:.2f} s: "
-          "pipelines, assets, the sky cube)")
+    steps["first frame"] = step()
+    write_png(args.out, image[..., :3], "--out")
+    steps["PNG"] = step()
+    print(f"start-up: {sum(steps.values()):.2f} s to the PNG ("
+          + ", ".join(f"{name} {seconds:.2f}" for name, seconds in steps.items())
+          + " s; the first frame's one-off work: pipelines, assets, the sky cube)")
     made = renderer.stats  # the frame written: every pass it needed drew in it
     # The first frame pays for one-off work (pipelines, assets, the sky cube); time a second one,
     # reported apart: a still frame again, whose passes mostly kept what the first drew.
@@ -61,7 +73,6 @@ def cmd_render(args) -> int:
     renderer.render(scene)
     frame_ms = (time.perf_counter() - start) * 1000.0
     timed = renderer.stats
-    write_png(args.out, image[..., :3], "--out")
     again = f"; kept: {', '.join(timed.kept)}" if timed.kept else ""
     print(f"frame: {frame_ms:.1f} ms ({width}x{height}, drawn: {', '.join(made.passes)}; "
           f"the timed frame again: {', '.join(timed.passes)}{again})")
@@ -173,6 +184,17 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+_MAIN_CALLED = []
+
+
+def _imports_before_main(started: float) -> float:
+    """Seconds from the package's import to the first main() of this process (0 on later calls)."""
+    if _MAIN_CALLED:
+        return 0.0
+    _MAIN_CALLED.append(started)
+    return started - IMPORTED_AT
+
+
 def one_line(error: Exception) -> str:
     text = " ".join(str(error).split())
     return text if len(text) <= MAX_ERROR_CHARS else text[:MAX_ERROR_CHARS - 3] + "..."
@@ -187,8 +209,11 @@ def main(argv: list[str] | None = None) -> int:
     a result file that cannot be written (a disk that fills, a folder made read-only during the
     work: status 2), any other failure of the machine (1), a Ctrl-C or SIGTERM (130).
     WGPU_OCEAN_TRACEBACK=1 lets an unexpected error's traceback through, for a bug report."""
+    started = time.perf_counter()
     parser = build_parser()
     args = parser.parse_args(argv)
+    # What start-up counts before the command: the package's imports up to main(), once a process.
+    args.started, args.imports_s = started, _imports_before_main(started)
     previous = {signum: signal.getsignal(signum) for signum in (signal.SIGINT, signal.SIGTERM)}
     signal.signal(signal.SIGTERM, _terminate)
     try:

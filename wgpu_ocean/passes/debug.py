@@ -12,6 +12,8 @@ shaded water (views.py), so they need no pass of their own.
 
 from __future__ import annotations
 
+from functools import cached_property
+
 from .. import views
 from ..bindings import Bindings, texture, uniform
 from .base import COLOUR, TARGET_VIEWS, Pass
@@ -27,17 +29,23 @@ class TargetViewPass(Pass):
 
     def __init__(self, shared):
         super().__init__(shared)
-        module = self.shader("debug.wgsl")
         self.groups = self.group_cache()
-        self.pipelines = {
-            entry: self.device.create_render_pipeline(
+        self.pipelines = {}  # by fragment entry point, built when a target view first shows one
+
+    @cached_property
+    def module(self):
+        return self.shader("debug.wgsl")
+
+    def pipeline(self, entry: str):
+        if entry not in self.pipelines:
+            self.pipelines[entry] = self.device.create_render_pipeline(
                 label=f"debug {entry}", layout=self.pipeline_layout,
-                vertex={"module": module, "entry_point": "vs_fullscreen"},
-                fragment={"module": module, "entry_point": entry, "targets": [{"format": shared.color_format}]},
+                vertex={"module": self.module, "entry_point": "vs_fullscreen"},
+                fragment={"module": self.module, "entry_point": entry,
+                          "targets": [{"format": self.shared.color_format}]},
                 primitive={"topology": "triangle-list"},
             )
-            for entry in ("fs_color", "fs_depth")
-        }
+        return self.pipelines[entry]
 
     @property
     def reads(self) -> tuple[str, ...]:
@@ -55,7 +63,7 @@ class TargetViewPass(Pass):
                                 "clear_value": (0, 0, 0, 1)}],
             timestamp_writes=timer.writes(self.name),
         )
-        rpass.set_pipeline(self.pipelines["fs_depth" if depth else "fs_color"])
+        rpass.set_pipeline(self.pipeline("fs_depth" if depth else "fs_color"))
         rpass.set_bind_group(0, self.groups.get(self.device, resources, self.name))
         rpass.draw(3)
         rpass.end()

@@ -24,6 +24,7 @@ only the small Model uniforms (placement relative to the camera origin, in float
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import wgpu
@@ -89,9 +90,6 @@ class SceneObjects:
         self.color_format = color_format
         self.hardware_clip = ctx.has("clip-distances")
         self.can_wireframe = ctx.has("polygon-mode-line")
-        bindings = PASS_BINDINGS.wgsl() + "\n" + MODEL_BINDINGS.wgsl()
-        self.module = device.create_shader_module(
-            label="objects", code=load_wgsl("objects.wgsl", {"BINDINGS": bindings, **clip_defines(self.hardware_clip)}))
         pass_layout = PASS_BINDINGS.layout(device)
         self.model_layout = MODEL_BINDINGS.layout(device)
         self.layout = device.create_pipeline_layout(bind_group_layouts=[pass_layout, self.model_layout])
@@ -118,6 +116,13 @@ class SceneObjects:
         self.water_below, self.detail_px, self.through_water_px = None, 0.0, 0.0
         self.triangles = {}  # by variant: how many the last draw of it recorded (the bench's sweep)
         self.model_bytes = []  # per slot: its Model uniform this frame
+
+    @cached_property
+    def module(self):
+        """The objects' shader, made when a pipeline is first needed (a scene with no objects makes none)."""
+        bindings = PASS_BINDINGS.wgsl() + "\n" + MODEL_BINDINGS.wgsl()
+        return self.device.create_shader_module(
+            label="objects", code=load_wgsl("objects.wgsl", {"BINDINGS": bindings, **clip_defines(self.hardware_clip)}))
 
     def pipeline(self, variant: str, wireframe: bool = False, water_surface: bool = False):
         """The pipeline of one draw variant (``water_surface``: the main pass has the water grid's

@@ -18,6 +18,8 @@ field that barely changes between them.
 
 from __future__ import annotations
 
+from functools import cached_property
+
 import numpy as np
 import wgpu
 
@@ -67,14 +69,7 @@ class SkyCubePass(Pass):
     def __init__(self, shared):
         super().__init__(shared)
         device = self.device
-        module = self.shader("sky_cube.wgsl")
         self.groups = self.group_cache()
-        self.pipeline = device.create_render_pipeline(
-            label="sky cube", layout=self.pipeline_layout,
-            vertex={"module": module, "entry_point": "vs_fullscreen"},
-            fragment={"module": module, "entry_point": "fs_main", "targets": [{"format": CUBE_FORMAT}]},
-            primitive={"topology": "triangle-list"},
-        )
         gradient = assets.asset("sky_gradient")
         texture_ = device.create_texture(label="sky gradient", size=(len(gradient), 1, 1),
                                          format=wgpu.TextureFormat.rgba8unorm,
@@ -87,6 +82,17 @@ class SkyCubePass(Pass):
                                                   usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
                              for _ in range(FACES)]
         self.layers = None  # (seed, star size) of the loaded layer cubes
+
+    @cached_property
+    def pipeline(self):
+        """Built when the cube is first drawn (a view that needs no sky builds none)."""
+        module = self.shader("sky_cube.wgsl")
+        return self.device.create_render_pipeline(
+            label="sky cube", layout=self.pipeline_layout,
+            vertex={"module": module, "entry_point": "vs_fullscreen"},
+            fragment={"module": module, "entry_point": "fs_main", "targets": [{"format": CUBE_FORMAT}]},
+            primitive={"topology": "triangle-list"},
+        )
 
     def content(self, frame) -> str:
         """Everything the cube depends on (sky.cubemap_size among it): it is drawn when this changes."""
