@@ -128,3 +128,30 @@ def test_the_batch_makes_each_type_as_cffi_parses_it_alone(recorded, tmp_path):
     names = recorded[2]
     batch, alone = (json.loads(_run(DESCRIBE_TYPES, tmp_path, json.dumps(names), how)) for how in ("batch", "alone"))
     assert len(batch) == len(names) and batch == alone
+
+
+class _FakeAdapter:
+    def __init__(self, backend: str, kind: str):
+        self.info = {"backend_type": backend, "adapter_type": kind}
+
+
+def test_an_opengl_adapter_alone_is_refused_with_the_install_hint(monkeypatch):
+    import wgpu
+
+    from wgpu_ocean import gpu
+
+    monkeypatch.setattr(wgpu.gpu, "enumerate_adapters_sync", lambda: [_FakeAdapter("OpenGL", "CPU")])
+    with pytest.raises(gpu.AdapterError, match=r"only OpenGL, which cannot run the renderer's shaders.*install"):
+        gpu.choose_adapter("auto")
+
+
+def test_the_command_lines_instance_opens_only_the_native_backends(tmp_path):
+    code = """
+import wgpu
+from wgpu_ocean import gpu
+gpu.own_the_instance()
+ctx = gpu.create_context()
+print(sorted({a.info["backend_type"] for a in wgpu.gpu.enumerate_adapters_sync()}))
+"""
+    found = _run(code, cache_dir()).strip()
+    assert "OpenGL" not in found and found != "[]", found

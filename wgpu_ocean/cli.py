@@ -18,7 +18,7 @@ from . import IMPORTED_AT, __version__
 from .arguments import (EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_USAGE, OneLineParser, Terminated, UsageError,
                         add_scene_arguments, add_size_argument, at_least, ending, scene_from_args)
 from .extras import MissingExtra
-from .gpu import AdapterError
+from .gpu import AdapterError, own_the_instance
 from .io import check_output, write_png, write_text
 from .keyframes import Animation
 from .params import ParamError, override_keys, scene_description, shipped_scenes
@@ -216,6 +216,7 @@ def main(argv: list[str] | None = None) -> int:
     args.started, args.imports_s = started, _imports_before_main(started)
     previous = {signum: signal.getsignal(signum) for signum in (signal.SIGINT, signal.SIGTERM)}
     signal.signal(signal.SIGTERM, _terminate)
+    own_the_instance()  # the command line's process is the renderer's alone
     try:
         return args.run(args)
     except (ParamError, AdapterError, UsageError, ValueError, MissingExtra) as error:

@@ -10,6 +10,7 @@ left, so taking it meant a pipeline error many lines long instead of the hint to
 
 from __future__ import annotations
 
+import contextlib
 import os
 import tempfile
 from dataclasses import dataclass
@@ -30,6 +31,8 @@ OPTIONAL_FEATURES = (
 
 _TYPE_RANK = {"DiscreteGPU": 0, "IntegratedGPU": 1, "VirtualGPU": 2, "Unknown": 3, "CPU": 4}
 NATIVE_BACKENDS = ("Vulkan", "Metal", "D3D12")
+INSTANCE_BACKENDS = ("Vulkan", "Metal", "DX12")  # the same, as wgpu-native's instance names them
+_instance_is_ours = False  # own_the_instance() was called: this process's wgpu is the renderer's alone
 
 INSTALL_HINT = (
     "install a Vulkan driver; without a GPU use Mesa's software one: "
@@ -98,11 +101,29 @@ def private_runtime_dir() -> None:
     os.environ["XDG_RUNTIME_DIR"] = str(folder)
 
 
+def own_the_instance() -> None:
+    """For a process of the renderer's own (the command line): its wgpu instance, made once a process,
+    then opens only the native backends. Asking the OpenGL backend for its adapters starts EGL, about
+    0.25 s of every start on lavapipe, for an adapter choose_adapter never takes; a library leaves the
+    instance to its host, whose other wgpu users may want it all."""
+    global _instance_is_ours
+    _instance_is_ours = True
+
+
+def _native_instance() -> None:
+    from wgpu.backends.wgpu_native.extras import set_instance_extras
+
+    with contextlib.suppress(RuntimeError):  # the instance is made already: it stays as it is
+        set_instance_extras(backends=INSTANCE_BACKENDS)
+
+
 def create_context(preference: str | None = None) -> GpuContext:
     from . import cffi_types
 
     private_runtime_dir()
     cffi_types.warm()  # wgpu-py's C types, parsed at once (seconds, one by one)
+    if _instance_is_ours:
+        _native_instance()
     adapter = choose_adapter(preference)
     features = [f for f in OPTIONAL_FEATURES if f in adapter.features]
     device = adapter.request_device_sync(required_features=features, label="wgpu-ocean")
