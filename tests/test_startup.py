@@ -155,3 +155,18 @@ print(sorted({a.info["backend_type"] for a in wgpu.gpu.enumerate_adapters_sync()
 """
     found = _run(code, cache_dir()).strip()
     assert "OpenGL" not in found and found != "[]", found
+
+
+def test_the_list_keeps_what_it_held_and_adds_what_a_run_met(tmp_path, monkeypatch):
+    from types import SimpleNamespace
+
+    from wgpu_ocean import cffi_types
+
+    path = tmp_path / "types.json"
+    monkeypatch.setattr(cffi_types, "_loaded", {"WGPUBufferDescriptor *"})
+    met = SimpleNamespace(_parsed_types={"__name__": "", "WGPUTextureDescriptor *": None})
+    cffi_types._remember(met, path)
+    assert cffi_types.read_types(path) == ["WGPUBufferDescriptor *", "WGPUTextureDescriptor *"]
+    path.unlink()
+    cffi_types._remember(SimpleNamespace(_parsed_types={"WGPUBufferDescriptor *": None}), path)
+    assert not path.exists()  # nothing new: not written

@@ -10,7 +10,7 @@ tests/test_startup.py compares every type across processes).
 
 :func:`warm` reads the list from the asset cache folder (one file per wgpu and cffi version) and
 fills cffi's table of parsed types; at exit the process writes the list again if it met types the
-file lacked. It is a cache: a missing, unreadable or stale file (a type this wgpu no longer has), or
+file lacked (a viewer meets a few a render does not). It is a cache: a missing, unreadable or stale file (a type this wgpu no longer has), or
 a cffi whose internals differ, leaves cffi to parse each type on demand, as without it.
 """
 
@@ -88,7 +88,7 @@ def warm() -> None:
     names = read_types(path)
     try:
         parse_together(ffi, names)
-    except Exception:  # noqa: BLE001 - a type this wgpu lacks, or other cffi internals: parsed on demand
+    except Exception:  # a type this wgpu lacks, or cffi internals of another shape: each parsed on demand
         pass
     else:
         _loaded.update(names)
@@ -96,10 +96,11 @@ def warm() -> None:
 
 
 def _remember(ffi, path) -> None:
-    """Write the types this process met, if the file lacked some (a cache: a failed write is no error)."""
-    names = parsed_types(ffi)
-    if set(names) <= _loaded:
+    """Add the types this process met to the file, if it lacked some (those it held and parsed stay:
+    another command meets others). A cache: a failed write is no error."""
+    met = set(parsed_types(ffi))
+    if met <= _loaded:
         return
     with contextlib.suppress(OSError):
         path.parent.mkdir(parents=True, exist_ok=True)
-        write_atomic(path, (json.dumps(names, indent=0) + "\n").encode("utf-8"))
+        write_atomic(path, (json.dumps(sorted(met | _loaded), indent=0) + "\n").encode("utf-8"))
