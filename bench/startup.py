@@ -32,12 +32,15 @@ CHILD = """
 import json, sys, time
 marks = {"python": time.monotonic()}
 import wgpu_ocean.cli
+from wgpu_ocean import gpu
 from wgpu_ocean.gpu import create_context
 from wgpu_ocean.io import write_png
 from wgpu_ocean.params import default_scene
 from wgpu_ocean.renderer import Renderer
 marks["imports"] = time.monotonic()
 width, height = map(int, sys.argv[1].split("x"))
+if hasattr(gpu, "own_the_instance"):  # as the command line does (a checkout from before it has none)
+    gpu.own_the_instance()
 ctx = create_context()
 marks["device"] = time.monotonic()
 renderer = Renderer(width, height, ctx=ctx)
