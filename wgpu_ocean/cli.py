@@ -184,14 +184,15 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-_MAIN_CALLED = []
+_imports_counted = False  # a process's imports go into the start-up of its first main() only
 
 
 def _imports_before_main(started: float) -> float:
     """Seconds from the package's import to the first main() of this process (0 on later calls)."""
-    if _MAIN_CALLED:
+    global _imports_counted
+    if _imports_counted:
         return 0.0
-    _MAIN_CALLED.append(started)
+    _imports_counted = True
     return started - IMPORTED_AT
 
 
