@@ -282,7 +282,9 @@ def test_the_per_pixel_solve_meets_the_waves_a_pixel_can_show(gpu):
     water (rows 128 on; the horizon at row 96): the solve's probes filtered to the ray's footprint
     keep the sea from a field of speckles (measured on the calibrated 7 m storm: RMSE 5.8 levels,
     about 5 % of the pixels more than 16 levels off). Towards the horizon the two part (RMSE 20 in
-    rows 96-128), where the storm's crests fold and a view ray has no one answer: still open."""
+    rows 96-128): there the grid's cells are metres wide and it misses the crests' relief (against
+    the folded sea's first crossing the grid is 21 px off at the median, the solve 0.03 px:
+    tests/test_folds.py), so the storm is drawn per pixel."""
     storm = Renderer(192, 192, ctx=gpu)
     shown = {geometry: storm.render(apply_overrides(load_scene(SCENES / "storm.toml"), [f"water.geometry={geometry}"]))
              [128:, :, :3].astype(float) for geometry in ("pixel", "grid")}
