@@ -53,11 +53,12 @@ class GridSea:
         return out
 
 
-    def normal(self, rest: np.ndarray) -> np.ndarray:
-        """The upward unit normal at one camera-relative rest position (2,): the tangents' cross product."""
-        f = self.fields(rest[None])[0]
-        n = np.cross([f[3], f[5], 1.0 + f[7]], [1.0 + f[6], f[4], f[3]])
-        return n / np.linalg.norm(n)
+
+def normal(sea, rest: np.ndarray) -> np.ndarray:
+    """The upward unit normal of ``sea`` at one rest position (2,): the tangents' cross product."""
+    f = sea.fields(rest[None])[0]
+    n = np.cross([f[3], f[5], 1.0 + f[7]], [1.0 + f[6], f[4], f[3]])
+    return n / np.linalg.norm(n)
 
 
 def _frames(dirs: np.ndarray):
@@ -88,17 +89,17 @@ def _on_plane(sea: GridSea, eye, rest_along, across, e, m):
     return points, across
 
 
-def folded_first_crossing(state, eye, dirs, t_near, t_far, reach: float):
-    """(t (N,), inf where none; the normal there (N, 3); crossings (N,): how many times the ray crosses the surface before
-    t_far; order_first (N,): the distance of the first crossing met in rest order, which is the
-    first crossing unless a fold lies in front) for unit rays from camera-relative ``eye``.
-    ``reach``: how far the surface moves sideways from its rest position (the walk starts and ends
-    that much beyond the ray's stretch in the slab)."""
-    sea = GridSea(state)
+def folded_first_crossing(sea, height_range, eye, dirs, t_near, t_far, reach: float):
+    """(t (N,), inf where none; the normal there (N, 3); crossings (N,): how many times the ray
+    crosses the surface before t_far; met_first (N,): the distance of the first crossing met in
+    rest order, which is the first crossing unless a fold lies in front) for unit rays from
+    camera-relative ``eye`` against ``sea`` (a GridSea, or any with its ``fields`` and
+    ``finest_texel``) within ``height_range``. ``reach``: how far the surface moves sideways from
+    its rest position (the walk starts and ends that much beyond the ray's stretch in the slab)."""
     eye = np.asarray(eye, dtype=np.float64)
     dirs = np.asarray(dirs, dtype=np.float64)
     e, m, w = _frames(dirs)
-    low, high = state.height_range
+    low, high = height_range
     across_h = np.linalg.norm(dirs[:, [0, 2]], axis=1)
     with np.errstate(divide="ignore"):
         t_low, t_high = (low - eye[1]) / dirs[:, 1], (high - eye[1]) / dirs[:, 1]
@@ -132,5 +133,5 @@ def folded_first_crossing(state, eye, dirs, t_near, t_far, reach: float):
         hits = (p - eye) @ dirs[ray]
         first = np.argmin(hits)
         rest = eye[[0, 2]] + hi[first] * e[ray] + c_hi[first] * m[ray, [0, 2]]
-        result[0][ray], result[1][ray], result[2][ray], result[3][ray] = hits[first], sea.normal(rest), k, hits[0]
+        result[0][ray], result[1][ray], result[2][ray], result[3][ray] = hits[first], normal(sea, rest), k, hits[0]
     return result

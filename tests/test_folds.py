@@ -63,7 +63,8 @@ def test_the_pixel_solve_meets_the_folded_sea_first(renderer, name):
     eye = camera.local_position
     renderer.render(apply_overrides(scene, ["water.geometry=pixel"]))  # the spectrum's textures at the scene's time
     state = renderer.frame(scene).surface
-    exact, normals, crossings, _ = folded_first_crossing(state, eye, dirs, t_near, camera.far, state.horizontal)
+    exact, normals, crossings, _ = folded_first_crossing(GridSea(state), state.height_range, eye, dirs, t_near,
+                                                         camera.far, state.horizontal)
     hit, t, _, _ = RayReadback(renderer).hits(scene, eye, dirs, t_near, height=SIZE)
     renderer.render(apply_overrides(scene, ["water.geometry=grid"]))
     depth = renderer.read_depth()[y.astype(int), x.astype(int)]
@@ -92,3 +93,34 @@ def test_the_grid_sea_is_the_spectrum_drawn():
     fields = GridSea(state).fields(rest)
     drawn = np.stack([rest[:, 0] + fields[:, 0], fields[:, 1], rest[:, 1] + fields[:, 2]], axis=1)
     assert np.abs(drawn - state.positions(rest)).max() < 0.15
+
+
+class Trochoid:
+    """One wave along x beyond the looping limit (k r = 1.5): x = a - r sin(k a), y = r cos(k a).
+    Each crest is a loop: its front (rest a < 0) lies behind its back (a > 0), so a level ray from
+    the trough before it meets the back's sheet first, at x = a - r sin(k a), a = acos(y / r) / k."""
+
+    r, k = 1.0, 1.5
+    finest_texel = 0.05
+
+    def fields(self, rest):
+        a = rest[:, 0]
+        out = np.zeros((len(rest), 8))
+        out[:, 0], out[:, 1] = -self.r * np.sin(self.k * a), self.r * np.cos(self.k * a)
+        out[:, 4], out[:, 6] = -self.r * self.k * np.sin(self.k * a), -self.r * self.k * np.cos(self.k * a)
+        return out
+
+
+def test_the_reference_meets_the_nearest_sheet_of_a_loop():
+    sea = Trochoid()
+    heights = np.array([0.3, 0.6, 0.9])
+    eye_x = -np.pi / sea.k  # over the trough before the crest at x = 0
+    dirs = np.tile([[1.0, 0.0, 0.0]], (len(heights), 1))
+    found = [folded_first_crossing(sea, (-1.0, 1.0), [eye_x, y, 0.0], dirs[:1], 0.0, 2 * np.pi / sea.k, 1.0)
+             for y in heights]
+    a = np.arccos(heights / sea.r) / sea.k
+    back, front = a - sea.r * np.sin(sea.k * a), -a + sea.r * np.sin(sea.k * a)
+    assert (back < front).all()  # the loop: the back's sheet nearer the eye
+    for (t, _, crossings, met_first), near, far in zip(found, back - eye_x, front - eye_x):
+        assert t[0] == pytest.approx(near, abs=1e-6) and met_first[0] == pytest.approx(far, abs=1e-6)
+        assert crossings[0] >= 2
