@@ -21,8 +21,6 @@ struct Shading {
     visibility: f32,                // under water: distance light falls to 1/e
     view: u32,                      // 0 shades the water; k shows the k-th water view (views.py)
     vertex_normals: u32,            // 1: the original's per-vertex normals, packed in the G-buffer
-    pad0: u32,
-    pad1: u32,
     foam_color: vec4<f32>,          // foam in full sunlight (display values)
     foam_origin: vec2<f32>,         // the render origin modulo the foam lace's period
     whitecaps: f32,                 // opacity of the whitecaps
@@ -30,10 +28,7 @@ struct Shading {
     shore_depth: f32,               // depth difference over which the shoreline foam fades out
     subsurface: f32,                // strength of the light through the crests
     crest_height: f32,              // height above the rest level where a crest is thinnest (m)
-    pad2: f32,
     whitecap_origin: vec2<f32>,     // the render origin modulo the whitecaps' coarse lace's period
-    pad3: f32,
-    pad4: f32,
 }
 
 // Whether the eye is below the surface: a pipeline constant, not a uniform, so that the view from
@@ -103,9 +98,9 @@ fn foam_lit(w: ptr<function, WaterPixel>) -> vec3<f32> {
 }
 
 // The lace foam breaks into: value noise fixed in the world (the render origin reduced modulo
-// its period on the CPU, composite.FOAM_LACE_PERIOD), two octaves, 0..1.
-const FOAM_LACE_CELLS: i32 = 64;      // noise cells per period
-const FOAM_LACE_CELL: f32 = 0.25;     // world units per cell
+// its period on the CPU, composite.FOAM_LACE_PERIOD), two octaves, 0..1. FOAM_LACE_CELLS noise cells
+// a period, FOAM_LACE_CELL world units a cell, WHITECAP_LACE_CELL for the whitecaps (composite.py).
+{{LACE_CONSTANTS}}
 
 fn foam_lace_hash(cell: vec2<i32>) -> f32 {
     let c = vec2<u32>(((cell % FOAM_LACE_CELLS) + FOAM_LACE_CELLS) % FOAM_LACE_CELLS);
@@ -132,7 +127,6 @@ fn foam_lace(rest: vec2<f32>) -> f32 {
 
 // The same noise WHITECAP_LACE_CELL world units a cell (its period composite.WHITECAP_LACE_PERIOD):
 // the patches a whitecap breaks into, between its texels (metres) and the lace (a quarter metre).
-const WHITECAP_LACE_CELL: f32 = 1.5;
 
 fn whitecap_lace(rest: vec2<f32>) -> f32 {
     return foam_lace_noise((rest + shading.whitecap_origin) / WHITECAP_LACE_CELL);

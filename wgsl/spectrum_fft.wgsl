@@ -38,9 +38,9 @@ const THREADS: u32 = {{THREADS}}u;      // invocations per line: min(M, spectrum
 const LINES: u32 = {{LINES}}u;          // lines per workgroup: spectrum_fft.INVOCATIONS_PER_WORKGROUP / THREADS
 const A_PER_THREAD: u32 = M / THREADS;  // 16-point DFTs per invocation
 const B_PER_THREAD: u32 = 16u / THREADS; // M-point DFTs per invocation
-// Time is a tick count within the loop: 2^24 ticks per period (see spectrum/cascades.py).
-const TICK_MASK: u32 = 0xffffffu;
-const TICKS_PER_LOOP: f32 = 16777216.0;
+// Time is a tick count within the loop: 2^TICK_BITS ticks per period (spectrum/cascades.py).
+const TICK_MASK: u32 = {{TICK_MASK}}u;
+const TICKS_PER_LOOP: f32 = {{TICKS_PER_LOOP}};
 const TAU: f32 = 6.283185307179586;
 
 struct SpectrumEvolve {
@@ -93,14 +93,12 @@ fn block_live(i: u32) -> bool {
 
 #include "spectrum_foam.wgsl"
 
-// What the transforms make (spectrum_fft.FOAM_STEPS); a pipeline constant: a uniform in a branch
-// would make lavapipe compile a new shader at every dispatch.
-const TEXELS_ONLY: u32 = 0u;        // the frame without whitecaps
-const TEXELS_AND_FOAM: u32 = 1u;    // the frame: texels, and its foam from the history and the folding now
-// A foam lattice time: only the Jacobian's three terms, folded into the history, no texels. They
-// travel as one vec4 a point, (C4, dDx/dz + i 0) in `a`, so both transforms do half the work:
-// `b` is never loaded or stored, and its zeros fold out of the DFTs.
-const FOLD_ONLY: u32 = 2u;
+// What the transforms make: TEXELS_ONLY, TEXELS_AND_FOAM, FOLD_ONLY (spectrum_fft.FOAM_STEPS says
+// each); a pipeline constant: a uniform in a branch would make lavapipe compile a new shader at
+// every dispatch. A foam lattice time (FOLD_ONLY) makes only the Jacobian's three terms, folded
+// into the history, no texels. They travel as one vec4 a point, (C4, dDx/dz + i 0) in `a`, so both
+// transforms do half the work: `b` is never loaded or stored, and its zeros fold out of the DFTs.
+{{FOAM_STEP_CONSTANTS}}
 override foam_step: u32;
 
 fn all_fields() -> bool {

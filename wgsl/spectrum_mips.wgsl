@@ -39,14 +39,14 @@ fn block(id: vec3<u32>) -> vec3<u32> {
     return vec3<u32>(destination, s00, s00 + level.source_pitch);
 }
 
-@compute @workgroup_size(8, 8)
+@compute @workgroup_size({{MIP_WORKGROUP}}, {{MIP_WORKGROUP}})
 fn downsample(@builtin(global_invocation_id) id: vec3<u32>) {
     let b = block(id);
     displacement[b.x] = mean4(displacement[b.y], displacement[b.y + 1u], displacement[b.z], displacement[b.z + 1u]);
     derivatives[b.x] = mean4(derivatives[b.y], derivatives[b.y + 1u], derivatives[b.z], derivatives[b.z + 1u]);
 }
 
-@compute @workgroup_size(8, 8)
+@compute @workgroup_size({{MIP_WORKGROUP}}, {{MIP_WORKGROUP}})
 fn downsample_foam(@builtin(global_invocation_id) id: vec3<u32>) {
     let b = block(id);
     foam[b.x] = mean4(foam[b.y], foam[b.y + 1u], foam[b.z], foam[b.z + 1u]);

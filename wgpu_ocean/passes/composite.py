@@ -44,10 +44,20 @@ SKY_OVER_CLEAR = {
     "color": {"src_factor": "one-minus-dst-alpha", "dst_factor": "one", "operation": "add"},
     "alpha": {"src_factor": "one-minus-dst-alpha", "dst_factor": "one", "operation": "add"},
 }
-# World units after which the foam's lace repeats (composite.wgsl: 64 cells of 0.25), and the
-# whitecaps' coarse lace (64 cells of 1.5).
-FOAM_LACE_PERIOD = 16.0
-WHITECAP_LACE_PERIOD = 96.0
+# The foam's lace (composite.wgsl's foam_lace_noise): value noise repeating every LACE_CELLS cells,
+# a cell FOAM_LACE_CELL world units for the lace, WHITECAP_LACE_CELL for the whitecaps' coarse one.
+# The render origin is reduced modulo each period on the CPU; the WGSL's constants are written from these.
+LACE_CELLS = 64
+FOAM_LACE_CELL = 0.25
+WHITECAP_LACE_CELL = 1.5
+FOAM_LACE_PERIOD = LACE_CELLS * FOAM_LACE_CELL
+WHITECAP_LACE_PERIOD = LACE_CELLS * WHITECAP_LACE_CELL
+
+
+def lace_constants() -> str:
+    """The lace's sizes as composite.wgsl's ``const`` declarations."""
+    return (f"const FOAM_LACE_CELLS: i32 = {LACE_CELLS};\nconst FOAM_LACE_CELL: f32 = {FOAM_LACE_CELL!r};\n"
+            f"const WHITECAP_LACE_CELL: f32 = {WHITECAP_LACE_CELL!r};")
 
 
 @dataclass(frozen=True)
@@ -142,6 +152,7 @@ class CompositePass(Pass):
             "LAYERS": "\n".join(f'#include "layers/{layer.name}.wgsl"' for layer in self.layers),
             "LAYER_CALLS": "\n".join(f"    layer_{layer.name}(w);" for layer in self.layers),
             "VIEW_SWITCH": views.wgsl_view_switch(),
+            "LACE_CONSTANTS": lace_constants(),
             "WATER_SOURCE": f"composite_{geometry}.wgsl",
             "WATER_SOURCE_CHUNKS": '#include "ray_surface.wgsl"' if geometry == "pixel" else "",
         }, variant=self._variant(geometry))

@@ -38,6 +38,7 @@ import wgpu
 from ..bindings import COMPUTE
 from ..shaders import load_wgsl, struct_dtype
 from ..spectrum import SpectrumModel
+from ..spectrum.cascades import TICKS_PER_LOOP
 from ..spectrum.foam import MAX_STEPS, Breaking, FoamLattice, breaking_threshold
 
 FIRST_RADIX = 16  # step one of each line's transform; step two has N / 16 points
@@ -46,14 +47,20 @@ FIRST_RADIX = 16  # step one of each line's transform; step two has N / 16 point
 # medians, 3 cascades); a line's workgroup memory (N x 32 bytes) stays within WebGPU's 16 KiB at N = 512.
 MAX_THREADS_PER_LINE = 8
 INVOCATIONS_PER_WORKGROUP = 8  # lines are packed until a workgroup has this many
-MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side
+MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side (its @workgroup_size, written from this)
 COPY_ROW_ALIGNMENT = 256  # bytes_per_row of a buffer-to-texture copy
 UNIFORM_OFFSET_ALIGNMENT = 256
 NO_CASCADE = 0xFFFFFFFF  # spectrum_foam.wgsl's SpectrumFoam.cascade when no crest breaks
 TEXEL_BYTES = {wgpu.TextureFormat.rgba32float: 16, wgpu.TextureFormat.rgba16float: 8}
 # spectrum_fft.wgsl's foam_step, what both transforms make: the frame without foam, the frame with it,
-# a foam lattice time (the Jacobian's terms alone, folded into the history).
+# a foam lattice time (the Jacobian's terms alone, folded into the history). The WGSL's constants
+# (TEXELS_ONLY, ...) are written from this.
 FOAM_STEPS = {"texels only": 0, "texels and foam": 1, "fold only": 2}
+
+
+def foam_step_constants() -> str:
+    """FOAM_STEPS as spectrum_fft.wgsl's ``const`` declarations (``"texels only"``: TEXELS_ONLY)."""
+    return "\n".join(f"const {step.upper().replace(' ', '_')}: u32 = {value}u;" for step, value in FOAM_STEPS.items())
 # evolve_columns's bindings (spectrum_fft.wgsl): the evolve block is bound at a dynamic offset, one
 # slot per time the pass transforms (the frame's and the foam history's).
 COLUMNS_LAYOUT = [
@@ -150,7 +157,8 @@ def fft_source(n: int, fmt: str) -> str:
     layout = fft_layout(n)
     functions = dft_wgsl("dft_16", FIRST_RADIX) + "\n" + dft_wgsl("dft_m", layout["M"])
     source = load_wgsl("spectrum_fft.wgsl", {**{k: str(v) for k, v in layout.items()}, "DFT_FUNCTIONS": functions,
-                                              "TEXEL_CODEC": _codec(fmt)})
+                                              "TEXEL_CODEC": _codec(fmt), "FOAM_STEP_CONSTANTS": foam_step_constants(),
+                                              "TICK_MASK": hex(TICKS_PER_LOOP - 1), "TICKS_PER_LOOP": f"{float(TICKS_PER_LOOP)!r}"})
     return expand_unrolled(source, layout)
 
 
@@ -245,8 +253,8 @@ class SpectrumFFT:
         self.foam_uniforms = device.create_buffer(
             label="spectrum foam", size=struct_dtype("SpectrumFoam", "spectrum_foam.wgsl").itemsize,
             usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
-        codec = {"TEXEL_CODEC": _codec(self.format)}
-        mips = device.create_shader_module(label="spectrum mips", code=load_wgsl("spectrum_mips.wgsl", codec))
+        mips = device.create_shader_module(label="spectrum mips", code=load_wgsl(
+            "spectrum_mips.wgsl", {"TEXEL_CODEC": _codec(self.format), "MIP_WORKGROUP": str(MIP_WORKGROUP)}))
         self.mip_pipeline, self.foam_mip_pipeline = (
             device.create_compute_pipeline(label=f"spectrum {entry}", layout="auto",
                                            compute={"module": mips, "entry_point": entry})
