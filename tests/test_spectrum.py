@@ -20,7 +20,7 @@ from wgpu_ocean.spectrum import SpectrumModel, band_edges, jacobian, surface_nor
 from wgpu_ocean.spectrum.cascades import patch_lengths
 from wgpu_ocean.spectrum import bench as spectrum_bench
 from wgpu_ocean.spectrum import physics
-from wgpu_ocean.spectrum.readback import SpectrumReadback
+from wgpu_ocean.surface.spectrum_readback import SpectrumReadback
 
 SMALL = dict(resolution=64)
 # GPU float32 FFT against the float64 twin: the error of sums of N^2 float32 products, ~1e-7 of

@@ -49,7 +49,7 @@ from ..params import ParamError
 from ..passes.spectrum_fft import SpectrumFFT
 from ..timing import PassTimer
 from .cascades import patch_lengths
-from .readback import SpectrumReadback
+from ..surface.spectrum_readback import SpectrumReadback
 
 SWEEP_RESOLUTIONS = (64, 128, 256, 512)
 SWEEP_CASCADES = (1, 2, 3, 4)
