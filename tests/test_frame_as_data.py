@@ -27,7 +27,7 @@ class HorizonMask(Pass):
     name = "horizon_mask"
     writes = (TargetSpec("horizon_mask", "rgba8unorm", "screen"),)
     bindings = Bindings(uniform("frame", "Frame"))
-    runs = 0
+    recorded = 0  # how many frames recorded it (Pass.runs is the README's words for when it runs)
 
     def __init__(self, shared):
         super().__init__(shared)
@@ -46,7 +46,7 @@ class HorizonMask(Pass):
         return frame.camera.pitch > 0
 
     def record(self, encoder, frame, targets, timer) -> None:
-        HorizonMask.runs += 1
+        HorizonMask.recorded += 1
         rpass = encoder.begin_render_pass(
             color_attachments=[{"view": targets.write("horizon_mask"), "load_op": "clear", "store_op": "store",
                                 "clear_value": (0, 0, 0, 0)}],
@@ -61,16 +61,16 @@ def test_an_extra_pass_runs_is_timed_and_is_skipped_when_not_needed(gpu):
     plain = Renderer(SIZE, SIZE, ctx=gpu)
     up = apply_overrides(default_scene(), ["camera.pitch=20", "sky.cubemap_size=64"])
     image = renderer.render(up)
-    assert "horizon_mask" in renderer.stats.passes and HorizonMask.runs == 1
+    assert "horizon_mask" in renderer.stats.passes and HorizonMask.recorded == 1
     if renderer.timer.enabled:
         assert renderer.stats.pass_ms["horizon_mask"] > 0
     assert renderer.targets.textures["horizon_mask"].size[:2] == (SIZE, SIZE)
     assert image.tobytes() == plain.render(up).tobytes(), "a target nobody reads changes nothing"
     renderer.render(apply_overrides(up, ["camera.pitch=-20"]))
-    assert "horizon_mask" not in renderer.stats.passes and HorizonMask.runs == 1
+    assert "horizon_mask" not in renderer.stats.passes and HorizonMask.recorded == 1
     renderer.always_run = {"horizon_mask"}
     renderer.render(apply_overrides(up, ["camera.pitch=-20"]))
-    assert HorizonMask.runs == 2
+    assert HorizonMask.recorded == 2
     renderer.resize(SIZE * 2, SIZE)
     assert renderer.targets.textures["horizon_mask"].size[:2] == (SIZE * 2, SIZE), "rebuilt on resize"
 
@@ -148,14 +148,18 @@ def test_the_timer_is_sized_from_the_passes(gpu):
     assert renderer.timer.capacity == sum(p.render_passes for p in renderer.passes) >= 6 + 5
 
 
-def test_the_views_table_is_the_cli_s_choices_and_the_composite_s_switch():
-    from wgpu_ocean.renderer import VIEWS
-
-    assert VIEWS == views.NAMES and VIEWS[0] == "final"
-    switch = views.wgsl_view_switch()
-    for i, view in enumerate(views.WATER_VIEWS):
-        assert f"case {i + 1}u: {{ return vec4<f32>({view.wgsl}, 1.0); }}" in switch
-    assert {v.target for v in views.TARGET_VIEWS} <= {"local_reflection", "local_refraction", "scene_depth"}
+def test_every_view_of_the_table_shows_a_picture_of_its_own(gpu):
+    """Each view (views.VIEWS: the CLI's choices, the composite's switch, the debug pass's targets)
+    draws something no other view draws: a water view's id picks its own case of the switch, a
+    target view shows a target the passes declare."""
+    renderer = Renderer(SIZE, SIZE, ctx=gpu)
+    scene = apply_overrides(default_scene(), ["sky.cubemap_size=64", "camera.pitch=-10"])
+    images = {}
+    for name in views.NAMES:
+        renderer.view_mode = name
+        images[name] = renderer.render(scene).tobytes()
+    assert len(set(images.values())) == len(views.NAMES), "two views show the same picture"
+    assert {v.target for v in views.TARGET_VIEWS} <= set(renderer.targets.textures)
 
 
 def test_the_bind_group_cache_makes_nothing_for_a_known_combination(gpu):

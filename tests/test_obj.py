@@ -56,7 +56,10 @@ def test_malformed_files_are_one_line_errors(data, message):
 
 
 def test_an_index_ending_in_0_is_not_index_0():
-    read_obj(b"v 0 0 0\nv 1 0 0\n" * 5 + b"f 10 1 2\nf -10 -1 -2\n")
+    """Index 10 (and -10) passes the check for index 0 and names the vertex it counts to."""
+    vertices = b"".join(b"v %d 0 0\n" % i for i in range(10))
+    positions, _, triangles = read_obj(vertices + b"f 10 1 2\nf -10 -1 -2\n")
+    assert positions[triangles][..., 0].tolist() == [[9, 0, 1], [0, 9, 8]]
 
 
 def test_a_200k_triangle_mesh_loads_whole_with_its_normals(tmp_path):

@@ -25,8 +25,7 @@ WGSL = {
     "MAX_WAVES": ("u32", MAX_WAVES),
     "WORKGROUP_SIZE": ("u32", WORKGROUP_SIZE),
     "RAY_FAR": ("f32", RAY_FAR),
-    "VIEW_SHADED": ("u32", 0),
-    **{f"VIEW_{v.name.upper()}": ("u32", views.water_view_id(v.name)) for v in views.WATER_VIEWS},
+    "VIEW_SHADED": ("u32", views.SHADED_ID),
 }
 
 

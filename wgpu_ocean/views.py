@@ -41,9 +41,13 @@ WATER_VIEWS = tuple(v for v in VIEWS if v.shows == "water")
 TARGET_VIEWS = tuple(v for v in VIEWS if v.shows == "target")
 
 
+# The composite's Shading.view for a view that shows the shaded water (common.wgsl's VIEW_SHADED).
+SHADED_ID = 0
+
+
 def water_view_id(name: str) -> int:
-    """The composite's id of a view (Shading.view): 0 shades the water, k shows WATER_VIEWS[k - 1]."""
-    return next((i + 1 for i, v in enumerate(WATER_VIEWS) if v.name == name), 0)
+    """The composite's id of a view (Shading.view): SHADED_ID shades the water, k shows WATER_VIEWS[k - 1]."""
+    return next((i + 1 for i, v in enumerate(WATER_VIEWS) if v.name == name), SHADED_ID)
 
 
 def wgsl_view_switch() -> str:

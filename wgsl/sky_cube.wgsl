@@ -24,7 +24,7 @@ fn gradient_at(u: f32) -> vec3<f32> {
     return textureSampleLevel(gradient, sky_sampler, vec2<f32>(u, 0.5), 0.0).rgb;
 }
 
-// Layer 2: atmosphere and sun from the gradient: the sun-peak colour at a1 = (L.y + 1) / 4 (u up to
+// The atmosphere and the sun from the gradient (the second layer, over the stars): the sun-peak colour at a1 = (L.y + 1) / 4 (u up to
 // 0.5), the horizon colour at 1 - a1 (u from 0.5), both read from the same ramp, as the original.
 fn atmosphere(n: vec3<f32>, l: vec3<f32>) -> vec4<f32> {
     let a1 = 0.25 * (l.y + 1.0);
@@ -46,7 +46,7 @@ fn atmosphere(n: vec3<f32>, l: vec3<f32>) -> vec4<f32> {
     return vec4<f32>(min(color, vec3<f32>(1.0)), max(night, (d + 1.0) / 2.0));
 }
 
-// Layer 3: clouds where the nebula's grey intensity exceeds 1 - proportion; overcast greys the rest.
+// The clouds (the third layer, fog the fourth) where the nebula's grey intensity exceeds 1 - proportion; overcast greys the rest.
 // The intensity is the original's: the Rec.709 luma of the texel's display values, sRGB-encoded.
 fn clouds(n: vec3<f32>, l: vec3<f32>) -> vec4<f32> {
     let texel = textureSampleLevel(nebula, sky_sampler, n, 0.0).rgb;

@@ -93,63 +93,77 @@ def run(args, scene) -> int:
         print(f"camera turning / floor: {moving['floor_ratio']:.2f}x")
 
     if args.savings:
-        report["savings"] = {}
-        for name in SAVINGS:
-            with saving_off(renderer, name, scene) as (on_scene, off_scene, hook):
-                off = time_frames(renderer, off_scene, args.frames, args.warmup, f"off: {name}", per_frame=hook,
-                                  counter=counter)
-            on = time_frames(renderer, on_scene, args.frames, args.warmup, f"on: {name}", counter=counter)
-            report["savings"][name] = {"on_ms": on["frame_ms"]["median"], "off_ms": off["frame_ms"]["median"],
-                                       "created_on": on["created_per_frame"], "created_off": off["created_per_frame"]}
-        print("| saving | on: frame ms | off: frame ms | objects/frame on | off |")
-        print("| --- | --- | --- | --- | --- |")
-        for name, s in report["savings"].items():
-            print(f"| {name} | {s['on_ms']:.1f} | {s['off_ms']:.1f} | {s['created_on']:.0f} | {s['created_off']:.0f} |")
+        report["savings"] = time_savings(renderer, scene, args, counter)
     if args.compare_faithful and args.preset != "faithful":
         faithful = apply_overrides(scene, FAITHFUL)
         with drawing_everything(renderer):
             f = time_frames(renderer, faithful, args.frames, args.warmup, "preset faithful")
         report["faithful_frame_ms"] = f["frame_ms"]
         print_times(f"preset faithful ({FAITHFUL_LABEL})", f["frame_ms"])
-
     if args.layers:
         report["layers"] = layer_costs(renderer, scene, args.frames, args.warmup)
         print_layer_costs(report["layers"])
     if args.compare_grid:
-        # One frame of each in turn: the load of a shared machine moves by 2x within a minute.
-        geometry = scene.water.geometry
-        both = time_alternating(renderer, {geometry: scene, "grid": apply_overrides(scene, ["water.geometry=grid"])},
-                                args.frames, args.warmup, "--compare-grid")
-        mine, grid = both[geometry], both["grid"]
-        report["compare_grid"] = both
-        print(f"alternating frames: | pass | {geometry}: GPU ms (median) | grid: GPU ms (median) |")
-        print("| --- | --- | --- |")
-        for name in dict.fromkeys([*grid["passes"], *mine["passes"]]):
-            shown = [f"{runs[name]['median']:.1f}" if name in runs else "-" for runs in (mine["passes"], grid["passes"])]
-            print(f"| {name} | {shown[0]} | {shown[1]} |")
-        print(f"| frame (CPU) | {mine['frame_ms']['median']:.1f} | {grid['frame_ms']['median']:.1f} |")
-        print(f"frame / grid frame: {mine['frame_ms']['median'] / grid['frame_ms']['median']:.2f}")
-
+        report["compare_grid"] = compare_grid(renderer, scene, args)
     if args.sweep:
-        results_dir = Path(args.results)
-        sweeps = {}
-        context = f"{renderer.ctx.description}, {width}x{height}, {args.frames} frames, CPU frame times, every pass drawn"
-        for name in args.sweep:
-            # Every pass drawn: frames of different settings in turn would otherwise keep a pass
-            # or not by which setting came before.
-            with drawing_everything(renderer):
-                rows = run_sweep(renderer, scene, name, args.frames, args.warmup)
-            sweeps[name] = rows
-            table = sweep_markdown(name, rows, context)
-            print(table)
-            write_text(results_dir / f"sweep_{name}.md", table, "--results", ".md")
-            plot_sweeps({name: rows}, results_dir / f"sweep_{name}.png", "--results", context)
-        report["sweeps"] = sweeps
-        if args.plot:
-            plot_sweeps(sweeps, Path(args.plot), "--plot", context)
+        report["sweeps"] = sweep(renderer, scene, args)
     if args.json:
         print(f"wrote {write_text(args.json, json.dumps(report, indent=2, default=float), '--json', '.json')}")
     return 0
+
+
+def time_savings(renderer, scene, args, counter) -> dict:
+    """--savings: each saving (savings.SAVINGS) off and on, by name; prints the table."""
+    savings = {}
+    for name in SAVINGS:
+        with saving_off(renderer, name, scene) as (on_scene, off_scene, hook):
+            off = time_frames(renderer, off_scene, args.frames, args.warmup, f"off: {name}", per_frame=hook,
+                              counter=counter)
+        on = time_frames(renderer, on_scene, args.frames, args.warmup, f"on: {name}", counter=counter)
+        savings[name] = {"on_ms": on["frame_ms"]["median"], "off_ms": off["frame_ms"]["median"],
+                         "created_on": on["created_per_frame"], "created_off": off["created_per_frame"]}
+    print("| saving | on: frame ms | off: frame ms | objects/frame on | off |")
+    print("| --- | --- | --- | --- | --- |")
+    for name, s in savings.items():
+        print(f"| {name} | {s['on_ms']:.1f} | {s['off_ms']:.1f} | {s['created_on']:.0f} | {s['created_off']:.0f} |")
+    return savings
+
+
+def compare_grid(renderer, scene, args) -> dict:
+    """--compare-grid: the scene's geometry against the projected grid, pass by pass; prints the table."""
+    # One frame of each in turn: the load of a shared machine moves by 2x within a minute.
+    geometry = scene.water.geometry
+    both = time_alternating(renderer, {geometry: scene, "grid": apply_overrides(scene, ["water.geometry=grid"])},
+                            args.frames, args.warmup, "--compare-grid")
+    mine, grid = both[geometry], both["grid"]
+    print(f"alternating frames: | pass | {geometry}: GPU ms (median) | grid: GPU ms (median) |")
+    print("| --- | --- | --- |")
+    for name in dict.fromkeys([*grid["passes"], *mine["passes"]]):
+        shown = [f"{runs[name]['median']:.1f}" if name in runs else "-" for runs in (mine["passes"], grid["passes"])]
+        print(f"| {name} | {shown[0]} | {shown[1]} |")
+    print(f"| frame (CPU) | {mine['frame_ms']['median']:.1f} | {grid['frame_ms']['median']:.1f} |")
+    print(f"frame / grid frame: {mine['frame_ms']['median'] / grid['frame_ms']['median']:.2f}")
+    return both
+
+
+def sweep(renderer, scene, args) -> dict:
+    """--sweep: each sweep's rows by name, its table and plot written under --results (and --plot)."""
+    results_dir = Path(args.results)
+    sweeps = {}
+    context = f"{renderer.ctx.description}, {renderer.width}x{renderer.height}, {args.frames} frames, CPU frame times, every pass drawn"
+    for name in args.sweep:
+        # Every pass drawn: frames of different settings in turn would otherwise keep a pass
+        # or not by which setting came before.
+        with drawing_everything(renderer):
+            rows = run_sweep(renderer, scene, name, args.frames, args.warmup)
+        sweeps[name] = rows
+        table = sweep_markdown(name, rows, context)
+        print(table)
+        write_text(results_dir / f"sweep_{name}.md", table, "--results", ".md")
+        plot_sweeps({name: rows}, results_dir / f"sweep_{name}.png", "--results", context)
+    if args.plot:
+        plot_sweeps(sweeps, Path(args.plot), "--plot", context)
+    return sweeps
 
 
 def print_frame(label: str, timed: dict) -> None:

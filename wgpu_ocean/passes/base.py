@@ -131,12 +131,6 @@ class Pass:
         self.pipeline_layout = self.device.create_pipeline_layout(bind_group_layouts=[layout])
         return BindGroupCache(self.bindings, layout)
 
-    def bind_group(self, targets, **own):
-        """This frame's bind group: the shared resources, the pass's ``own`` (its uniform buffers)
-        and the targets it reads (or their stand-ins)."""
-        resources = {**self.shared.resources(), **own, **targets.resources(self.bindings.names)}
-        return self.groups.get(self.device, resources, self.name)
-
     def program(self, surface, filename: str, bindings: Bindings, defines: dict | None = None,
                 variant: str = "") -> Program:
         """This pass's :class:`Program` for the surface model ``surface`` (and the pass's own

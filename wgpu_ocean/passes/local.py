@@ -20,9 +20,8 @@ from __future__ import annotations
 from ..frame import pixel_size
 from ..targets import ATTACH, DEPTH_FORMAT, TargetSpec
 from .base import Pass
+from .objects import LOCAL_COLOR_FORMAT
 
-# Display values, which the water mixes as they are (see objects.py).
-LOCAL_COLOR_FORMAT = "rgba8unorm"
 LOCAL_DEPTH = TargetSpec("local_depth", DEPTH_FORMAT, "local", ATTACH)
 
 

@@ -34,7 +34,8 @@ from ..occlusion import hidden_tiles
 from ..shaders import load_wgsl, struct_dtype
 from .base import depth_state, main_targets
 
-# The local reflection/refraction targets hold display values, which the water mixes as they are.
+# The local reflection/refraction targets hold display values, which the water mixes as they are
+# (passes/local.py declares its targets in it).
 LOCAL_COLOR_FORMAT = wgpu.TextureFormat.rgba8unorm
 
 VARIANTS = {
@@ -50,11 +51,6 @@ VERTEX_LAYOUT = {
                    {"format": "float32x3", "offset": 12, "shader_location": 1}],
 }
 UNIFORM = wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST
-# A coarser level of a heightfield is drawn where its height error is under terrain.detail_error
-# pixels. Where the eye sees a tile only through the water (the refraction target; in the main pass the
-# tiles below the water's lowest point, seen from above) terrain.through_water_error pixels are
-# allowed instead: the water shows them under its tint, by the depth behind it, mixed by clarity,
-# so their error shows far less (`wgpu-ocean bench --sweep terrain`, bench/results/sweep_terrain.md).
 # Group 0: what a draw variant shares; group 1: one mesh's placement.
 PASS_BINDINGS = Bindings(uniform("frame", "Frame"), uniform("pass_info", "ObjectPass"), visibility=VERTEX | FRAGMENT)
 MODEL_BINDINGS = Bindings(uniform("model", "Model"), group=1, visibility=VERTEX | FRAGMENT)
@@ -233,6 +229,11 @@ class SceneObjects:
                     bound = level
                 rpass.draw_indexed(count, 1, first)
 
+    # A coarser level of a heightfield is drawn where its height error is under terrain.detail_error
+    # pixels. Where the eye sees a tile only through the water (the refraction target; in the main pass the
+    # tiles below the water's lowest point, seen from above) terrain.through_water_error pixels are
+    # allowed instead: the water shows them under its tint, by the depth behind it, mixed by clarity,
+    # so their error shows far less (`wgpu-ocean bench --sweep terrain`, bench/results/sweep_terrain.md).
     def runs(self, placement, mesh, corners: np.ndarray, variant: str, pixel: float | None,
              hidden: np.ndarray | None = None) -> list[tuple[int, int, int]]:
         """(level, first index, index count) of the draws of one mesh in ``variant``: its tiles in

@@ -134,6 +134,13 @@ def _footprint_sums(cascade, choppiness: float):
     return matrix, omegas.astype(np.float64), of_mode
 
 
+def chunk_resources(fft: SpectrumFFT, uniforms) -> dict:
+    """What the chunk's BINDINGS bind, by name: the ``uniforms`` buffer (a SpectrumSurface block) and ``fft``'s textures."""
+    return {"spectrum": uniforms, "spectrum_displacement_texture": fft.displacement_view,
+            "spectrum_derivatives_texture": fft.derivatives_view, "spectrum_foam_texture": fft.foam_view,
+            "spectrum_sampler": fft.sampler}
+
+
 class SpectrumSurface:
     """The GPU half: the FFT (made on first use) and the uniform buffer the chunk reads."""
 
@@ -188,10 +195,7 @@ class SpectrumSurface:
         self.device.queue.write_buffer(self.buffer, 0, state.uniforms().tobytes())
 
     def resources(self) -> dict:
-        fft = self.fft
-        return {"spectrum": self.buffer, "spectrum_displacement_texture": fft.displacement_view,
-                "spectrum_derivatives_texture": fft.derivatives_view, "spectrum_foam_texture": fft.foam_view,
-                "spectrum_sampler": fft.sampler}
+        return chunk_resources(self.fft, self.buffer)
 
     def constants(self, state: SpectrumState) -> dict:
         foam = self.foam(state)

@@ -10,22 +10,32 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
+from ..bindings import COMPUTE, Bindings, storage
+from ..constants import WORKGROUP_SIZE
 from ..shaders import load_wgsl, struct_dtype
+from .spectrum import BINDINGS, CHUNK, chunk_resources
+
+# The chunk's own bindings, declared once (surface/spectrum.py), then the queries and their answers.
+READBACK_BINDINGS = Bindings(BINDINGS, storage("queries", "array<vec4<f32>>"),
+                             storage("answers", "array<vec4<f32>>", writable=True), visibility=COMPUTE)
 
 
 class SpectrumReadback:
     def __init__(self, fft):
         self.fft = fft
         device = self.device = fft.device
-        self.module = device.create_shader_module(code=load_wgsl("spectrum_readback.wgsl"))
+        self.module = device.create_shader_module(code=load_wgsl(
+            "spectrum_readback.wgsl", {"BINDINGS": READBACK_BINDINGS.wgsl(), "SURFACE_CHUNK": CHUNK}))
+        self.layout = READBACK_BINDINGS.layout(device)
         self.pipelines = {}  # by the cascade count, a pipeline constant
-        self.uniforms = device.create_buffer(size=struct_dtype("SpectrumSurface", "spectrum_surface.wgsl").itemsize,
+        self.uniforms = device.create_buffer(size=struct_dtype("SpectrumSurface", CHUNK).itemsize,
                                              usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
 
     def pipeline(self, cascades: int):
         if cascades not in self.pipelines:
-            self.pipelines[cascades] = self.device.create_compute_pipeline(layout="auto", compute={
-                "module": self.module, "entry_point": "cs_main", "constants": self.fft.constants(cascades)})
+            self.pipelines[cascades] = self.device.create_compute_pipeline(
+                layout=self.device.create_pipeline_layout(bind_group_layouts=[self.layout]),
+                compute={"module": self.module, "entry_point": "cs_main", "constants": self.fft.constants(cascades)})
         return self.pipelines[cascades]
 
     def sample(self, xz_world, footprint=0.0, origin_xz=(0.0, 0.0), cascades: int | None = None) -> dict[str, np.ndarray]:
@@ -44,20 +54,13 @@ class SpectrumReadback:
         source = device.create_buffer_with_data(data=queries, usage=wgpu.BufferUsage.STORAGE)
         answers = device.create_buffer(size=len(xz) * 32, usage=wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.COPY_SRC)
         pipeline = self.pipeline(fft.cascade_count if cascades is None else cascades)
-        group = device.create_bind_group(layout=pipeline.get_bind_group_layout(0), entries=[
-            {"binding": 0, "resource": {"buffer": self.uniforms}},
-            {"binding": 1, "resource": fft.displacement_view},
-            {"binding": 2, "resource": fft.derivatives_view},
-            {"binding": 3, "resource": fft.sampler},
-            {"binding": 4, "resource": {"buffer": source}},
-            {"binding": 5, "resource": {"buffer": answers}},
-            {"binding": 6, "resource": fft.foam_view},
-        ])
+        group = READBACK_BINDINGS.group(device, self.layout, {**chunk_resources(fft, self.uniforms),
+                                                                "queries": source, "answers": answers})
         encoder = device.create_command_encoder()
         cpass = encoder.begin_compute_pass()
         cpass.set_pipeline(pipeline)
         cpass.set_bind_group(0, group)
-        cpass.dispatch_workgroups(-(-len(xz) // 64))
+        cpass.dispatch_workgroups(-(-len(xz) // WORKGROUP_SIZE))
         cpass.end()
         device.queue.submit([encoder.finish()])
         out = np.frombuffer(device.queue.read_buffer(answers), dtype=np.float32).reshape(-1, 2, 4).astype(np.float64)

@@ -171,9 +171,6 @@ class Panel:
             new = spec.choices[index]
         elif spec.type is bool:
             changed, new = imgui.checkbox(label, value)
-        elif spec.choices:
-            changed, index = imgui.combo(label, spec.choices.index(value), list(spec.choices))
-            new = spec.choices[index]
         elif spec.type is int:
             if lo is not None and hi is not None:
                 changed, new = imgui.slider_int(label, value, int(lo), int(hi))
