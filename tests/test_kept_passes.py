@@ -7,12 +7,14 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+import wgpu
 
 from wgpu_ocean.params import ObjectParams, apply_overrides, default_scene
 from wgpu_ocean.passes.base import Pass
 from wgpu_ocean.passes import PASSES
 from wgpu_ocean.passes.main import MainPass
 from wgpu_ocean.renderer import Renderer
+from wgpu_ocean.targets import SAMPLED, TargetSpec
 
 SIZE = 64
 VIEW_PASSES = ["reflection", "refraction", "main"]  # what the default scene draws that depends on the view
@@ -138,3 +140,39 @@ def test_another_writer_or_a_failed_frame_leaves_nothing_kept(gpu):
     image = renderer.render(apply_overrides(scene, ["camera.yaw=-80"]))
     assert "main" in renderer.stats.passes, "the failed frame's draws were never submitted"
     assert image.tobytes() == Renderer(SIZE, SIZE, ctx=gpu).render(apply_overrides(scene, ["camera.yaw=-80"])).tobytes()
+
+
+class ClarityMark(Pass):
+    """A pass a newcomer might add that reads one scene parameter no other pass keys on: it declares
+    the read and nothing else (no key of its own), and clears its target to the clarity's value."""
+
+    name = "clarity_mark"
+    writes = (TargetSpec("clarity_mark", "rgba8unorm", "screen", SAMPLED | wgpu.TextureUsage.COPY_SRC),)
+    reads = ("scene.water.clarity",)
+
+    def record(self, encoder, frame, targets, timer) -> None:
+        clarity = frame.scene.water.clarity
+        encoder.begin_render_pass(color_attachments=[{"view": targets.write("clarity_mark"), "load_op": "clear",
+                                                      "store_op": "store", "clear_value": (clarity, 0, 0, 1)}]).end()
+
+
+class Undeclared(Pass):
+    """A pass that declares no reads: nothing can say its targets hold the frame, so it is drawn every frame."""
+
+    name = "undeclared"
+
+    def record(self, encoder, frame, targets, timer) -> None:
+        pass
+
+
+def test_a_new_parameter_a_pass_reads_draws_it_again_by_its_declaration_alone(gpu):
+    renderer = Renderer(SIZE, SIZE, ctx=gpu, passes=(*PASSES, ClarityMark, Undeclared))
+    scene = apply_overrides(default_scene(), ["sky.cubemap_size=64"])
+    renderer.render(scene)
+    renderer.render(scene)
+    assert "clarity_mark" in renderer.stats.kept and "undeclared" in renderer.stats.passes, renderer.stats
+    renderer.render(apply_overrides(scene, ["water.clarity=0.25"]))
+    assert "clarity_mark" in renderer.stats.passes, "a new value of what it reads left its old frame kept"
+    data = renderer.device.queue.read_texture({"texture": renderer.targets.textures["clarity_mark"]},
+                                              {"bytes_per_row": SIZE * 4, "rows_per_image": SIZE}, (SIZE, SIZE, 1))
+    assert bytes(data)[:4] == bytes([64, 0, 0, 255])

@@ -5,8 +5,8 @@ state, the projected grid, the eye under water, which sides of the water the obj
 the shared Frame uniforms, and loops over the passes: a pass runs when the frame's view includes it
 (``Pass.shows``) and it adds something (``Pass.needed``, unless named in ``always_run``); a skipped
 writer's targets read as 1x1 stand-ins ("nothing there"). A pass whose targets already hold what it
-would draw (``Pass.content``: the same key as when it last drew them, and nothing rebuilt or drew
-into them since) is kept: not recorded, its targets read as they are. The targets live in one registry
+would draw (the values of what it declares it reads, ``Pass.reads``, are those it last drew them
+from, and nothing rebuilt or drew into them since) is kept: not recorded, its targets read as they are. The targets live in one registry
 (targets.py), built from what the passes declare and rebuilt there on a resize. Rendering is
 camera-relative (camera.py) and all per-frame CPU math is float64. A steady frame only writes
 uniform buffers: it creates no buffers, bind groups or pipelines.
@@ -44,7 +44,7 @@ from .camera import Camera
 from .frame import Frame
 from .gpu import GpuContext, create_context
 from .passes import PASSES
-from .passes.base import Shared
+from .passes.base import Shared, read_key
 from .passes.composite import DEPTH_READBACK_FORMAT
 from .passes.objects import SceneObjects
 from .projected_grid import grid_corners
@@ -122,7 +122,7 @@ class Renderer:
         self.keep_unchanged = True
         self.stats = FrameStats(timing=self.timer.kind)
         self._last_frame = None  # (Frame, FrameTargets) of the last encode, for read_depth
-        self._drawn = {}  # by pass: the content key its targets hold (Pass.content, their write counts)
+        self._drawn = {}  # by pass: the key its targets hold (its reads' values, their write counts)
         self._depth_readback = None  # read_depth's target where the composite solves the water
         self.width = self.height = 0
         self.local_scale = 1.0
@@ -220,16 +220,17 @@ class Renderer:
         for p in self.passes:
             if frame.view.shows not in p.shows or not (p.name in self.always_run or p.needed(frame)):
                 continue
-            content = p.content(frame)
+            p.plan(frame)
+            reads = read_key(p, frame, self.targets.writes)
             keep = self.keep_unchanged and p.name not in self.always_run
-            if keep and content is not None and self._drawn.get(p.name) == self._key(p, content):
+            if keep and reads is not None and self._drawn.get(p.name) == self._key(p, reads):
                 targets.kept.add(p.name)
                 continue
             p.record(encoder, frame, targets, self.timer)
             targets.ran.add(p.name)
             for spec in p.writes:
                 self.targets.writes[spec.name] += 1
-            drawn[p.name] = None if content is None else self._key(p, content)
+            drawn[p.name] = None if reads is None else self._key(p, reads)
         self._drawn.update(drawn)  # once the whole frame is recorded
         self.timer.resolve(encoder)
         self.stats = FrameStats(passes=[p.name for p in self.passes if p.name in targets.ran],
@@ -237,10 +238,11 @@ class Renderer:
         self._last_frame = (frame, targets)
         return encoder.finish()
 
-    def _key(self, p, content) -> tuple:
-        """What ``p``'s targets hold once it drew ``content``: that, and how many times each target
-        anyone can see was built or drawn into (scratch attachments hold nothing anyone sees)."""
-        return content, tuple(self.targets.writes[spec.name] for spec in p.writes if spec.readable)
+    def _key(self, p, reads) -> tuple:
+        """What ``p``'s targets hold once it drew from ``reads`` (passes.base.read_key): that, and how
+        many times each target anyone can see was built or drawn into (scratch attachments hold
+        nothing anyone sees)."""
+        return reads, tuple(self.targets.writes[spec.name] for spec in p.writes if spec.readable)
 
     def collect_stats(self, cpu_ms: float | None = None) -> FrameStats:
         """Fill ``stats.pass_ms`` for the submitted frame: GPU times per pass from timestamps

@@ -4,17 +4,22 @@ A pass is data plus one record function (see renderer.py for the loop over them)
 
     name           its name in the stats and the timer
     writes         the targets it writes (targets.TargetSpec): the registry builds them
-    reads          the targets it samples, found by name among its bindings' names
+    reads          what it reads, declared (:func:`read_key` derives its kept-frame key from these):
+                   ``"scene.<path>"`` a scene parameter or section, ``"frame.<path>"`` a value the
+                   Frame worked out, ``PLAN`` the draws its ``plan`` worked out, a target's name
+                   (how often it was built or drawn into), ``MOVING`` what no key holds (the
+                   surface's state at the frame's time, the caller's view): drawn every frame
     render_passes  how many GPU render passes it begins a frame (timestamp pairs)
     shows          the kinds of view (views.View.shows) whose frames include it
     needed(frame)  False when running it would add nothing to this frame (skipped, its targets
                    stood in for); the renderer's ``always_run`` overrides it for named passes
-    content(frame) what it would draw this frame, as a key its targets can be kept by (None, the
-                   default: it draws every frame). Where the key is the one its targets were
-                   last drawn with, they hold this frame already: the pass is kept, not recorded
-                   (a still camera over still objects: the terrain is not drawn again while the
-                   waves move); ``always_run`` draws it anyway
+    plan(frame)    works out what it would record this frame (the objects' passes: their draws), before
+                   its key is read; recording follows in the same frame unless it is kept
     record(encoder, frame, targets, timer)
+
+A pass is kept, not recorded, where the values of its reads are those its targets were last drawn
+with and nothing rebuilt or drew into them since (a still camera over still objects: the terrain is
+not drawn again while the waves move); ``always_run`` draws it anyway.
 
 ``Shared`` holds what several passes use: the device and its features, the colour format, the Frame
 uniform buffer, the surface models, the scene objects and the samplers, with their binding names.
@@ -25,6 +30,7 @@ layout, bind groups and pipelines), on first use, and takes the frame's (``frame
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from operator import attrgetter
 
 import wgpu
 
@@ -32,6 +38,9 @@ from ..bindings import BindGroupCache, Bindings
 from ..shaders import load_wgsl
 from ..targets import COLOR, DEPTH_FORMAT, SAMPLED, TargetSpec
 
+# Reads (Pass.reads) that are not a scene parameter, a Frame value or a target.
+PLAN = "plan"      # the draws the pass's plan(frame) worked out (ObjectDraws.key)
+MOVING = "moving"  # what no key holds: the pass is drawn every frame
 # The frame's views (views.View.shows) that draw the scene, and those that show one target.
 SCENE_VIEWS = ("frame", "water")
 TARGET_VIEWS = ("target",)
@@ -105,16 +114,18 @@ class Pass:
     def __init__(self, shared: Shared):
         self.shared, self.device = shared, shared.device
 
-    @property
-    def reads(self) -> tuple[str, ...]:
-        """Target names among the bindings (the registry resolves which names are targets)."""
-        return self.bindings.names
+    reads: tuple[str, ...] = (MOVING,)
+    draws = None  # what plan(frame) worked out this frame (PLAN reads its key)
+
+    def reads_of(self, frame) -> tuple[str, ...]:
+        """What the pass reads this frame (``reads``; a pass whose reads depend on the frame says so here)."""
+        return self.reads
 
     def needed(self, frame) -> bool:
         return True
 
-    def content(self, frame):
-        return None
+    def plan(self, frame) -> None:
+        """Work out what recording this frame draws (nothing to work out by default)."""
 
     def record(self, encoder, frame, targets, timer) -> None:
         raise NotImplementedError
@@ -159,3 +170,23 @@ class Pass:
         resources = {**self.shared.resources(frame.surface_model), **targets.resources(program.bindings.names),
                      **own}
         return program.groups.get(self.device, resources, self.name)
+
+
+def read_key(p: Pass, frame, write_counts) -> tuple | None:
+    """The values of everything ``p`` reads this frame (Pass.reads), in order: its kept-frame key,
+    derived from the declaration alone. None where it reads something MOVING: it is drawn every
+    frame. ``write_counts``: how often each target was built or drawn into (Targets.writes)."""
+    values = []
+    for name in p.reads_of(frame):
+        source, _, path = name.partition(".")
+        if name == MOVING:
+            return None
+        if name == PLAN:
+            values.append(p.draws.key)
+        elif source == "scene":
+            values.append(repr(attrgetter(path)(frame.scene)))  # reprs: parameters compare exactly, whatever their type
+        elif source == "frame":
+            values.append(attrgetter(path)(frame))
+        else:
+            values.append(write_counts[name])
+    return tuple(values)

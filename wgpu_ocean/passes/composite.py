@@ -31,7 +31,7 @@ import wgpu
 from .. import views
 from ..bindings import FRAGMENT, VERTEX, Bindings, sampler, texture, uniform
 from ..shaders import struct_dtype
-from .base import ALPHA_BLEND, COLOUR, SCENE_VIEWS, Pass, depth_state
+from .base import ALPHA_BLEND, COLOUR, MOVING, SCENE_VIEWS, Pass, depth_state
 
 # Renderer.read_depth's target where the composite solves the water: one float a pixel.
 DEPTH_READBACK_FORMAT = wgpu.TextureFormat.r32float
@@ -136,7 +136,8 @@ class CompositePass(Pass):
 
     @property
     def reads(self) -> tuple[str, ...]:
-        return ("objects_colour", "sky_cube", "scene_depth", "water_surface", "depth",
+        # MOVING: the surface at the frame's time, into the frame's colour (the caller's view).
+        return (MOVING, "objects_colour", "sky_cube", "scene_depth", "water_surface", "depth",
                 *(b.name for layer in self.layers for b in layer.bindings))
 
     def program_for(self, surface, geometry: str):

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from .. import views
 from ..bindings import Bindings, texture, uniform
-from .base import COLOUR, TARGET_VIEWS, Pass
+from .base import COLOUR, MOVING, TARGET_VIEWS, Pass
 
 
 class TargetViewPass(Pass):
@@ -39,9 +39,8 @@ class TargetViewPass(Pass):
             for entry in ("fs_color", "fs_depth")
         }
 
-    @property
-    def reads(self) -> tuple[str, ...]:
-        return tuple(v.target for v in views.TARGET_VIEWS)
+    # MOVING: it draws into the frame's colour, the caller's view (a new swap-chain texture a frame).
+    reads = (MOVING, *(v.target for v in views.TARGET_VIEWS))
 
     def record(self, encoder, frame, targets, timer) -> None:
         name = frame.view.target

@@ -15,22 +15,21 @@ from __future__ import annotations
 
 from ..frame import pixel_size
 from ..targets import DEPTH_FORMAT, TargetSpec
-from .base import Pass
+from .base import PLAN, Pass
 
 
 class DepthPrepass(Pass):
     name = "depth_prepass"
     runs = "when there are objects and the grid draws the water (or the depth view shows it); kept while they and the camera hold still"
     writes = (TargetSpec("scene_depth", DEPTH_FORMAT, "screen"),)
+    reads = ("frame.view_key", PLAN)
 
     def needed(self, frame) -> bool:
         return frame.has_objects and (frame.geometry == "grid" or frame.view.target == "scene_depth")
 
-    def content(self, frame):
-        # The main pass's triangles (the same level), so the depths compare. Planned here,
-        # recorded as planned (record follows in the same frame unless kept).
+    def plan(self, frame) -> None:
+        # The main pass's triangles (the same level), so the depths compare.
         self.draws = self.shared.objects.plan("depth", pixel=pixel_size(frame))
-        return frame.view_key, self.draws.key
 
     def record(self, encoder, frame, targets, timer) -> None:
         rpass = encoder.begin_render_pass(

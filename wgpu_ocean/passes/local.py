@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from ..frame import pixel_size
 from ..targets import ATTACH, DEPTH_FORMAT, TargetSpec
-from .base import Pass
+from .base import PLAN, Pass
 from .objects import LOCAL_COLOR_FORMAT
 
 LOCAL_DEPTH = TargetSpec("local_depth", DEPTH_FORMAT, "local", ATTACH)
@@ -27,6 +27,8 @@ LOCAL_DEPTH = TargetSpec("local_depth", DEPTH_FORMAT, "local", ATTACH)
 
 class LocalPass(Pass):
     """The pass of one variant of the objects' draw (objects.VARIANTS), into ``local_<variant>``."""
+
+    reads = ("frame.view_key", PLAN)
 
     @classmethod
     def variant(cls, name: str) -> type:
@@ -39,10 +41,8 @@ class LocalPass(Pass):
     def needed(self, frame) -> bool:
         return frame.objects_above_water if self.name == "reflection" else frame.objects_below_water
 
-    def content(self, frame):
-        # Planned here, recorded as planned (record follows in the same frame unless kept).
+    def plan(self, frame) -> None:
         self.draws = self.shared.objects.plan(self.name, pixel=pixel_size(frame, frame.scene.water.local_scale))
-        return frame.view_key, self.draws.key
 
     def record(self, encoder, frame, targets, timer) -> None:
         rpass = encoder.begin_render_pass(

@@ -18,7 +18,7 @@ import wgpu
 from ..constants import NO_WATER
 from ..frame import pixel_size
 from ..targets import COLOR, DEPTH_FORMAT, SAMPLED, TargetSpec
-from .base import SCENE_VIEWS, SURFACE_FORMAT, Pass
+from .base import MOVING, PLAN, SCENE_VIEWS, SURFACE_FORMAT, Pass
 from .water_grid import WaterGrid
 
 
@@ -27,6 +27,7 @@ class MainPass(Pass):
     runs = ("when the view shows the scene: the objects, then the water grid's rest positions (grid geometry); "
             "kept while the camera and objects hold still (pixel geometry)")
     shows = SCENE_VIEWS
+    reads = ("frame.view_key", PLAN)
     # COPY_SRC: the composite copies the objects' colour into the frame's, and Renderer.read_depth
     # reads the depth back; TEXTURE_BINDING: the pixel geometry's composite samples the depth.
     writes = (
@@ -39,11 +40,12 @@ class MainPass(Pass):
         super().__init__(shared)
         self.water = WaterGrid(shared)
 
-    def content(self, frame):
-        grid = frame.geometry == "grid"
-        # Planned here, recorded as planned (record follows in the same frame unless kept).
-        self.draws = self.shared.objects.plan("main", frame.wireframe, pixel_size(frame), water_surface=grid)
-        return None if grid else (frame.view_key, self.draws.key)  # the grid moves with the waves
+    def reads_of(self, frame) -> tuple[str, ...]:
+        return (*self.reads, MOVING) if frame.geometry == "grid" else self.reads  # the grid moves with the waves
+
+    def plan(self, frame) -> None:
+        self.draws = self.shared.objects.plan("main", frame.wireframe, pixel_size(frame),
+                                              water_surface=frame.geometry == "grid")
 
     def record(self, encoder, frame, targets, timer) -> None:
         grid = frame.geometry == "grid"

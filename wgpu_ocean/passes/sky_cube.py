@@ -61,6 +61,7 @@ class SkyCubePass(Pass):
     # COPY_SRC: the tests read the faces back.
     writes = (TargetSpec("sky_cube", CUBE_FORMAT, _cube_extent, SAMPLED | wgpu.TextureUsage.COPY_SRC, "cube"),)
     render_passes = FACES
+    reads = ("scene.sky", "scene.fog.color")  # everything the cube depends on, sky.cubemap_size among it
     bindings = Bindings(uniform("sky", "SkyLayers"), sampler("sky_sampler"), texture("stars", "cube"),
                         texture("nebula", "cube"), texture("gradient"))
 
@@ -87,10 +88,6 @@ class SkyCubePass(Pass):
                                                   usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
                              for _ in range(FACES)]
         self.layers = None  # (seed, star size) of the loaded layer cubes
-
-    def content(self, frame) -> str:
-        """Everything the cube depends on (sky.cubemap_size among it): it is drawn when this changes."""
-        return repr((frame.scene.sky, tuple(frame.scene.fog.color)))
 
     def _load_layers(self, layers: tuple[int, int]) -> None:
         # Stars and nebula are sampled as display values too, hence the non-sRGB format.
