@@ -1,5 +1,5 @@
 """The FFT spectrum sea: physics (physics.py), cascades and time (cascades.py), the float64 twin
-(model.py). The GPU side is wgpu_ocean/passes/spectrum_fft.py."""
+(model.py). The GPU side is wgpu_ocean/surface/spectrum_fft.py."""
 
 from .cascades import TICKS_PER_LOOP, band_edges, tick
 from .model import FIELDS, SpectrumModel, jacobian, surface_normals

@@ -21,7 +21,7 @@ import numpy as np
 
 from ..bindings import Bindings, sampler, texture, uniform
 from ..camera import Camera
-from ..passes.spectrum_fft import Foam, SpectrumFFT, surface_uniforms
+from .spectrum_fft import Foam, SpectrumFFT, surface_uniforms
 from ..spectrum.model import STATISTICAL_REACH, LiveModes, SpectrumModel, field_spectra, surface_normals
 from ..spectrum.visibility import visible_cascades
 

@@ -1,6 +1,6 @@
 """The spectrum sea's FFT update: its cost, and what a coarser setting costs in height error.
 
-``python -m wgpu_ocean.spectrum.bench [--scene FILE] [--set spectrum.KEY=VALUE ...] [--updates 30]
+``python -m wgpu_ocean.bench.spectrum [--scene FILE] [--set spectrum.KEY=VALUE ...] [--updates 30]
 [--sweep] [--json FILE.json]`` (to be hooked into ``wgpu-ocean bench``):
 
 - the update (``SpectrumFFT.record`` to a new time) timed over ``--updates`` frames after a warm-up:
@@ -41,15 +41,15 @@ from pathlib import Path
 import numpy as np
 
 from ..arguments import EXIT_USAGE, OneLineParser, UsageError, add_scene_arguments, add_size_argument, positive_size, scene_from_args
-from ..bench.harness import FRAME_DT, percentiles
-from ..bench.memory import resident_mb
 from ..io import OutputError, check_output, write_text
 from ..gpu import AdapterError, create_context
 from ..params import ParamError
-from ..passes.spectrum_fft import SpectrumFFT
-from ..timing import PassTimer
-from .cascades import patch_lengths
+from ..spectrum.cascades import patch_lengths
+from ..surface.spectrum_fft import SpectrumFFT
 from ..surface.spectrum_readback import SpectrumReadback
+from ..timing import PassTimer
+from .harness import FRAME_DT, percentiles
+from .memory import resident_mb
 
 SWEEP_RESOLUTIONS = (64, 128, 256, 512)
 SWEEP_CASCADES = (1, 2, 3, 4)
@@ -188,7 +188,7 @@ def image_sweep(ctx, scene, size=IMAGE_SIZE, resolutions=SWEEP_RESOLUTIONS, casc
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = OneLineParser(prog="python -m wgpu_ocean.spectrum.bench",
+    parser = OneLineParser(prog="python -m wgpu_ocean.bench.spectrum",
                            description="time the spectrum sea's FFT update; sweep N and the cascade count")
     add_scene_arguments(parser)
     parser.add_argument("--updates", type=positive_size, default=30, help="timed updates")
