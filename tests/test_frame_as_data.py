@@ -173,3 +173,30 @@ def test_the_bind_group_cache_makes_nothing_for_a_known_combination(gpu):
     cache.get(gpu.device, {"t": views_[2]})  # past the size: the least recently used goes
     assert len(cache._groups) == 2 and cache.get(gpu.device, {"t": views_[0]}) is not first
     assert np.all([isinstance(g[0], wgpu.GPUBindGroup) for g in cache._groups.values()])
+
+
+def test_one_registry_of_surface_components_is_what_the_frame_runs(gpu, monkeypatch):
+    """The renderer makes each registered component's model and runs its compute passes before the
+    drawing passes; the twin asks the registry; a registry that disagrees with the scene's declared
+    components, or a compute pass naming another component, fails at once with what disagrees."""
+    from wgpu_ocean import surface
+    from wgpu_ocean.surface.component import SurfaceComponent
+
+    renderer = Renderer(SIZE, SIZE, ctx=gpu)
+    assert set(renderer.shared.surfaces) == set(surface.COMPONENTS)
+    compute = [p.name for p in renderer.passes[:len(surface.COMPUTE_PASSES)]]
+    assert compute == [p.name for c in surface.COMPONENTS.values() for p in c.compute_passes] == ["spectrum_fft"]
+    scene = default_scene()
+    calls = []
+    spectrum = surface.COMPONENTS["spectrum"]
+    monkeypatch.setitem(surface.COMPONENTS, "gerstner", SurfaceComponent(
+        "gerstner", ("waves",), surface.COMPONENTS["gerstner"].model, lambda s, c: calls.append(s) or "twin"))
+    assert surface.twin(scene) == "twin" and calls == [scene]
+    monkeypatch.setitem(surface.COMPONENTS, "ripples", SurfaceComponent("ripples", (), spectrum.model, spectrum.twin))
+    with pytest.raises(ValueError, match="SURFACE_COMPONENTS"):
+        surface._check_registry()
+    monkeypatch.delitem(surface.COMPONENTS, "ripples")
+    monkeypatch.setitem(surface.COMPONENTS, "gerstner", SurfaceComponent(
+        "gerstner", ("waves",), spectrum.model, spectrum.twin, compute_passes=spectrum.compute_passes))
+    with pytest.raises(ValueError, match="says it is 'spectrum'"):
+        surface._check_registry()

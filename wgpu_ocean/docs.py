@@ -10,12 +10,13 @@ from pathlib import Path
 
 from . import views
 from .params import params_markdown
-from .passes import layers_markdown, passes_markdown
+from .passes import PASSES, layers_markdown, passes_markdown
+from .surface import COMPUTE_PASSES
 
 # name -> (the file holding it, relative to the repository root, the function that writes it)
 SECTIONS = {
     "params": ("docs/parameters.md", params_markdown),
-    "passes": ("docs/architecture.md", passes_markdown),
+    "passes": ("docs/architecture.md", lambda: passes_markdown((*COMPUTE_PASSES, *PASSES))),
     "layers": ("docs/architecture.md", layers_markdown),
     "views": ("docs/architecture.md", views.markdown),
 }

@@ -15,7 +15,8 @@ Interface (for the CLI, the viewer, the bench):
 
 * ``Renderer(width, height, adapter=None, ctx=None, color_format=..., passes=PASSES)``: the colour
   target's format, a non-sRGB one (the frame writes display values, and blends them, as the
-  original's framebuffer).
+  original's framebuffer); ``passes``: the drawing passes, run after the surface components'
+  compute passes (surface.COMPUTE_PASSES).
 * ``encode(scene, color_view=None) -> command buffer``: record one frame (None: into the offscreen
   target; a view's texture needs RENDER_ATTACHMENT and COPY_DST usage); submit it yourself.
 * ``collect_stats() -> FrameStats``: after that submit, waits for the GPU and fills
@@ -49,8 +50,7 @@ from .passes.composite import DEPTH_READBACK_FORMAT
 from .passes.objects import SceneObjects
 from .projected_grid import grid_corners
 from .shaders import struct_dtype
-from .surface.gerstner import GerstnerSurface
-from .surface.spectrum import SpectrumSurface
+from .surface import COMPONENTS, COMPUTE_PASSES
 from .targets import FrameTargets, Targets, check_budget
 from .timing import PassTimer
 
@@ -63,7 +63,8 @@ def check_size(ctx: GpuContext, width, height, local_scale: float = 1.0, color_f
                passes=PASSES) -> None:
     """ValueError (one line) unless a width x height frame's targets fit this device (targets.check_budget);
     for a size checked before a renderer exists (the viewer's window)."""
-    check_budget(ctx, [spec.resolved(color_format) for p in passes for spec in p.writes], width, height, local_scale)
+    check_budget(ctx, [spec.resolved(color_format) for p in (*COMPUTE_PASSES, *passes) for spec in p.writes],
+                 width, height, local_scale)
 
 
 def check_modes(view: str, wireframe) -> None:
@@ -103,11 +104,12 @@ class Renderer:
         self.color_format = color_format
         frame_buffer = device.create_buffer(size=struct_dtype("Frame").itemsize,
                                             usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
-        surfaces = [GerstnerSurface(self.ctx), SpectrumSurface(self.ctx)]
-        self.shared = Shared(self.ctx, color_format, frame_buffer, {s.name: s for s in surfaces},
+        surfaces = {name: component.model(self.ctx) for name, component in COMPONENTS.items()}
+        self.shared = Shared(self.ctx, color_format, frame_buffer, surfaces,
                              SceneObjects(self.ctx, color_format, frame_buffer),
                              {"sky_sampler": device.create_sampler(mag_filter="linear", min_filter="linear")})
-        self.passes = [make(self.shared) for make in passes]
+        # The surface components' compute passes first: the drawing passes sample what they make.
+        self.passes = [make(self.shared) for make in (*COMPUTE_PASSES, *passes)]
         self.targets = Targets(self.ctx, [spec for p in self.passes for spec in p.writes], color_format)
         self.targets.check(width, height, 1.0)  # before building any target
         # Which passes write each target, for the stand-ins of skipped writers.

@@ -80,10 +80,12 @@ class FogParams:
     far: float = param(1.0, "distance of full fog density, as a fraction of camera.far", 0.0, 1.0)
 
 
-# The water's surface models (wgpu_ocean/surface/): the original's Gerstner waves, the FFT spectrum sea.
-SURFACE_MODELS = ("gerstner", "spectrum")
-# Sections whose every parameter acts on one surface model only (single fields say so with param(surface=)).
-SURFACE_SECTIONS = {"waves": "gerstner", "spectrum": "spectrum"}
+# The water's surface components (wgpu_ocean/surface/: their registry, COMPONENTS, checks it agrees
+# with this) and their parameters: the sections whose every parameter acts on that one alone
+# (single fields say so with param(surface=)). The original's Gerstner waves, the FFT spectrum sea.
+SURFACE_COMPONENTS = {"gerstner": ("waves",), "spectrum": ("spectrum",)}
+SURFACE_MODELS = tuple(SURFACE_COMPONENTS)
+SURFACE_SECTIONS = {section: name for name, sections in SURFACE_COMPONENTS.items() for section in sections}
 
 
 @dataclass

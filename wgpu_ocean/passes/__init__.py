@@ -1,7 +1,8 @@
-"""The frame, as the list of passes it runs, in order (each module says what its pass reads and
+"""The frame, as the list of passes it draws, in order (each module says what its pass reads and
 writes, when it runs and why it is a pass of its own). The renderer builds one of each with the
-shared resources (base.Shared) and runs those the frame needs; adding a pass is a module, a WGSL
-file and a line here.
+shared resources (base.Shared), after the surface components' compute passes
+(surface.COMPUTE_PASSES), and runs those the frame needs; adding a pass is a module, a WGSL file and
+a line here.
 """
 
 from .composite import CompositePass
@@ -10,10 +11,8 @@ from .depth_prepass import DepthPrepass
 from .local import LocalPass
 from .main import MainPass
 from .sky_cube import SkyCubePass
-from .spectrum import SpectrumPass
 
 PASSES = (
-    SpectrumPass,                             # the spectrum sea's textures  when its time or parameters changed
     SkyCubePass,                              # sky_cube          when the sky or fog changed
     LocalPass.variant("reflection"),          # local_reflection  when an object rises above the water
     LocalPass.variant("refraction"),          # local_refraction  when an object reaches below it

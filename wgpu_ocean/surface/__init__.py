@@ -1,8 +1,14 @@
-"""What the water is: a surface model, asked by everything that needs the water's shape.
+"""What the water is: a surface component, asked by everything that needs the water's shape.
 
-A model has two halves that must agree, a WGSL chunk for the GPU and a float64 twin for the CPU.
-Two models, chosen per scene by ``water.surface``: ``gerstner`` (gerstner.py, the original's
-waves, bumps and bounce) and ``spectrum`` (spectrum.py, the FFT sea of the ``spectrum`` section).
+Every kind of surface is one :class:`SurfaceComponent` in :data:`COMPONENTS`, the one registry the
+renderer, the frame's passes and the twin read: ``gerstner`` (gerstner.py, the original's waves,
+bumps and bounce) and ``spectrum`` (spectrum.py, the FFT sea of the ``spectrum`` section), chosen
+per scene by ``water.surface``. A component declares, in its module: its parameters (the scene
+sections that act on it alone; params.SURFACE_COMPONENTS holds them, since the scene's schema sits
+below this package, and the registry checks the two agree), its GPU half (the model below: its WGSL
+chunk with its bindings declared once, its resources), its compute passes (joining the frame's
+passes before the drawing ones), its float64 twin and its time contract. Its two halves must agree:
+the WGSL chunk for the GPU and the float64 twin for the CPU.
 
 ``SurfaceModel`` (one per renderer, owns its GPU resources)
     ``name``        what ``water.surface`` calls it
@@ -48,9 +54,9 @@ from typing import Protocol
 import numpy as np
 
 from ..camera import Camera
-from ..spectrum.model import model_for
-from .gerstner import GerstnerState
-from .spectrum import SpectrumState
+from ..params import SURFACE_COMPONENTS
+from . import gerstner, spectrum
+from .component import TIME_CONTRACTS, SurfaceComponent
 
 
 class SurfaceState(Protocol):
@@ -87,6 +93,30 @@ class SurfaceModel(Protocol):
     def constants(self, state: SurfaceState) -> dict: ...
 
 
+# The registry: every surface component, by the name water.surface gives it.
+COMPONENTS: dict[str, SurfaceComponent] = {c.name: c for c in (gerstner.COMPONENT, spectrum.COMPONENT)}
+# The components' compute passes (passes.base.Pass), run before the frame's drawing passes.
+COMPUTE_PASSES = tuple(p for c in COMPONENTS.values() for p in c.compute_passes)
+
+
+def _check_registry() -> None:
+    """ValueError naming what disagrees: the registry and the scene's declared components, a time
+    contract, a compute pass that names another component."""
+    declared = {name: tuple(sections) for name, sections in SURFACE_COMPONENTS.items()}
+    registered = {c.name: c.sections for c in COMPONENTS.values()}
+    if declared != registered:
+        raise ValueError(f"surface components {registered} are not the scene's params.SURFACE_COMPONENTS {declared}")
+    for c in COMPONENTS.values():
+        if c.time not in TIME_CONTRACTS:
+            raise ValueError(f"surface component {c.name!r}: time contract {c.time!r} is not one of {', '.join(TIME_CONTRACTS)}")
+        for p in c.compute_passes:
+            if getattr(p, "component", None) != c.name:
+                raise ValueError(f"compute pass {p.name!r} of surface component {c.name!r} says it is "
+                                 f"{getattr(p, 'component', None)!r}'s (its component attribute)")
+
+
+_check_registry()
+
 # A camera whose render origin is the world's: a twin made for it takes and gives world positions.
 WORLD_CAMERA = Camera((0.0, 0.0, 0.0), 0.0, 0.0, 60.0, 1.0, 0.1, 100.0)
 
@@ -95,6 +125,4 @@ def twin(scene, camera: Camera = WORLD_CAMERA) -> SurfaceState:
     """The float64 surface of ``scene`` at its time for ``camera`` (by default in world
     coordinates), without a GPU: tests, the bench, wgpu_ocean.waves. Every cascade of a spectrum
     sea is in it (the renderer's leaves out those its pixels cannot show)."""
-    if scene.water.surface == "spectrum":
-        return SpectrumState(scene, camera, model_for(scene.spectrum))
-    return GerstnerState(scene, camera)
+    return COMPONENTS[scene.water.surface].twin(scene, camera)

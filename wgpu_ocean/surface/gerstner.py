@@ -23,6 +23,7 @@ from . import gerstner_waves as wavemath
 from ..bindings import Bindings, sampler, texture, uniform
 from ..camera import Camera
 from ..shaders import struct_dtype
+from .component import SurfaceComponent
 
 CHUNK = "gerstner_surface.wgsl"
 # The original sampled its 2-D textures with mirrored repeat: the bump noise tiles as tile, mirror
@@ -268,3 +269,6 @@ def _upload_heightmap(ctx, heights):
     ctx.device.queue.write_texture({"texture": texture_}, np.ascontiguousarray(data),
                                    {"bytes_per_row": columns * data.itemsize}, (columns, rows, 1))
     return texture_.create_view()
+
+
+COMPONENT = SurfaceComponent(GerstnerSurface.name, sections=("waves",), model=GerstnerSurface, twin=GerstnerState)

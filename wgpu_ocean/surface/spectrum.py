@@ -22,8 +22,10 @@ import numpy as np
 from ..bindings import Bindings, sampler, texture, uniform
 from ..camera import Camera
 from .spectrum_fft import Foam, SpectrumFFT, surface_uniforms
-from ..spectrum.model import STATISTICAL_REACH, LiveModes, SpectrumModel, field_spectra, surface_normals
+from ..spectrum.model import STATISTICAL_REACH, LiveModes, SpectrumModel, field_spectra, model_for, surface_normals
 from ..spectrum.visibility import visible_cascades
+from .component import SurfaceComponent
+from .spectrum_pass import SpectrumPass
 
 CHUNK = "spectrum_surface.wgsl"
 BINDINGS = Bindings(uniform("spectrum", "SpectrumSurface"), texture("spectrum_displacement_texture", "2d-array"),
@@ -201,3 +203,12 @@ class SpectrumSurface:
         foam = self.foam(state)
         breaking = foam.breaking.cascade if foam is not None and foam.breaking.cascade is not None else 0
         return {"spectrum_cascades": state.cascade_count, "spectrum_foam_cascade": breaking}
+
+
+def spectrum_twin(scene, camera: Camera) -> SpectrumState:
+    """The float64 sea of ``scene`` without a GPU: every cascade (the renderer's leaves out those no pixel shows)."""
+    return SpectrumState(scene, camera, model_for(scene.spectrum))
+
+
+COMPONENT = SurfaceComponent(SpectrumSurface.name, sections=("spectrum",), model=SpectrumSurface, twin=spectrum_twin,
+                             compute_passes=(SpectrumPass,))
