@@ -200,3 +200,23 @@ def test_one_registry_of_surface_components_is_what_the_frame_runs(gpu, monkeypa
         "gerstner", ("waves",), spectrum.model, spectrum.twin, compute_passes=spectrum.compute_passes))
     with pytest.raises(ValueError, match="says it is 'spectrum'"):
         surface._check_registry()
+
+
+def test_building_the_frame_touches_no_gpu(gpu, monkeypatch):
+    """Renderer.frame works the frame out on the CPU alone, even where it first meets a mesh and a
+    new sea (the breeze: its buoy, the spectrum's h0): buffers, textures and uploads come in encode."""
+    from wgpu_ocean.bench.harness import CREATE_METHODS
+    from wgpu_ocean.params import load_scene
+
+    renderer = Renderer(SIZE, SIZE, ctx=gpu)
+    device = renderer.device
+    touched = []
+    for name in CREATE_METHODS:
+        monkeypatch.setattr(device, name, lambda *a, _name=name, **k: touched.append(_name))
+    for name in ("write_buffer", "write_texture", "submit"):
+        monkeypatch.setattr(device.queue, name, lambda *a, _name=name, **k: touched.append(_name))
+    frame = renderer.frame(load_scene("breeze"))
+    assert touched == [] and frame.has_objects and frame.surface_model.name == "spectrum"
+    monkeypatch.undo()
+    renderer.render(load_scene("breeze"))
+    assert renderer.objects.slots and "spectrum_fft" in renderer.stats.passes

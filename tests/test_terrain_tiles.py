@@ -152,7 +152,7 @@ def test_tiles_the_terrain_hides_are_left_out_without_changing_the_picture(rende
     scene = apply_overrides(default_scene(), pose)
     culled = renderer.render(scene)
     culled_depth, hidden, drawn = renderer.read_depth(), renderer.objects.tile_hidden[0].sum(), renderer.objects.triangles["main"]
-    monkeypatch.setattr(objects.SceneObjects, "hidden", lambda self, placement, mesh, origin: np.zeros(len(mesh.corners), dtype=bool))
+    monkeypatch.setattr(objects.SceneObjects, "hidden", lambda self, placement, mesh, origin: np.zeros(len(mesh.tiles), dtype=bool))
     full = renderer.render(scene)
     assert hidden > 0 and drawn < renderer.objects.triangles["main"]
     assert np.array_equal(culled, full) and np.array_equal(culled_depth, renderer.read_depth())

@@ -17,6 +17,7 @@ import dataclasses
 import os
 import stat
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -65,6 +66,12 @@ class Geometry:
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """(lowest, highest) local corner of the drawn vertices' box (a heightfield's padding is at the origin)."""
         return self.positions.min(axis=0), self.positions.max(axis=0)
+
+    @cached_property
+    def tile_corners(self) -> np.ndarray:
+        """(tiles, 8, 3): each tile's box corners, local."""
+        lo, hi = self.tiles[:, 0], self.tiles[:, 1]
+        return np.stack([np.where(np.array(bits, dtype=bool), hi, lo) for bits in np.ndindex(2, 2, 2)], axis=1)
 
     def vertex_data(self) -> np.ndarray:
         """Interleaved float32 (position, normal) rows, as the objects pass reads them."""

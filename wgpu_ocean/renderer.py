@@ -183,13 +183,14 @@ class Renderer:
             raise ValueError("wireframe needs the polygon-mode-line feature, which this adapter lacks")
 
     def frame(self, scene) -> Frame:
-        """Everything the passes read of ``scene`` this frame, worked out once (float64)."""
+        """Everything the passes read of ``scene`` this frame, worked out once (float64) on the CPU
+        alone: nothing reaches the GPU until encode uploads it."""
         camera = self.camera(scene)
         model = self.surface_for(scene)
         state = model.prepare(scene, camera, pixel_angle=camera.pixel_angle(self.height))
         underwater = self.eye_under_water(scene, camera, state)
         # From above, what lies below the water's lowest point is seen only through the water.
-        self.objects.update(scene, camera, state, None if underwater else state.height_range[0])
+        self.objects.place(scene, camera, state, None if underwater else state.height_range[0])
         # The water's wireframe is the projected grid's triangles: showing it draws the grid.
         geometry = "grid" if "water" in self.wireframe else scene.water.geometry
         return Frame(
@@ -212,8 +213,10 @@ class Renderer:
         self.resize(self.width, self.height, scene.water.local_scale)
         frame = self.frame(scene)
         self.targets.update(self.width, self.height, self.local_scale, frame)
+        # The frame's uploads, in this one place: the Frame was built on the CPU alone.
         self.device.queue.write_buffer(self.shared.frame_buffer, 0, frame.uniforms.tobytes())
         frame.surface_model.upload(frame.surface)
+        self.objects.upload()
 
         targets = FrameTargets(self.targets, self.writers, color_view)
         encoder = self.device.create_command_encoder(label="frame")

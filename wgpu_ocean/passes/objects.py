@@ -72,11 +72,6 @@ class _GpuMesh:
         self.index_buffers = [device.create_buffer_with_data(data=level.indices, usage=wgpu.BufferUsage.INDEX)
                               for level in geometry.levels]
         self.levels = geometry.levels
-        self.tiles, self.blocks, self.rim = geometry.tiles, geometry.blocks, geometry.rim
-        lo, hi = geometry.tiles[:, 0], geometry.tiles[:, 1]
-        # (tiles, 8, 3): each tile's box corners, local.
-        self.corners = np.stack([np.where(np.array(bits, dtype=bool), hi, lo)
-                                 for bits in np.ndindex(2, 2, 2)], axis=1)
 
 
 class SceneObjects:
@@ -142,42 +137,48 @@ class SceneObjects:
 
     # -- per frame -----------------------------------------------------------------------------
 
-    def update(self, scene, camera, surface=None, water_below: float | None = None) -> None:
-        """Sync the mesh list with the scene (new buffers only when it changed), write placements;
-        floating objects ride ``surface`` (the frame's SurfaceState). ``water_below``: the height
-        under which everything is seen only through the water (None: the eye is in it)."""
+    def place(self, scene, camera, surface=None, water_below: float | None = None) -> None:
+        """The frame's objects, on the CPU alone (the Frame is built from them): their placements
+        (floating objects ride ``surface``, the frame's SurfaceState), each one's tiles in the
+        camera's world and those it hides, its Model uniform; upload() gives them to the GPU.
+        ``water_below``: the height under which everything is seen only through the water (None:
+        the eye is in it)."""
         origin = camera.origin
-        placements = scene_placements(scene, self.cache, surface, origin)
-        if [p.key for p in placements] != [p.key for p, *_ in self.slots]:
-            self.slots = []
-            for p in placements:
-                mesh = self.gpu_meshes.get(p.key, lambda: _GpuMesh(self.device, self.cache.geometry(p.key)))
-                buffer = self.device.create_buffer(size=struct_dtype("Model", "objects.wgsl").itemsize, usage=UNIFORM)
-                group = MODEL_BINDINGS.group(self.device, self.model_layout, {"model": buffer}, "model")
-                self.slots.append((p, mesh, buffer, group))
-            in_use = {p.key for p in placements}
-            self.gpu_meshes.trim(in_use)
-            self.cache.trim(in_use)
-        self.placements = placements
+        self.placements = scene_placements(scene, self.cache, surface, origin)
         self.view_proj = camera.view_projection()
         self.eye = camera.local_position
         self.near = camera.near
         self.water_below = water_below
         self.detail_px = scene.terrain.detail_error
         self.through_water_px = scene.terrain.through_water_error
-        self.tile_corners = []  # per slot: its tiles' box corners, camera-relative world
-        self.tile_hidden = []  # per slot: the tiles its own heightfield hides from the eye
-        self.model_bytes = [model_uniforms(p, scene, origin).tobytes() for p in placements]
-        for p, (_, mesh, buffer, _), model in zip(placements, self.slots, self.model_bytes):
+        self.model_bytes = [model_uniforms(p, scene, origin).tobytes() for p in self.placements]
+        geometries = [self.cache.geometry(p.key) for p in self.placements]
+        # Per placement: its tiles' box corners (camera-relative world), the tiles its own heightfield hides.
+        self.tile_corners = [world_corners(p, g.tile_corners, origin) for p, g in zip(self.placements, geometries)]
+        self.tile_hidden = [self.hidden(p, g, origin) for p, g in zip(self.placements, geometries)]
+
+    def upload(self) -> None:
+        """What place() worked out, on the GPU: a mesh's buffers when the list of meshes changed, and
+        every Model uniform (the frame's record step, once the Frame is built)."""
+        if [p.key for p in self.placements] != [p.key for p, *_ in self.slots]:
+            self.slots = []
+            for p in self.placements:
+                mesh = self.gpu_meshes.get(p.key, lambda: _GpuMesh(self.device, self.cache.geometry(p.key)))
+                buffer = self.device.create_buffer(size=struct_dtype("Model", "objects.wgsl").itemsize, usage=UNIFORM)
+                group = MODEL_BINDINGS.group(self.device, self.model_layout, {"model": buffer}, "model")
+                self.slots.append((p, mesh, buffer, group))
+            in_use = {p.key for p in self.placements}
+            self.gpu_meshes.trim(in_use)
+            self.cache.trim(in_use)
+        self.slots = [(p, *slot[1:]) for p, slot in zip(self.placements, self.slots)]
+        for (_, _, buffer, _), model in zip(self.slots, self.model_bytes):
             self.device.queue.write_buffer(buffer, 0, model)
-            self.tile_corners.append(world_corners(p, mesh.corners, origin))
-            self.tile_hidden.append(self.hidden(p, mesh, origin))
 
     def hidden(self, placement, mesh, origin: np.ndarray) -> np.ndarray:
         """The tiles a heightfield hides from the eye itself (occlusion.py), worked out again only
         when the eye or the placement moved (not as time runs); none for a mesh from a file."""
         if mesh.blocks is None or placement.rotation != IDENTITY:
-            return np.zeros(len(mesh.corners), dtype=bool)
+            return np.zeros(len(mesh.tiles), dtype=bool)
         anchor = np.asarray(placement.anchor, dtype=np.float64) - origin
         key = (placement.key, tuple(anchor), tuple(placement.scale), tuple(self.eye), self.near)
         if key not in self._hidden:

@@ -23,9 +23,11 @@ the WGSL chunk for the GPU and the float64 twin for the CPU.
                     ``surface_whitecaps(rest_xz, footprint) -> f32`` (foam coverage 0..1)
     ``bindings``    what the chunk reads (bindings.Bindings); a pass that includes the chunk adds them
     ``has_whitecaps``  whether surface_whitecaps can be above 0 (the whitecaps layer is compiled out if not)
-    ``prepare(scene, camera, pixel_angle=None) -> SurfaceState``  once per frame, float64 in;
+    ``prepare(scene, camera, pixel_angle=None) -> SurfaceState``  once per frame, float64 in, on
+                    the CPU alone (the Frame is built from it without touching the GPU);
                     ``pixel_angle`` (radians a pixel spans) lets a model leave out detail no pixel shows
-    ``upload(state)``                           writes the frame's uniforms
+    ``upload(state)``                           the frame's uploads (its uniforms; the spectrum's h0
+                    when a parameter changed it), from the renderer's record step
     ``resources()``                             the bound objects by binding name
     ``constants(state)``                        the chunk's pipeline constants (``override``): loop
                     counts and sizes never come from uniforms (lavapipe would recompile per draw)

@@ -171,11 +171,10 @@ class SpectrumSurface:
         return self._fft
 
     def prepare(self, scene, camera: Camera, pixel_angle: float | None = None) -> SpectrumState:
-        """The frame's state; ``pixel_angle`` (radians a pixel spans): drop the cascades it cannot
-        show (None: draw them all)."""
-        fft = self.fft
-        fft.update(scene.spectrum)
-        model = fft.model
+        """The frame's state, on the CPU alone (the sea of model_for, which upload gives the FFT);
+        ``pixel_angle`` (radians a pixel spans): drop the cascades it cannot show (None:
+        draw them all)."""
+        model = model_for(scene.spectrum)
         count = len(model.cascades)
         if pixel_angle is not None and self.skip_invisible:
             count = visible_cascades(model, camera, pixel_angle)
@@ -194,6 +193,9 @@ class SpectrumSurface:
         return self.fft.record(encoder, state.scene.spectrum, state.t, timer, state.cascade_count, self.foam(state))
 
     def upload(self, state: SpectrumState) -> None:
+        """The frame's uploads: h0 where a parameter but the choppiness changed, and the uniforms."""
+        params = state.scene.spectrum
+        self.fft.update(params, model_for(params))
         self.device.queue.write_buffer(self.buffer, 0, state.uniforms().tobytes())
 
     def resources(self) -> dict:

@@ -289,14 +289,15 @@ class SpectrumFFT:
 
     # -- per frame ------------------------------------------------------------------------------
 
-    def update(self, params) -> bool:
-        """Make and upload h0 if ``params`` (a SpectrumParams) changed it; True when it did."""
+    def update(self, params, model: SpectrumModel | None = None) -> bool:
+        """Make and upload h0 if ``params`` (a SpectrumParams) changed it; True when it did.
+        ``model``: the sea of ``params`` if the caller made it already (spectrum.model_for's)."""
         key = _h0_key(params)
         if key == self._h0_params:
             # The twin follows the choppiness, which needs no new h0.
             self.model.params = dataclasses.replace(self.model.params, choppiness=params.choppiness)
             return False
-        self.upload(SpectrumModel(copy.deepcopy(params)))
+        self.upload(model if model is not None else SpectrumModel(copy.deepcopy(params)))
         return True
 
     def upload(self, model: SpectrumModel) -> None:
