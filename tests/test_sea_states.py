@@ -16,7 +16,8 @@ from test_spectrum import read_level
 from wgpu_ocean.params import FoamParams, SpectrumParams, apply_overrides, default_scene
 from wgpu_ocean.params.keys import param_specs
 from wgpu_ocean.params.toml_io import load_scene
-from wgpu_ocean.surface.spectrum_fft import Foam, SpectrumFFT
+from wgpu_ocean.spectrum.foam import Foam
+from wgpu_ocean.surface.spectrum_fft import SpectrumFFT
 from wgpu_ocean.readback import SurfaceReadback
 from wgpu_ocean.renderer import Renderer
 from wgpu_ocean import surface

@@ -164,3 +164,19 @@ def cascade_jacobian(cascade, ticks: int, choppiness: float) -> np.ndarray:
     n2 = cascade.n * cascade.n
     dxdz, dxdx, dzdz = (np.fft.ifft2(spectra[f]).real[::CALIBRATION_STRIDE, ::CALIBRATION_STRIDE] * n2 for f in (3, 6, 7))
     return (1.0 + dxdx) * (1.0 + dzdz) - dxdz * dxdz
+
+
+@dataclass(frozen=True)
+class Foam:
+    """What the whitecaps of one frame depend on (foam.py): where crests break and the history's lattice."""
+
+    breaking: Breaking
+    lattice: FoamLattice
+
+    @classmethod
+    def of(cls, foam_params, model) -> "Foam":
+        """The foam of ``foam_params`` on ``model``'s sea (its breaking threshold calibrated once per
+        sea, choppiness, lifetime and coverage)."""
+        lattice = FoamLattice.of(model.params.loop_period, foam_params.lifetime)
+        key = ("breaking", len(model.cascades), float(model.params.choppiness), lattice, float(foam_params.coverage))
+        return cls(model.memo(key, lambda: breaking_threshold(model, lattice, foam_params.coverage)), lattice)

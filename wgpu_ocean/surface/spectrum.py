@@ -21,10 +21,12 @@ import numpy as np
 
 from ..bindings import Bindings, sampler, texture, uniform
 from ..camera import Camera
-from .spectrum_fft import Foam, SpectrumFFT, surface_uniforms
+from ..shaders import struct_dtype
+from ..spectrum.foam import Foam
 from ..spectrum.model import STATISTICAL_REACH, LiveModes, SpectrumModel, field_spectra, model_for, surface_normals
 from ..spectrum.visibility import visible_cascades
 from .component import SurfaceComponent
+from .spectrum_fft import SpectrumFFT
 from .spectrum_pass import SpectrumPass
 
 CHUNK = "spectrum_surface.wgsl"
@@ -33,6 +35,20 @@ BINDINGS = Bindings(uniform("spectrum", "SpectrumSurface"), texture("spectrum_di
                     sampler("spectrum_sampler"))
 # Fixed-point steps from a horizontal position back to its rest position (rest_under).
 REST_ITERATIONS = 12
+
+
+def surface_uniforms(model: SpectrumModel, origin_xz=(0.0, 0.0)) -> np.ndarray:
+    """The SpectrumSurface block of ``model``'s cascades for camera-relative positions around world ``origin_xz``.
+
+    Per cascade (1 / L, uv offset, texels per m); the offset is the origin modulo the patch,
+    reduced in float64, plus half a texel (texel centres sit at (i + 0.5) / N).
+    """
+    block = np.zeros((), dtype=struct_dtype("SpectrumSurface", CHUNK))
+    n = model.params.resolution
+    for c in model.cascades:
+        offset = [math.fmod(o, c.length) / c.length + 0.5 / n for o in origin_xz]
+        block["cascades"][c.index] = (1.0 / c.length, offset[0], offset[1], n / c.length)
+    return block
 
 
 def _sinc(x: np.ndarray) -> np.ndarray:
@@ -162,8 +178,6 @@ class SpectrumSurface:
     def fft(self) -> SpectrumFFT:
         if self._fft is None:
             import wgpu
-
-            from ..shaders import struct_dtype
 
             self._fft = SpectrumFFT(self.device)
             self.buffer = self.device.create_buffer(size=struct_dtype("SpectrumSurface", CHUNK).itemsize,

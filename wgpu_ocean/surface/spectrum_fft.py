@@ -39,7 +39,7 @@ from ..bindings import COMPUTE
 from ..shaders import load_wgsl, struct_dtype
 from ..spectrum import SpectrumModel
 from ..spectrum.cascades import TICKS_PER_LOOP
-from ..spectrum.foam import MAX_STEPS, Breaking, FoamLattice, breaking_threshold
+from ..spectrum.foam import MAX_STEPS, Foam
 
 FIRST_RADIX = 16  # step one of each line's transform; step two has N / 16 points
 # Eight invocations a line, one line a workgroup from N = 128 up: llvmpipe runs a workgroup as
@@ -202,36 +202,6 @@ def _h0_key(params):
     return dataclasses.replace(params, choppiness=0.0)
 
 
-def surface_uniforms(model: SpectrumModel, origin_xz=(0.0, 0.0)) -> np.ndarray:
-    """The SpectrumSurface block of ``model``'s cascades for camera-relative positions around world ``origin_xz``.
-
-    Per cascade (1 / L, uv offset, texels per m); the offset is the origin modulo the patch,
-    reduced in float64, plus half a texel (texel centres sit at (i + 0.5) / N).
-    """
-    block = np.zeros((), dtype=struct_dtype("SpectrumSurface", "spectrum_surface.wgsl"))
-    n = model.params.resolution
-    for c in model.cascades:
-        offset = [math.fmod(o, c.length) / c.length + 0.5 / n for o in origin_xz]
-        block["cascades"][c.index] = (1.0 / c.length, offset[0], offset[1], n / c.length)
-    return block
-
-
-@dataclasses.dataclass(frozen=True)
-class Foam:
-    """What the whitecaps of one frame depend on (foam.py): where crests break and the history's lattice."""
-
-    breaking: Breaking
-    lattice: FoamLattice
-
-    @classmethod
-    def of(cls, foam_params, model: SpectrumModel) -> "Foam":
-        """The foam of ``foam_params`` on ``model``'s sea (its breaking threshold calibrated once per
-        sea, choppiness, lifetime and coverage)."""
-        lattice = FoamLattice.of(model.params.loop_period, foam_params.lifetime)
-        key = ("breaking", len(model.cascades), float(model.params.choppiness), lattice, float(foam_params.coverage))
-        return cls(model.memo(key, lambda: breaking_threshold(model, lattice, foam_params.coverage)), lattice)
-
-
 class SpectrumFFT:
     """The GPU side of the spectrum sea: h0 upload on change, the per-frame evolve + FFT + foam + mips."""
 
@@ -283,9 +253,6 @@ class SpectrumFFT:
     def constants(self, cascades: int | None = None) -> dict[str, int]:
         """Pipeline constants of wgsl/spectrum_surface.wgsl for the first ``cascades`` (None: all)."""
         return {"spectrum_cascades": self.cascade_count if cascades is None else cascades}
-
-    def surface_uniforms(self, origin_xz=(0.0, 0.0)) -> np.ndarray:
-        return surface_uniforms(self.model, origin_xz)
 
     # -- per frame ------------------------------------------------------------------------------
 

@@ -13,7 +13,7 @@ import wgpu
 from ..bindings import COMPUTE, Bindings, storage
 from ..constants import WORKGROUP_SIZE
 from ..shaders import load_wgsl, struct_dtype
-from .spectrum import BINDINGS, CHUNK, chunk_resources
+from .spectrum import BINDINGS, CHUNK, chunk_resources, surface_uniforms
 
 # The chunk's own bindings, declared once (surface/spectrum.py), then the queries and their answers.
 READBACK_BINDINGS = Bindings(BINDINGS, storage("queries", "array<vec4<f32>>"),
@@ -50,7 +50,7 @@ class SpectrumReadback:
         queries[:, :2] = xz - np.asarray(origin_xz, dtype=np.float64)
         queries[:, 2] = footprint
         device, fft = self.device, self.fft
-        device.queue.write_buffer(self.uniforms, 0, fft.surface_uniforms(origin_xz).tobytes())
+        device.queue.write_buffer(self.uniforms, 0, surface_uniforms(fft.model, origin_xz).tobytes())
         source = device.create_buffer_with_data(data=queries, usage=wgpu.BufferUsage.STORAGE)
         answers = device.create_buffer(size=len(xz) * 32, usage=wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.COPY_SRC)
         pipeline = self.pipeline(fft.cascade_count if cascades is None else cascades)
