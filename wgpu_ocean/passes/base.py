@@ -53,6 +53,9 @@ SURFACE_FORMAT = wgpu.TextureFormat.rgba32float
 # COPY_SRC: Renderer.render reads it back; COPY_DST: the composite's copy.
 COLOUR_USAGE = SAMPLED | wgpu.TextureUsage.COPY_SRC | wgpu.TextureUsage.COPY_DST
 COLOUR = TargetSpec("colour", COLOR, "screen", COLOUR_USAGE)
+# The local reflection and refraction targets (passes/local.py) and the objects' pipelines drawing
+# into them: display values, which the water mixes as they are.
+LOCAL_COLOR_FORMAT = wgpu.TextureFormat.rgba8unorm
 ALPHA_BLEND = {
     "color": {"src_factor": "src-alpha", "dst_factor": "one-minus-src-alpha", "operation": "add"},
     "alpha": {"src_factor": "one", "dst_factor": "one-minus-src-alpha", "operation": "add"},

@@ -19,8 +19,7 @@ from __future__ import annotations
 
 from ..frame import pixel_size
 from ..targets import ATTACH, DEPTH_FORMAT, TargetSpec
-from .base import PLAN, Pass
-from .objects import LOCAL_COLOR_FORMAT
+from .base import LOCAL_COLOR_FORMAT, PLAN, Pass
 
 LOCAL_DEPTH = TargetSpec("local_depth", DEPTH_FORMAT, "local", ATTACH)
 

@@ -32,11 +32,7 @@ from ..bindings import FRAGMENT, VERTEX, Bindings, uniform
 from ..meshes import IDENTITY, SPARE_MESHES, GeometryCache, LruCache, scene_placements
 from ..occlusion import hidden_tiles
 from ..shaders import load_wgsl, struct_dtype
-from .base import depth_state, main_targets
-
-# The local reflection/refraction targets hold display values, which the water mixes as they are
-# (passes/local.py declares its targets in it).
-LOCAL_COLOR_FORMAT = wgpu.TextureFormat.rgba8unorm
+from .base import LOCAL_COLOR_FORMAT, depth_state, main_targets
 
 VARIANTS = {
     # name: (world scale, side of y = 0 kept: +1 above, -1 below, 0 all, front face)

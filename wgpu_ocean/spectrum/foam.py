@@ -27,7 +27,7 @@ frame computes nothing. The frame itself shows max(h_n - decay * (t - t_n) / ste
 The lattice is made of ticks (cascades.tick: 2^24 per loop period), ``2^shift`` ticks a step with
 the step nearest FOAM_STEP seconds, so it repeats with the sea: at t and t + loop_period the
 history is the same. The GPU side is wgsl/spectrum_foam.wgsl, run by the row transform of
-wgsl/spectrum_fft.wgsl (passes/spectrum_fft.py).
+wgsl/spectrum_fft.wgsl (surface/spectrum_fft.py).
 """
 
 from __future__ import annotations

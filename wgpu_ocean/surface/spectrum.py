@@ -1,7 +1,7 @@
 """The FFT spectrum sea as a surface model: JONSWAP wind sea and swell in 1-4 cascades (spectrum/).
 
 GPU half: ``spectrum_surface.wgsl`` (the chunk), the displacement, derivatives and foam texture
-arrays and their sampler, which the spectrum_fft pass (passes/spectrum.py) keeps at the frame's
+arrays and their sampler, which the spectrum_fft pass (spectrum_pass.py) keeps at the frame's
 time, and the ``SpectrumSurface`` uniform block (each patch's uv offset at the render origin,
 reduced in float64). CPU half: :class:`SpectrumState`, the same sea in float64 by the exact Fourier
 sum of its modes (spectrum.SpectrumModel), camera-relative as the renderer works. The GPU samples
