@@ -5,8 +5,8 @@ state, the projected grid, the eye under water, which sides of the water the obj
 the shared Frame uniforms, and loops over the passes: a pass runs when the frame's view includes it
 (``Pass.shows``) and it adds something (``Pass.needed``, unless named in ``always_run``); a skipped
 writer's targets read as 1x1 stand-ins ("nothing there"). A pass whose targets already hold what it
-would draw (``Pass.content``: the same key as when it last drew them, and nothing rebuilt or drew
-into them since) is kept: not recorded, its targets read as they are. The targets live in one registry
+would draw (the values of what it declares it reads, ``Pass.reads``, are those it last drew them
+from, and nothing rebuilt or drew into them since) is kept: not recorded, its targets read as they are. The targets live in one registry
 (targets.py), built from what the passes declare and rebuilt there on a resize. Rendering is
 camera-relative (camera.py) and all per-frame CPU math is float64. A steady frame only writes
 uniform buffers: it creates no buffers, bind groups or pipelines.
@@ -15,7 +15,8 @@ Interface (for the CLI, the viewer, the bench):
 
 * ``Renderer(width, height, adapter=None, ctx=None, color_format=..., passes=PASSES)``: the colour
   target's format, a non-sRGB one (the frame writes display values, and blends them, as the
-  original's framebuffer).
+  original's framebuffer); ``passes``: the drawing passes, run after the surface components'
+  compute passes (surface.COMPUTE_PASSES).
 * ``encode(scene, color_view=None) -> command buffer``: record one frame (None: into the offscreen
   target; a view's texture needs RENDER_ATTACHMENT and COPY_DST usage); submit it yourself.
 * ``collect_stats() -> FrameStats``: after that submit, waits for the GPU and fills
@@ -44,13 +45,12 @@ from .camera import Camera
 from .frame import Frame
 from .gpu import GpuContext, create_context
 from .passes import PASSES
-from .passes.base import Shared
+from .passes.base import Shared, read_key
 from .passes.composite import DEPTH_READBACK_FORMAT
 from .passes.objects import SceneObjects
 from .projected_grid import grid_corners
 from .shaders import struct_dtype
-from .surface.gerstner import GerstnerSurface
-from .surface.spectrum import SpectrumSurface
+from .surface import COMPONENTS, COMPUTE_PASSES
 from .targets import FrameTargets, Targets, check_budget
 from .timing import PassTimer
 
@@ -63,7 +63,8 @@ def check_size(ctx: GpuContext, width, height, local_scale: float = 1.0, color_f
                passes=PASSES) -> None:
     """ValueError (one line) unless a width x height frame's targets fit this device (targets.check_budget);
     for a size checked before a renderer exists (the viewer's window)."""
-    check_budget(ctx, [spec.resolved(color_format) for p in passes for spec in p.writes], width, height, local_scale)
+    check_budget(ctx, [spec.resolved(color_format) for p in (*COMPUTE_PASSES, *passes) for spec in p.writes],
+                 width, height, local_scale)
 
 
 def check_modes(view: str, wireframe) -> None:
@@ -103,11 +104,12 @@ class Renderer:
         self.color_format = color_format
         frame_buffer = device.create_buffer(size=struct_dtype("Frame").itemsize,
                                             usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
-        surfaces = [GerstnerSurface(self.ctx), SpectrumSurface(self.ctx)]
-        self.shared = Shared(self.ctx, color_format, frame_buffer, {s.name: s for s in surfaces},
+        surfaces = {name: component.model(self.ctx) for name, component in COMPONENTS.items()}
+        self.shared = Shared(self.ctx, color_format, frame_buffer, surfaces,
                              SceneObjects(self.ctx, color_format, frame_buffer),
                              {"sky_sampler": device.create_sampler(mag_filter="linear", min_filter="linear")})
-        self.passes = [make(self.shared) for make in passes]
+        # The surface components' compute passes first: the drawing passes sample what they make.
+        self.passes = [make(self.shared) for make in (*COMPUTE_PASSES, *passes)]
         self.targets = Targets(self.ctx, [spec for p in self.passes for spec in p.writes], color_format)
         self.targets.check(width, height, 1.0)  # before building any target
         # Which passes write each target, for the stand-ins of skipped writers.
@@ -122,7 +124,7 @@ class Renderer:
         self.keep_unchanged = True
         self.stats = FrameStats(timing=self.timer.kind)
         self._last_frame = None  # (Frame, FrameTargets) of the last encode, for read_depth
-        self._drawn = {}  # by pass: the content key its targets hold (Pass.content, their write counts)
+        self._drawn = {}  # by pass: the key its targets hold (its reads' values, their write counts)
         self._depth_readback = None  # read_depth's target where the composite solves the water
         self.width = self.height = 0
         self.local_scale = 1.0
@@ -181,13 +183,14 @@ class Renderer:
             raise ValueError("wireframe needs the polygon-mode-line feature, which this adapter lacks")
 
     def frame(self, scene) -> Frame:
-        """Everything the passes read of ``scene`` this frame, worked out once (float64)."""
+        """Everything the passes read of ``scene`` this frame, worked out once (float64) on the CPU
+        alone: nothing reaches the GPU until encode uploads it."""
         camera = self.camera(scene)
         model = self.surface_for(scene)
         state = model.prepare(scene, camera, pixel_angle=camera.pixel_angle(self.height))
         underwater = self.eye_under_water(scene, camera, state)
         # From above, what lies below the water's lowest point is seen only through the water.
-        self.objects.update(scene, camera, state, None if underwater else state.height_range[0])
+        self.objects.place(scene, camera, state, None if underwater else state.height_range[0])
         # The water's wireframe is the projected grid's triangles: showing it draws the grid.
         geometry = "grid" if "water" in self.wireframe else scene.water.geometry
         return Frame(
@@ -210,8 +213,10 @@ class Renderer:
         self.resize(self.width, self.height, scene.water.local_scale)
         frame = self.frame(scene)
         self.targets.update(self.width, self.height, self.local_scale, frame)
+        # The frame's uploads, in this one place: the Frame was built on the CPU alone.
         self.device.queue.write_buffer(self.shared.frame_buffer, 0, frame.uniforms.tobytes())
         frame.surface_model.upload(frame.surface)
+        self.objects.upload()
 
         targets = FrameTargets(self.targets, self.writers, color_view)
         encoder = self.device.create_command_encoder(label="frame")
@@ -220,16 +225,17 @@ class Renderer:
         for p in self.passes:
             if frame.view.shows not in p.shows or not (p.name in self.always_run or p.needed(frame)):
                 continue
-            content = p.content(frame)
+            p.plan(frame)
+            reads = read_key(p, frame, self.targets.writes)
             keep = self.keep_unchanged and p.name not in self.always_run
-            if keep and content is not None and self._drawn.get(p.name) == self._key(p, content):
+            if keep and reads is not None and self._drawn.get(p.name) == self._key(p, reads):
                 targets.kept.add(p.name)
                 continue
             p.record(encoder, frame, targets, self.timer)
             targets.ran.add(p.name)
             for spec in p.writes:
                 self.targets.writes[spec.name] += 1
-            drawn[p.name] = None if content is None else self._key(p, content)
+            drawn[p.name] = None if reads is None else self._key(p, reads)
         self._drawn.update(drawn)  # once the whole frame is recorded
         self.timer.resolve(encoder)
         self.stats = FrameStats(passes=[p.name for p in self.passes if p.name in targets.ran],
@@ -237,10 +243,11 @@ class Renderer:
         self._last_frame = (frame, targets)
         return encoder.finish()
 
-    def _key(self, p, content) -> tuple:
-        """What ``p``'s targets hold once it drew ``content``: that, and how many times each target
-        anyone can see was built or drawn into (scratch attachments hold nothing anyone sees)."""
-        return content, tuple(self.targets.writes[spec.name] for spec in p.writes if spec.readable)
+    def _key(self, p, reads) -> tuple:
+        """What ``p``'s targets hold once it drew from ``reads`` (passes.base.read_key): that, and how
+        many times each target anyone can see was built or drawn into (scratch attachments hold
+        nothing anyone sees)."""
+        return reads, tuple(self.targets.writes[spec.name] for spec in p.writes if spec.readable)
 
     def collect_stats(self, cpu_ms: float | None = None) -> FrameStats:
         """Fill ``stats.pass_ms`` for the submitted frame: GPU times per pass from timestamps

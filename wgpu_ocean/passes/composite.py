@@ -31,7 +31,7 @@ import wgpu
 from .. import views
 from ..bindings import FRAGMENT, VERTEX, Bindings, sampler, texture, uniform
 from ..shaders import struct_dtype
-from .base import ALPHA_BLEND, COLOUR, SCENE_VIEWS, Pass, depth_state
+from .base import ALPHA_BLEND, COLOUR, MOVING, SCENE_VIEWS, Pass, depth_state
 
 # Renderer.read_depth's target where the composite solves the water: one float a pixel.
 DEPTH_READBACK_FORMAT = wgpu.TextureFormat.r32float
@@ -44,10 +44,20 @@ SKY_OVER_CLEAR = {
     "color": {"src_factor": "one-minus-dst-alpha", "dst_factor": "one", "operation": "add"},
     "alpha": {"src_factor": "one-minus-dst-alpha", "dst_factor": "one", "operation": "add"},
 }
-# World units after which the foam's lace repeats (composite.wgsl: 64 cells of 0.25), and the
-# whitecaps' coarse lace (64 cells of 1.5).
-FOAM_LACE_PERIOD = 16.0
-WHITECAP_LACE_PERIOD = 96.0
+# The foam's lace (composite.wgsl's foam_lace_noise): value noise repeating every LACE_CELLS cells,
+# a cell FOAM_LACE_CELL world units for the lace, WHITECAP_LACE_CELL for the whitecaps' coarse one.
+# The render origin is reduced modulo each period on the CPU; the WGSL's constants are written from these.
+LACE_CELLS = 64
+FOAM_LACE_CELL = 0.25
+WHITECAP_LACE_CELL = 1.5
+FOAM_LACE_PERIOD = LACE_CELLS * FOAM_LACE_CELL
+WHITECAP_LACE_PERIOD = LACE_CELLS * WHITECAP_LACE_CELL
+
+
+def lace_constants() -> str:
+    """The lace's sizes as composite.wgsl's ``const`` declarations."""
+    return (f"const FOAM_LACE_CELLS: i32 = {LACE_CELLS};\nconst FOAM_LACE_CELL: f32 = {FOAM_LACE_CELL!r};\n"
+            f"const WHITECAP_LACE_CELL: f32 = {WHITECAP_LACE_CELL!r};")
 
 
 @dataclass(frozen=True)
@@ -126,7 +136,8 @@ class CompositePass(Pass):
 
     @property
     def reads(self) -> tuple[str, ...]:
-        return ("objects_colour", "sky_cube", "scene_depth", "water_surface", "depth",
+        # MOVING: the surface at the frame's time, into the frame's colour (the caller's view).
+        return (MOVING, "objects_colour", "sky_cube", "scene_depth", "water_surface", "depth",
                 *(b.name for layer in self.layers for b in layer.bindings))
 
     def program_for(self, surface, geometry: str):
@@ -142,6 +153,7 @@ class CompositePass(Pass):
             "LAYERS": "\n".join(f'#include "layers/{layer.name}.wgsl"' for layer in self.layers),
             "LAYER_CALLS": "\n".join(f"    layer_{layer.name}(w);" for layer in self.layers),
             "VIEW_SWITCH": views.wgsl_view_switch(),
+            "LACE_CONSTANTS": lace_constants(),
             "WATER_SOURCE": f"composite_{geometry}.wgsl",
             "WATER_SOURCE_CHUNKS": '#include "ray_surface.wgsl"' if geometry == "pixel" else "",
         }, variant=self._variant(geometry))

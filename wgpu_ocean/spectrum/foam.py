@@ -27,7 +27,7 @@ frame computes nothing. The frame itself shows max(h_n - decay * (t - t_n) / ste
 The lattice is made of ticks (cascades.tick: 2^24 per loop period), ``2^shift`` ticks a step with
 the step nearest FOAM_STEP seconds, so it repeats with the sea: at t and t + loop_period the
 history is the same. The GPU side is wgsl/spectrum_foam.wgsl, run by the row transform of
-wgsl/spectrum_fft.wgsl (passes/spectrum_fft.py).
+wgsl/spectrum_fft.wgsl (surface/spectrum_fft.py).
 """
 
 from __future__ import annotations
@@ -164,3 +164,19 @@ def cascade_jacobian(cascade, ticks: int, choppiness: float) -> np.ndarray:
     n2 = cascade.n * cascade.n
     dxdz, dxdx, dzdz = (np.fft.ifft2(spectra[f]).real[::CALIBRATION_STRIDE, ::CALIBRATION_STRIDE] * n2 for f in (3, 6, 7))
     return (1.0 + dxdx) * (1.0 + dzdz) - dxdz * dxdz
+
+
+@dataclass(frozen=True)
+class Foam:
+    """What the whitecaps of one frame depend on (foam.py): where crests break and the history's lattice."""
+
+    breaking: Breaking
+    lattice: FoamLattice
+
+    @classmethod
+    def of(cls, foam_params, model) -> "Foam":
+        """The foam of ``foam_params`` on ``model``'s sea (its breaking threshold calibrated once per
+        sea, choppiness, lifetime and coverage)."""
+        lattice = FoamLattice.of(model.params.loop_period, foam_params.lifetime)
+        key = ("breaking", len(model.cascades), float(model.params.choppiness), lattice, float(foam_params.coverage))
+        return cls(model.memo(key, lambda: breaking_threshold(model, lattice, foam_params.coverage)), lattice)

@@ -1,7 +1,7 @@
 """The FFT spectrum sea as a surface model: JONSWAP wind sea and swell in 1-4 cascades (spectrum/).
 
 GPU half: ``spectrum_surface.wgsl`` (the chunk), the displacement, derivatives and foam texture
-arrays and their sampler, which the spectrum_fft pass (passes/spectrum.py) keeps at the frame's
+arrays and their sampler, which the spectrum_fft pass (spectrum_pass.py) keeps at the frame's
 time, and the ``SpectrumSurface`` uniform block (each patch's uv offset at the render origin,
 reduced in float64). CPU half: :class:`SpectrumState`, the same sea in float64 by the exact Fourier
 sum of its modes (spectrum.SpectrumModel), camera-relative as the renderer works. The GPU samples
@@ -21,9 +21,13 @@ import numpy as np
 
 from ..bindings import Bindings, sampler, texture, uniform
 from ..camera import Camera
-from ..passes.spectrum_fft import Foam, SpectrumFFT, surface_uniforms
-from ..spectrum.model import STATISTICAL_REACH, LiveModes, SpectrumModel, field_spectra, surface_normals
+from ..shaders import struct_dtype
+from ..spectrum.foam import Foam
+from ..spectrum.model import STATISTICAL_REACH, LiveModes, SpectrumModel, field_spectra, model_for, surface_normals
 from ..spectrum.visibility import visible_cascades
+from .component import SurfaceComponent
+from .spectrum_fft import SpectrumFFT
+from .spectrum_pass import SpectrumPass
 
 CHUNK = "spectrum_surface.wgsl"
 BINDINGS = Bindings(uniform("spectrum", "SpectrumSurface"), texture("spectrum_displacement_texture", "2d-array"),
@@ -31,6 +35,20 @@ BINDINGS = Bindings(uniform("spectrum", "SpectrumSurface"), texture("spectrum_di
                     sampler("spectrum_sampler"))
 # Fixed-point steps from a horizontal position back to its rest position (rest_under).
 REST_ITERATIONS = 12
+
+
+def surface_uniforms(model: SpectrumModel, origin_xz=(0.0, 0.0)) -> np.ndarray:
+    """The SpectrumSurface block of ``model``'s cascades for camera-relative positions around world ``origin_xz``.
+
+    Per cascade (1 / L, uv offset, texels per m); the offset is the origin modulo the patch,
+    reduced in float64, plus half a texel (texel centres sit at (i + 0.5) / N).
+    """
+    block = np.zeros((), dtype=struct_dtype("SpectrumSurface", CHUNK))
+    n = model.params.resolution
+    for c in model.cascades:
+        offset = [math.fmod(o, c.length) / c.length + 0.5 / n for o in origin_xz]
+        block["cascades"][c.index] = (1.0 / c.length, offset[0], offset[1], n / c.length)
+    return block
 
 
 def _sinc(x: np.ndarray) -> np.ndarray:
@@ -134,6 +152,13 @@ def _footprint_sums(cascade, choppiness: float):
     return matrix, omegas.astype(np.float64), of_mode
 
 
+def chunk_resources(fft: SpectrumFFT, uniforms) -> dict:
+    """What the chunk's BINDINGS bind, by name: the ``uniforms`` buffer (a SpectrumSurface block) and ``fft``'s textures."""
+    return {"spectrum": uniforms, "spectrum_displacement_texture": fft.displacement_view,
+            "spectrum_derivatives_texture": fft.derivatives_view, "spectrum_foam_texture": fft.foam_view,
+            "spectrum_sampler": fft.sampler}
+
+
 class SpectrumSurface:
     """The GPU half: the FFT (made on first use) and the uniform buffer the chunk reads."""
 
@@ -154,19 +179,16 @@ class SpectrumSurface:
         if self._fft is None:
             import wgpu
 
-            from ..shaders import struct_dtype
-
             self._fft = SpectrumFFT(self.device)
             self.buffer = self.device.create_buffer(size=struct_dtype("SpectrumSurface", CHUNK).itemsize,
                                                     usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
         return self._fft
 
     def prepare(self, scene, camera: Camera, pixel_angle: float | None = None) -> SpectrumState:
-        """The frame's state; ``pixel_angle`` (radians a pixel spans): drop the cascades it cannot
-        show (None: draw them all)."""
-        fft = self.fft
-        fft.update(scene.spectrum)
-        model = fft.model
+        """The frame's state, on the CPU alone (the sea of model_for, which upload gives the FFT);
+        ``pixel_angle`` (radians a pixel spans): drop the cascades it cannot show (None:
+        draw them all)."""
+        model = model_for(scene.spectrum)
         count = len(model.cascades)
         if pixel_angle is not None and self.skip_invisible:
             count = visible_cascades(model, camera, pixel_angle)
@@ -185,15 +207,24 @@ class SpectrumSurface:
         return self.fft.record(encoder, state.scene.spectrum, state.t, timer, state.cascade_count, self.foam(state))
 
     def upload(self, state: SpectrumState) -> None:
+        """The frame's uploads: h0 where a parameter but the choppiness changed, and the uniforms."""
+        params = state.scene.spectrum
+        self.fft.update(params, model_for(params))
         self.device.queue.write_buffer(self.buffer, 0, state.uniforms().tobytes())
 
     def resources(self) -> dict:
-        fft = self.fft
-        return {"spectrum": self.buffer, "spectrum_displacement_texture": fft.displacement_view,
-                "spectrum_derivatives_texture": fft.derivatives_view, "spectrum_foam_texture": fft.foam_view,
-                "spectrum_sampler": fft.sampler}
+        return chunk_resources(self.fft, self.buffer)
 
     def constants(self, state: SpectrumState) -> dict:
         foam = self.foam(state)
         breaking = foam.breaking.cascade if foam is not None and foam.breaking.cascade is not None else 0
         return {"spectrum_cascades": state.cascade_count, "spectrum_foam_cascade": breaking}
+
+
+def spectrum_twin(scene, camera: Camera) -> SpectrumState:
+    """The float64 sea of ``scene`` without a GPU: every cascade (the renderer's leaves out those no pixel shows)."""
+    return SpectrumState(scene, camera, model_for(scene.spectrum))
+
+
+COMPONENT = SurfaceComponent(SpectrumSurface.name, sections=("spectrum",), model=SpectrumSurface, twin=spectrum_twin,
+                             compute_passes=(SpectrumPass,))

@@ -38,7 +38,8 @@ import wgpu
 from ..bindings import COMPUTE
 from ..shaders import load_wgsl, struct_dtype
 from ..spectrum import SpectrumModel
-from ..spectrum.foam import MAX_STEPS, Breaking, FoamLattice, breaking_threshold
+from ..spectrum.cascades import TICKS_PER_LOOP
+from ..spectrum.foam import MAX_STEPS, Foam
 
 FIRST_RADIX = 16  # step one of each line's transform; step two has N / 16 points
 # Eight invocations a line, one line a workgroup from N = 128 up: llvmpipe runs a workgroup as
@@ -46,14 +47,20 @@ FIRST_RADIX = 16  # step one of each line's transform; step two has N / 16 point
 # medians, 3 cascades); a line's workgroup memory (N x 32 bytes) stays within WebGPU's 16 KiB at N = 512.
 MAX_THREADS_PER_LINE = 8
 INVOCATIONS_PER_WORKGROUP = 8  # lines are packed until a workgroup has this many
-MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side
+MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side (its @workgroup_size, written from this)
 COPY_ROW_ALIGNMENT = 256  # bytes_per_row of a buffer-to-texture copy
 UNIFORM_OFFSET_ALIGNMENT = 256
 NO_CASCADE = 0xFFFFFFFF  # spectrum_foam.wgsl's SpectrumFoam.cascade when no crest breaks
 TEXEL_BYTES = {wgpu.TextureFormat.rgba32float: 16, wgpu.TextureFormat.rgba16float: 8}
 # spectrum_fft.wgsl's foam_step, what both transforms make: the frame without foam, the frame with it,
-# a foam lattice time (the Jacobian's terms alone, folded into the history).
+# a foam lattice time (the Jacobian's terms alone, folded into the history). The WGSL's constants
+# (TEXELS_ONLY, ...) are written from this.
 FOAM_STEPS = {"texels only": 0, "texels and foam": 1, "fold only": 2}
+
+
+def foam_step_constants() -> str:
+    """FOAM_STEPS as spectrum_fft.wgsl's ``const`` declarations (``"texels only"``: TEXELS_ONLY)."""
+    return "\n".join(f"const {step.upper().replace(' ', '_')}: u32 = {value}u;" for step, value in FOAM_STEPS.items())
 # evolve_columns's bindings (spectrum_fft.wgsl): the evolve block is bound at a dynamic offset, one
 # slot per time the pass transforms (the frame's and the foam history's).
 COLUMNS_LAYOUT = [
@@ -150,7 +157,8 @@ def fft_source(n: int, fmt: str) -> str:
     layout = fft_layout(n)
     functions = dft_wgsl("dft_16", FIRST_RADIX) + "\n" + dft_wgsl("dft_m", layout["M"])
     source = load_wgsl("spectrum_fft.wgsl", {**{k: str(v) for k, v in layout.items()}, "DFT_FUNCTIONS": functions,
-                                              "TEXEL_CODEC": _codec(fmt)})
+                                              "TEXEL_CODEC": _codec(fmt), "FOAM_STEP_CONSTANTS": foam_step_constants(),
+                                              "TICK_MASK": hex(TICKS_PER_LOOP - 1), "TICKS_PER_LOOP": f"{float(TICKS_PER_LOOP)!r}"})
     return expand_unrolled(source, layout)
 
 
@@ -194,36 +202,6 @@ def _h0_key(params):
     return dataclasses.replace(params, choppiness=0.0)
 
 
-def surface_uniforms(model: SpectrumModel, origin_xz=(0.0, 0.0)) -> np.ndarray:
-    """The SpectrumSurface block of ``model``'s cascades for camera-relative positions around world ``origin_xz``.
-
-    Per cascade (1 / L, uv offset, texels per m); the offset is the origin modulo the patch,
-    reduced in float64, plus half a texel (texel centres sit at (i + 0.5) / N).
-    """
-    block = np.zeros((), dtype=struct_dtype("SpectrumSurface", "spectrum_surface.wgsl"))
-    n = model.params.resolution
-    for c in model.cascades:
-        offset = [math.fmod(o, c.length) / c.length + 0.5 / n for o in origin_xz]
-        block["cascades"][c.index] = (1.0 / c.length, offset[0], offset[1], n / c.length)
-    return block
-
-
-@dataclasses.dataclass(frozen=True)
-class Foam:
-    """What the whitecaps of one frame depend on (foam.py): where crests break and the history's lattice."""
-
-    breaking: Breaking
-    lattice: FoamLattice
-
-    @classmethod
-    def of(cls, foam_params, model: SpectrumModel) -> "Foam":
-        """The foam of ``foam_params`` on ``model``'s sea (its breaking threshold calibrated once per
-        sea, choppiness, lifetime and coverage)."""
-        lattice = FoamLattice.of(model.params.loop_period, foam_params.lifetime)
-        key = ("breaking", len(model.cascades), float(model.params.choppiness), lattice, float(foam_params.coverage))
-        return cls(model.memo(key, lambda: breaking_threshold(model, lattice, foam_params.coverage)), lattice)
-
-
 class SpectrumFFT:
     """The GPU side of the spectrum sea: h0 upload on change, the per-frame evolve + FFT + foam + mips."""
 
@@ -245,8 +223,8 @@ class SpectrumFFT:
         self.foam_uniforms = device.create_buffer(
             label="spectrum foam", size=struct_dtype("SpectrumFoam", "spectrum_foam.wgsl").itemsize,
             usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
-        codec = {"TEXEL_CODEC": _codec(self.format)}
-        mips = device.create_shader_module(label="spectrum mips", code=load_wgsl("spectrum_mips.wgsl", codec))
+        mips = device.create_shader_module(label="spectrum mips", code=load_wgsl(
+            "spectrum_mips.wgsl", {"TEXEL_CODEC": _codec(self.format), "MIP_WORKGROUP": str(MIP_WORKGROUP)}))
         self.mip_pipeline, self.foam_mip_pipeline = (
             device.create_compute_pipeline(label=f"spectrum {entry}", layout="auto",
                                            compute={"module": mips, "entry_point": entry})
@@ -276,19 +254,17 @@ class SpectrumFFT:
         """Pipeline constants of wgsl/spectrum_surface.wgsl for the first ``cascades`` (None: all)."""
         return {"spectrum_cascades": self.cascade_count if cascades is None else cascades}
 
-    def surface_uniforms(self, origin_xz=(0.0, 0.0)) -> np.ndarray:
-        return surface_uniforms(self.model, origin_xz)
-
     # -- per frame ------------------------------------------------------------------------------
 
-    def update(self, params) -> bool:
-        """Make and upload h0 if ``params`` (a SpectrumParams) changed it; True when it did."""
+    def update(self, params, model: SpectrumModel | None = None) -> bool:
+        """Make and upload h0 if ``params`` (a SpectrumParams) changed it; True when it did.
+        ``model``: the sea of ``params`` if the caller made it already (spectrum.model_for's)."""
         key = _h0_key(params)
         if key == self._h0_params:
             # The twin follows the choppiness, which needs no new h0.
             self.model.params = dataclasses.replace(self.model.params, choppiness=params.choppiness)
             return False
-        self.upload(SpectrumModel(copy.deepcopy(params)))
+        self.upload(model if model is not None else SpectrumModel(copy.deepcopy(params)))
         return True
 
     def upload(self, model: SpectrumModel) -> None:
