@@ -419,6 +419,8 @@ def test_every_command_interrupted_is_one_line(tmp_path, command):
     argv, old = prepared(tmp_path, command)
     if command.startswith("animate"):
         argv[argv.index("--frames") + 1] = "2000"
+    if command == "render":  # a first frame long enough (about a second) that the Ctrl-C lands inside it
+        argv[argv.index("--width") + 1] = argv[argv.index("--height") + 1] = "512"
     code, err = run_process(argv, interrupt_after="adapter:" if command == "render" else "rendering")
     lines = own_lines(err)
     assert code == 130 and len(lines) == 1 and lines[0].startswith("wgpu-ocean: interrupted"), (code, err)
