@@ -501,7 +501,9 @@ def test_a_still_frame_records_nothing_and_h0_is_made_only_on_change(fft):
         fft.record(encoder, p, t)
         fft.device.queue.submit([encoder.finish()])
         counts.append((encoder.passes, encoder.dispatches, encoder.copies))
-    moving = (1, 3 + 3 + 6, 2 * 7)  # both transforms per cascade, 6 mip levels; 7 levels per texture
+    # The transforms' pass (two steps of each transform per cascade), level 0 of each texture copied,
+    # the mips' pass (6 levels).
+    moving = (2, 4 * 3 + 6, 2)
     assert counts == [moving, (0, 0, 0), moving, moving, (0, 0, 0)]
     assert fft.update(dataclasses.replace(params, choppiness=0.9)) is False, "choppiness is a uniform, not a new h0"
     assert fft.update(dataclasses.replace(params, wind_speed=7.0)) is True

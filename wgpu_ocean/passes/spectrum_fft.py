@@ -41,33 +41,31 @@ from ..spectrum import SpectrumModel
 from ..spectrum.foam import MAX_STEPS, Breaking, FoamLattice, breaking_threshold
 
 FIRST_RADIX = 16  # step one of each line's transform; step two has N / 16 points
-# Eight invocations a line, one line a workgroup from N = 128 up: llvmpipe runs a workgroup as
-# SIMD groups of 8 lanes (256-bit AVX2), and at N = 256 this was 8 to 13 % faster than 16 (same-run
-# medians, 3 cascades); a line's workgroup memory (N x 32 bytes) stays within WebGPU's 16 KiB at N = 512.
-MAX_THREADS_PER_LINE = 8
-INVOCATIONS_PER_WORKGROUP = 8  # lines are packed until a workgroup has this many
+# Invocations a workgroup of the transforms (one per line and place in it, no workgroup memory):
+# llvmpipe runs a workgroup as SIMD groups of 8 lanes (256-bit AVX2).
+WORKGROUP = 8
 MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side
-COPY_ROW_ALIGNMENT = 256  # bytes_per_row of a buffer-to-texture copy
 UNIFORM_OFFSET_ALIGNMENT = 256
 NO_CASCADE = 0xFFFFFFFF  # spectrum_foam.wgsl's SpectrumFoam.cascade when no crest breaks
 TEXEL_BYTES = {wgpu.TextureFormat.rgba32float: 16, wgpu.TextureFormat.rgba16float: 8}
 # spectrum_fft.wgsl's foam_step, what both transforms make: the frame without foam, the frame with it,
 # a foam lattice time (the Jacobian's terms alone, folded into the history).
 FOAM_STEPS = {"texels only": 0, "texels and foam": 1, "fold only": 2}
-# evolve_columns's bindings (spectrum_fft.wgsl): the evolve block is bound at a dynamic offset, one
-# slot per time the pass transforms (the frame's and the foam history's).
-COLUMNS_LAYOUT = [
-    {"binding": 0, "visibility": COMPUTE, "buffer": {"type": "uniform", "has_dynamic_offset": True}},
-    {"binding": 1, "visibility": COMPUTE, "buffer": {"type": "read-only-storage"}},
-    {"binding": 2, "visibility": COMPUTE, "buffer": {"type": "storage"}},
-    {"binding": 5, "visibility": COMPUTE, "buffer": {"type": "uniform"}},
-    {"binding": 6, "visibility": COMPUTE, "buffer": {"type": "read-only-storage"}},
-]
-# transform_rows's bindings, the same for each foam_step (so one bind group a cascade serves them all).
-ROWS_LAYOUT = [
-    *({"binding": b, "visibility": COMPUTE, "buffer": {"type": "storage"}} for b in (2, 3, 4, 8, 9)),
-    *({"binding": b, "visibility": COMPUTE, "buffer": {"type": "uniform"}} for b in (5, 7)),
-]
+# The transforms' steps in order (spectrum_fft.wgsl's entry points): whether each runs over the live
+# wavenumber columns (else every row), and its bindings. The evolve block is bound at a dynamic
+# offset, one slot per time the pass transforms (the frame's and the foam history's).
+_UNIFORM, _STORAGE, _READ_ONLY = ({"buffer": {"type": t}} for t in ("uniform", "storage", "read-only-storage"))
+_POINTS_IN = {"texture": {"sample_type": "unfilterable-float", "view_dimension": "2d-array"}}
+_POINTS_OUT = {"storage_texture": {"access": "write-only", "format": "rgba32float", "view_dimension": "2d-array"}}
+STEPS = {
+    "columns_first": (True, {0: {"buffer": {"type": "uniform", "has_dynamic_offset": True}},
+                             1: {"texture": {"sample_type": "uint", "view_dimension": "2d-array"}},
+                             5: _UNIFORM, 6: _READ_ONLY, 11: _POINTS_OUT, 12: _POINTS_OUT}),
+    "columns_second": (True, {5: _UNIFORM, 6: _READ_ONLY, 13: _POINTS_IN, 14: _POINTS_IN, 15: _POINTS_OUT, 16: _POINTS_OUT}),
+    "rows_first": (False, {5: _UNIFORM, 17: _POINTS_IN, 18: _POINTS_IN, 11: _POINTS_OUT, 12: _POINTS_OUT}),
+    "rows_second": (False, {5: _UNIFORM, 13: _POINTS_IN, 14: _POINTS_IN, 3: _STORAGE, 4: _STORAGE, 7: _UNIFORM,
+                            8: _STORAGE, 9: _STORAGE}),
+}
 
 
 def dft_wgsl(name: str, size: int) -> str:
@@ -106,10 +104,13 @@ def _twiddled(value: str, pos: int, span: int) -> str:
 
 
 def fft_layout(n: int) -> dict[str, int]:
-    """The transform's constants for size ``n``: M = n / 16 points in step two, threads and lines per workgroup."""
-    m = n // FIRST_RADIX
-    threads = min(m, MAX_THREADS_PER_LINE)
-    return {"N": n, "M": m, "THREADS": threads, "LINES": INVOCATIONS_PER_WORKGROUP // threads}
+    """The transform's constants for size ``n``: M = n / 16 points in step two, invocations a workgroup."""
+    return {"N": n, "M": n // FIRST_RADIX, "WORKGROUP": WORKGROUP}
+
+
+def per_line(step: str, n: int) -> int:
+    """Invocations a line of transform step ``step`` (a STEPS key): one per n2 in step one, per k1 in step two."""
+    return n // FIRST_RADIX if step.endswith("first") else FIRST_RADIX
 
 
 def live_blocks(cascade, n: int) -> int:
@@ -152,26 +153,6 @@ def fft_source(n: int, fmt: str) -> str:
     source = load_wgsl("spectrum_fft.wgsl", {**{k: str(v) for k, v in layout.items()}, "DFT_FUNCTIONS": functions,
                                               "TEXEL_CODEC": _codec(fmt)})
     return expand_unrolled(source, layout)
-
-
-@dataclasses.dataclass(frozen=True)
-class MipLevel:
-    """Where one mip level lives in the texel buffers: rows padded to the copy's 256-byte alignment."""
-
-    level: int
-    size: int  # texels per side
-    offset: int  # bytes from the buffer's start to layer 0, texel (0, 0)
-    pitch: int  # bytes per row
-
-
-def mip_levels(n: int, cascades: int, texel_bytes: int) -> list[MipLevel]:
-    levels, offset = [], 0
-    for level in range(n.bit_length()):  # n, n / 2, ..., 1
-        size = n >> level
-        pitch = -(-size * texel_bytes // COPY_ROW_ALIGNMENT) * COPY_ROW_ALIGNMENT
-        levels.append(MipLevel(level, size, offset, pitch))
-        offset += pitch * size * cascades
-    return levels
 
 
 def mode_table(model: SpectrumModel) -> np.ndarray:
@@ -245,16 +226,16 @@ class SpectrumFFT:
         self.foam_uniforms = device.create_buffer(
             label="spectrum foam", size=struct_dtype("SpectrumFoam", "spectrum_foam.wgsl").itemsize,
             usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
-        codec = {"TEXEL_CODEC": _codec(self.format)}
-        mips = device.create_shader_module(label="spectrum mips", code=load_wgsl("spectrum_mips.wgsl", codec))
+        mips = device.create_shader_module(label="spectrum mips", code=load_wgsl("spectrum_mips.wgsl", {"FORMAT": self.format}))
         self.mip_pipeline, self.foam_mip_pipeline = (
             device.create_compute_pipeline(label=f"spectrum {entry}", layout="auto",
                                            compute={"module": mips, "entry_point": entry})
             for entry in ("downsample", "downsample_foam"))
-        self._columns_layout = device.create_bind_group_layout(entries=COLUMNS_LAYOUT)
-        self._rows_layout = device.create_bind_group_layout(entries=ROWS_LAYOUT)
+        self._step_layouts = {step: device.create_bind_group_layout(entries=[
+            {"binding": b, "visibility": COMPUTE, **entry} for b, entry in bindings.items()])
+            for step, (_, bindings) in STEPS.items()}
         self._modules: dict[int, object] = {}  # the FFT shader module per N
-        # per (N, live blocks): ({foam step: evolve_columns}, {foam step: transform_rows})
+        # per (N, live blocks): {step: {foam step: pipeline}}
         self._pipelines: dict[tuple[int, int], tuple] = {}
         self._shape = None  # (N, cascades) of the current textures
         self._h0_params = None
@@ -298,7 +279,9 @@ class SpectrumFFT:
         if shape != self._shape:
             self._build(*shape)
         self.model = model
-        self.device.queue.write_buffer(self.modes, 0, mode_table(model).tobytes())
+        n, cascades = shape
+        self.device.queue.write_texture({"texture": self._modes}, mode_table(model).tobytes(),
+                                        {"bytes_per_row": 2 * n * 16, "rows_per_image": n}, (2 * n, n, cascades))
         self._upload_live_columns()
         self._h0_params = _h0_key(params)
         self._recorded_state = None
@@ -330,30 +313,33 @@ class SpectrumFFT:
         slots["block"]["tick"] = [tick, *lattice_ticks]
         slots["block"]["choppiness"] = choppiness
         self.device.queue.write_buffer(self.evolve_uniforms, 0, slots.tobytes())
-        writes = timer.writes(self.name) if timer is not None else None
-        cpass = encoder.begin_compute_pass(label=self.name, timestamp_writes=writes)
+        # One span from the transforms' pass to the mips' (the copies between them included).
+        first, last = timer.span_writes(self.name) if timer is not None else (None, None)
+        cpass = encoder.begin_compute_pass(label=self.name, timestamp_writes=first)
         breaking = [] if foam is None or foam.breaking.cascade is None else [foam.breaking.cascade]
         for slot in range(1, len(slots)):
             self._transform(cpass, slot, breaking, "fold only")
         self._transform(cpass, 0, range(cascades), "texels only" if foam is None else "texels and foam")
-        mip_chains = [(self.mip_pipeline, self._mip_groups)]
-        if foam is not None:
-            mip_chains.append((self.foam_mip_pipeline, self._foam_mip_groups))
-        for pipeline, groups in mip_chains:
-            cpass.set_pipeline(pipeline)
-            for level, group in zip(self._levels[1:], groups):
-                size = -(-level.size // MIP_WORKGROUP)
-                cpass.set_bind_group(0, group)
-                cpass.dispatch_workgroups(size, size, cascades)
         cpass.end()
         copies = [(self._texels[0], self.displacement), (self._texels[1], self.derivatives)]
         if foam is not None:
             copies.append((self._foam_texels, self.foam))
+        n = self.resolution
         for source, texture in copies:
-            for level in self._levels:
-                encoder.copy_buffer_to_texture(
-                    {"buffer": source, "offset": level.offset, "bytes_per_row": level.pitch, "rows_per_image": level.size},
-                    {"texture": texture, "mip_level": level.level}, (level.size, level.size, cascades))
+            encoder.copy_buffer_to_texture(
+                {"buffer": source, "bytes_per_row": n * TEXEL_BYTES[self.format], "rows_per_image": n},
+                {"texture": texture, "mip_level": 0}, (n, n, cascades))
+        mip_chains = [(self.mip_pipeline, self._mip_groups)]
+        if foam is not None:
+            mip_chains.append((self.foam_mip_pipeline, self._foam_mip_groups))
+        cpass = encoder.begin_compute_pass(label=f"{self.name} mips", timestamp_writes=last)
+        for pipeline, groups in mip_chains:
+            cpass.set_pipeline(pipeline)
+            for level, group in enumerate(groups, start=1):
+                size = -(-(n >> level) // MIP_WORKGROUP)
+                cpass.set_bind_group(0, group)
+                cpass.dispatch_workgroups(size, size, cascades)
+        cpass.end()
         self._recorded_state = state
         return True
 
@@ -361,16 +347,13 @@ class SpectrumFFT:
         """Evolve + FFT along z (wavenumber columns that hold waves), then along x, of the
         ``cascades`` (indices), to the time of evolve slot ``slot``: level 0 of the texel buffers and
         the foam as ``foam_step`` (a FOAM_STEPS key) says."""
-        rows = self.resolution // fft_layout(self.resolution)["LINES"]
-        for c in cascades:
-            columns_pipelines, rows_pipelines = self._cascade_pipelines[c]
-            cpass.set_pipeline(columns_pipelines[foam_step])
-            cpass.set_bind_group(0, self._columns_groups[c], [slot * UNIFORM_OFFSET_ALIGNMENT])
-            cpass.dispatch_workgroups(self._live_column_groups[c])
-        for c in cascades:
-            cpass.set_pipeline(self._cascade_pipelines[c][1][foam_step])
-            cpass.set_bind_group(0, self._rows_groups[c])
-            cpass.dispatch_workgroups(rows)
+        n = self.resolution
+        for step, (over_columns, _) in STEPS.items():
+            for c in cascades:
+                cpass.set_pipeline(self._cascade_pipelines[c][step][foam_step])
+                cpass.set_bind_group(0, self._step_groups[step][c], [slot * UNIFORM_OFFSET_ALIGNMENT] if step == "columns_first" else [])
+                lines = self._live_column_counts[c] if over_columns else n
+                cpass.dispatch_workgroups(lines * per_line(step, n) // WORKGROUP)
 
     def _advance_history(self, encoder, params, t: float, cascades: int, foam: Foam) -> list[int]:
         """Bring the foam history to ``t`` (foam.py): write the foam uniforms, clear the history when
@@ -395,24 +378,27 @@ class SpectrumFFT:
     def _build(self, n: int, cascades: int) -> None:
         """Textures, buffers and bind groups for ``cascades`` patches of ``n`` x ``n``."""
         device = self.device
-        self._levels = mip_levels(n, cascades, TEXEL_BYTES[self.format])
-        usage = wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_DST | wgpu.TextureUsage.COPY_SRC
+        usage = (wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.STORAGE_BINDING | wgpu.TextureUsage.COPY_DST
+                 | wgpu.TextureUsage.COPY_SRC)
         self.displacement, self.derivatives, self.foam = (
             device.create_texture(label=f"spectrum {name}", size=(n, n, cascades), format=self.format,
-                                  mip_level_count=len(self._levels), usage=usage)
+                                  mip_level_count=n.bit_length(), usage=usage)
             for name in ("displacement", "derivatives", "foam"))
         self.displacement_view = self.displacement.create_view(dimension="2d-array")
         self.derivatives_view = self.derivatives.create_view(dimension="2d-array")
         self.foam_view = self.foam.create_view(dimension="2d-array")
         points = cascades * n * n
         storage = wgpu.BufferUsage.STORAGE
-        self.modes = device.create_buffer(label="spectrum modes", size=points * 32,
-                                          usage=storage | wgpu.BufferUsage.COPY_DST)
-        along_z = self._along_z = device.create_buffer(label="spectrum along z", size=points * 32,
-                                                       usage=storage | wgpu.BufferUsage.COPY_DST)
+        self._modes = device.create_texture(label="spectrum modes", size=(2 * n, n, cascades), format="rgba32uint",
+                                            usage=wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_DST)
+        # The points between the transforms' steps (spectrum_fft.wgsl): step one's, then along z, each (a, b).
+        points_usage = wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.STORAGE_BINDING | wgpu.TextureUsage.COPY_DST
+        stage, self._along_z = ([device.create_texture(label=f"spectrum {name} {half}", size=(n, n, cascades),
+                                                       format="rgba32float", usage=points_usage).create_view(dimension="2d-array")
+                                 for half in "ab"] for name in ("stage", "along z"))
         self._live_columns = device.create_buffer(label="spectrum live columns", size=cascades * n * 4,
                                                   usage=storage | wgpu.BufferUsage.COPY_DST)
-        texel_bytes = self._levels[-1].offset + self._levels[-1].pitch * cascades
+        texel_bytes = points * TEXEL_BYTES[self.format]  # mip level 0
         self._texels = [device.create_buffer(label=f"spectrum {name} texels", size=texel_bytes,
                                              usage=storage | wgpu.BufferUsage.COPY_SRC)
                         for name in ("displacement", "derivatives")]
@@ -431,89 +417,75 @@ class SpectrumFFT:
             return {"binding": 5, "resource": {"buffer": of_cascade, "offset": c * UNIFORM_OFFSET_ALIGNMENT,
                                                "size": cascade_dtype.itemsize}}
 
-        self._columns_groups = [device.create_bind_group(layout=self._columns_layout, entries=[
-            {"binding": 0, "resource": {"buffer": self.evolve_uniforms, "offset": 0, "size": self._evolve_dtype.itemsize}},
-            {"binding": 1, "resource": {"buffer": self.modes}},
-            {"binding": 2, "resource": {"buffer": along_z}},
-            cascade_block(c),
-            {"binding": 6, "resource": {"buffer": self._live_columns}},
-        ]) for c in range(cascades)]
-        self._rows_groups = [device.create_bind_group(layout=self._rows_layout, entries=[
-            {"binding": 2, "resource": {"buffer": along_z}},
-            {"binding": 3, "resource": {"buffer": self._texels[0]}},
-            {"binding": 4, "resource": {"buffer": self._texels[1]}},
-            cascade_block(c),
-            {"binding": 7, "resource": {"buffer": self.foam_uniforms}},
-            {"binding": 8, "resource": {"buffer": self._history_buffer}},
-            {"binding": 9, "resource": {"buffer": self._foam_texels}},
-        ]) for c in range(cascades)]
-        self._mip_groups = self._make_mip_groups(self._levels, self.mip_pipeline,
-                                                 {1: self._texels[0], 2: self._texels[1]})
-        self._foam_mip_groups = self._make_mip_groups(self._levels, self.foam_mip_pipeline, {3: self._foam_texels})
+        resources = {
+            0: {"buffer": self.evolve_uniforms, "offset": 0, "size": self._evolve_dtype.itemsize},
+            1: self._modes.create_view(dimension="2d-array"), 3: {"buffer": self._texels[0]}, 4: {"buffer": self._texels[1]},
+            6: {"buffer": self._live_columns}, 7: {"buffer": self.foam_uniforms}, 8: {"buffer": self._history_buffer},
+            9: {"buffer": self._foam_texels}, 11: stage[0], 12: stage[1], 13: stage[0], 14: stage[1],
+            15: self._along_z[0], 16: self._along_z[1], 17: self._along_z[0], 18: self._along_z[1]}
+        self._step_groups = {step: [device.create_bind_group(layout=self._step_layouts[step], entries=[
+            cascade_block(c) if b == 5 else {"binding": b, "resource": resources[b]} for b in bindings])
+            for c in range(cascades)] for step, (_, bindings) in STEPS.items()}
+        self._mip_groups = self._make_mip_groups(self.mip_pipeline, [(self.displacement, 0, 2), (self.derivatives, 1, 3)])
+        self._foam_mip_groups = self._make_mip_groups(self.foam_mip_pipeline, [(self.foam, 4, 5)])
         self._shape = (n, cascades)
 
     def _upload_live_columns(self) -> None:
         """Each cascade's wavenumber columns (kx) that hold a wave, padded to whole workgroups by
-        repeating the last (recomputed to the same values); the along-z buffer is cleared so that
+        repeating the last (recomputed to the same values); the along-z points are cleared so that
         the others read zero."""
         n = self.model.params.resolution
-        lines = fft_layout(n)["LINES"]
+        lines = WORKGROUP // math.gcd(WORKGROUP, n // FIRST_RADIX)  # columns a dispatch's count is a multiple of
         table = np.zeros((len(self.model.cascades), n), dtype=np.uint32)
-        self._live_column_groups = []
+        self._live_column_counts = []
         for c in self.model.cascades:
             live = np.flatnonzero(c.live.any(axis=0))  # c.live is [kz][kx]
             if len(live) == 0:
                 live = np.array([0])
-            groups = -(-len(live) // lines)
-            padded = np.concatenate([live, np.full(groups * lines - len(live), live[-1])])
-            table[c.index, :len(padded)] = padded
-            self._live_column_groups.append(groups)
+            count = -(-len(live) // lines) * lines
+            table[c.index, :count] = np.concatenate([live, np.full(count - len(live), live[-1])])
+            self._live_column_counts.append(count)
         self.device.queue.write_buffer(self._live_columns, 0, table.tobytes())
         self._cascade_pipelines = [self._fft_pipelines(n, live_blocks(c, n)) for c in self.model.cascades]
-        encoder = self.device.create_command_encoder()
-        encoder.clear_buffer(self._along_z)
-        self.device.queue.submit([encoder.finish()])
+        zeros = np.zeros((len(self.model.cascades), n, n, 4), dtype=np.float32).tobytes()
+        for half in self._along_z:
+            self.device.queue.write_texture({"texture": half.texture}, zeros, {"bytes_per_row": n * 16, "rows_per_image": n},
+                                            (n, n, len(self.model.cascades)))
 
-    def _fft_pipelines(self, n: int, blocks: int) -> tuple:
-        """evolve_columns and transform_rows, each by foam step, for N = ``n`` and ``blocks`` live
-        blocks, made once each (a few distinct values: the patches but the finest end their bands
-        alike). evolve_columns only tells a lattice time (fold only) from a frame."""
+    def _fft_pipelines(self, n: int, blocks: int) -> dict:
+        """The transforms' steps by foam step, for N = ``n`` and ``blocks`` live blocks, made once
+        each (a few distinct values: the patches but the finest end their bands alike). Only the
+        last step tells the frame with foam from the frame without."""
         key = (n, blocks)
         if key not in self._pipelines:
             device = self.device
             if n not in self._modules:
                 self._modules[n] = device.create_shader_module(label=f"spectrum fft {n}", code=fft_source(n, self.format))
-            module = self._modules[n]
-            columns_layout = device.create_pipeline_layout(bind_group_layouts=[self._columns_layout])
-            rows_layout = device.create_pipeline_layout(bind_group_layouts=[self._rows_layout])
-            evolve = {fold_only: device.create_compute_pipeline(
-                label=f"spectrum evolve_columns {n} ({blocks} blocks, fold only: {fold_only})", layout=columns_layout,
-                compute={"module": module, "entry_point": "evolve_columns",
-                         "constants": {"live_blocks": blocks, "foam_step": FOAM_STEPS["fold only" if fold_only else "texels only"]}})
-                for fold_only in (False, True)}
-            self._pipelines[key] = (
-                {step: evolve[step == "fold only"] for step in FOAM_STEPS},
-                {step: device.create_compute_pipeline(label=f"spectrum transform_rows {n} ({blocks} blocks, {step})",
-                                                      layout=rows_layout,
-                                                      compute={"module": module, "entry_point": "transform_rows",
-                                                               "constants": {"foam_step": value, "live_blocks": blocks}})
-                 for step, value in FOAM_STEPS.items()})
+            pipelines = {}
+            for step in STEPS:
+                layout = device.create_pipeline_layout(bind_group_layouts=[self._step_layouts[step]])
+                made = {}
+                for foam_step in FOAM_STEPS:
+                    own = foam_step if step == "rows_second" or foam_step == "fold only" else "texels only"
+                    if own not in made:
+                        made[own] = device.create_compute_pipeline(
+                            label=f"spectrum {step} {n} ({blocks} blocks, {own})", layout=layout,
+                            compute={"module": self._modules[n], "entry_point": step,
+                                     "constants": {"live_blocks": blocks, "foam_step": FOAM_STEPS[own]}})
+                    pipelines.setdefault(step, {})[foam_step] = made[own]
+            self._pipelines[key] = pipelines
         return self._pipelines[key]
 
-    def _make_mip_groups(self, levels: list[MipLevel], pipeline, buffers: dict) -> list:
-        """One bind group of ``pipeline`` per level past 0, each with its SpectrumMipLevel block (offsets
-        in texels) and the texel ``buffers`` by binding."""
-        dtype = struct_dtype("SpectrumMipLevel", "spectrum_mips.wgsl")
-        texel = TEXEL_BYTES[self.format]
-        blocks = np.zeros(len(levels) - 1, dtype=np.dtype({"names": ["block"], "formats": [dtype],
-                                                           "itemsize": UNIFORM_OFFSET_ALIGNMENT}))
-        for i, (source, target) in enumerate(zip(levels, levels[1:])):
-            b = blocks[i]["block"]
-            b["source_offset"], b["source_pitch"] = source.offset // texel, source.pitch // texel
-            b["target_offset"], b["target_pitch"], b["size"] = target.offset // texel, target.pitch // texel, target.size
-        uniforms = self.device.create_buffer_with_data(data=blocks.tobytes(), usage=wgpu.BufferUsage.UNIFORM)
+    def _make_mip_groups(self, pipeline, textures: list) -> list:
+        """One bind group of ``pipeline`` per mip level past 0: each of ``textures`` (texture, binding
+        of the level above, binding of this level) as views of one level, sampled and storage."""
         layout = pipeline.get_bind_group_layout(0)
+
+        def level_view(texture, level: int):
+            return texture.create_view(dimension="2d-array", base_mip_level=level, mip_level_count=1)
+
         return [self.device.create_bind_group(layout=layout, entries=[
-            {"binding": 0, "resource": {"buffer": uniforms, "offset": i * UNIFORM_OFFSET_ALIGNMENT, "size": dtype.itemsize}},
-            *({"binding": b, "resource": {"buffer": buffer}} for b, buffer in buffers.items()),
-        ]) for i in range(len(levels) - 1)]
+            entry for texture, above, this in textures
+            for entry in ({"binding": above, "resource": level_view(texture, level - 1)},
+                          {"binding": this, "resource": level_view(texture, level)})
+        ]) for level in range(1, self.displacement.mip_level_count)]
