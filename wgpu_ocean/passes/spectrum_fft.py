@@ -316,40 +316,43 @@ class SpectrumFFT:
         # One span from the transforms' pass to the mips' (the copies between them included).
         first, last = timer.span_writes(self.name) if timer is not None else (None, None)
         cpass = encoder.begin_compute_pass(label=self.name, timestamp_writes=first)
-        breaking = [] if foam is None or foam.breaking.cascade is None else [foam.breaking.cascade]
+        breaking = {} if foam is None or foam.breaking.cascade is None else {foam.breaking.cascade: "fold only"}
         for slot in range(1, len(slots)):
-            self._transform(cpass, slot, breaking, "fold only")
-        self._transform(cpass, 0, range(cascades), "texels only" if foam is None else "texels and foam")
+            self._transform(cpass, slot, breaking)
+        # The foam is made on its one layer (the chunk samples no other): the breaking cascade's.
+        foam_layer = None if foam is None else foam.breaking.cascade or 0
+        self._transform(cpass, 0, {c: "texels and foam" if c == foam_layer else "texels only" for c in range(cascades)})
         cpass.end()
-        copies = [(self._texels[0], self.displacement), (self._texels[1], self.derivatives)]
-        if foam is not None:
-            copies.append((self._foam_texels, self.foam))
         n = self.resolution
-        for source, texture in copies:
-            encoder.copy_buffer_to_texture(
-                {"buffer": source, "bytes_per_row": n * TEXEL_BYTES[self.format], "rows_per_image": n},
-                {"texture": texture, "mip_level": 0}, (n, n, cascades))
-        mip_chains = [(self.mip_pipeline, self._mip_groups)]
+        layer_bytes = n * n * TEXEL_BYTES[self.format]
+        copies = [(self._texels[0], self.displacement, 0, cascades), (self._texels[1], self.derivatives, 0, cascades)]
         if foam is not None:
-            mip_chains.append((self.foam_mip_pipeline, self._foam_mip_groups))
+            copies.append((self._foam_texels, self.foam, foam_layer, 1))
+        for source, texture, layer, layers in copies:
+            encoder.copy_buffer_to_texture(
+                {"buffer": source, "offset": layer * layer_bytes, "bytes_per_row": n * TEXEL_BYTES[self.format],
+                 "rows_per_image": n}, {"texture": texture, "mip_level": 0, "origin": (0, 0, layer)}, (n, n, layers))
+        mip_chains = [(self.mip_pipeline, self._mip_groups, cascades)]
+        if foam is not None:
+            mip_chains.append((self.foam_mip_pipeline, self._foam_mip_groups[foam_layer], 1))
         cpass = encoder.begin_compute_pass(label=f"{self.name} mips", timestamp_writes=last)
-        for pipeline, groups in mip_chains:
+        for pipeline, groups, layers in mip_chains:
             cpass.set_pipeline(pipeline)
             for level, group in enumerate(groups, start=1):
                 size = -(-(n >> level) // MIP_WORKGROUP)
                 cpass.set_bind_group(0, group)
-                cpass.dispatch_workgroups(size, size, cascades)
+                cpass.dispatch_workgroups(size, size, layers)
         cpass.end()
         self._recorded_state = state
         return True
 
-    def _transform(self, cpass, slot: int, cascades, foam_step: str) -> None:
-        """Evolve + FFT along z (wavenumber columns that hold waves), then along x, of the
-        ``cascades`` (indices), to the time of evolve slot ``slot``: level 0 of the texel buffers and
-        the foam as ``foam_step`` (a FOAM_STEPS key) says."""
+    def _transform(self, cpass, slot: int, foam_steps: dict) -> None:
+        """Evolve + FFT along z (wavenumber columns that hold waves), then along x, of the cascades
+        (indices) of ``foam_steps``, to the time of evolve slot ``slot``: level 0 of the texel buffers
+        and the foam as each one's foam step (a FOAM_STEPS key) says."""
         n = self.resolution
         for step, (over_columns, _) in STEPS.items():
-            for c in cascades:
+            for c, foam_step in foam_steps.items():
                 cpass.set_pipeline(self._cascade_pipelines[c][step][foam_step])
                 cpass.set_bind_group(0, self._step_groups[step][c], [slot * UNIFORM_OFFSET_ALIGNMENT] if step == "columns_first" else [])
                 lines = self._live_column_counts[c] if over_columns else n
@@ -427,7 +430,8 @@ class SpectrumFFT:
             cascade_block(c) if b == 5 else {"binding": b, "resource": resources[b]} for b in bindings])
             for c in range(cascades)] for step, (_, bindings) in STEPS.items()}
         self._mip_groups = self._make_mip_groups(self.mip_pipeline, [(self.displacement, 0, 2), (self.derivatives, 1, 3)])
-        self._foam_mip_groups = self._make_mip_groups(self.foam_mip_pipeline, [(self.foam, 4, 5)])
+        self._foam_mip_groups = [self._make_mip_groups(self.foam_mip_pipeline, [(self.foam, 4, 5)], layer=c)
+                                 for c in range(cascades)]
         self._shape = (n, cascades)
 
     def _upload_live_columns(self) -> None:
@@ -476,13 +480,15 @@ class SpectrumFFT:
             self._pipelines[key] = pipelines
         return self._pipelines[key]
 
-    def _make_mip_groups(self, pipeline, textures: list) -> list:
+    def _make_mip_groups(self, pipeline, textures: list, layer: int | None = None) -> list:
         """One bind group of ``pipeline`` per mip level past 0: each of ``textures`` (texture, binding
-        of the level above, binding of this level) as views of one level, sampled and storage."""
+        of the level above, binding of this level) as views of one level, sampled and storage, of
+        every layer or only ``layer``."""
         layout = pipeline.get_bind_group_layout(0)
+        layers = {} if layer is None else {"base_array_layer": layer, "array_layer_count": 1}
 
         def level_view(texture, level: int):
-            return texture.create_view(dimension="2d-array", base_mip_level=level, mip_level_count=1)
+            return texture.create_view(dimension="2d-array", base_mip_level=level, mip_level_count=1, **layers)
 
         return [self.device.create_bind_group(layout=layout, entries=[
             entry for texture, above, this in textures
