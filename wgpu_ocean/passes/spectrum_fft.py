@@ -3,18 +3,21 @@
 Reads: the spectrum parameters (``scene.spectrum``), the time, the foam's coverage and lifetime.
 Writes: ``displacement``, ``derivatives`` and ``foam``, float 2-D arrays (one layer per cascade,
 N x N, full mip chain): displacement texel (dx, h, dz, dDx/dz), derivatives texel (dh/dx, dh/dz,
-dDx/dx, dDz/dz), the choppiness lambda already applied, foam texel (whitecap coverage, 0, 0, 0);
+dDx/dx, dDz/dz), the choppiness lambda already applied, foam texel (whitecap coverage, 0, 0, 0)
+on the breaking cascade's layer (the chunk samples no other, so the others are not kept current);
 texel (i, j) of layer c is the field at x = i L_c / N, z = j L_c / N, repeating with period L_c.
 wgsl/spectrum_surface.wgsl samples them.
-Runs: when the time, the spectrum, the cascades drawn or the foam changed since the last call: one
-compute pass (evolve + FFT along z, one dispatch per cascade over its wavenumber columns that hold
-waves; FFT along x, which writes the texels and, with foam, the frame's foam; before that, with
-foam, the same transforms at the foam history's new lattice times, each folded into the history
-(spectrum/foam.py) by the FFT along x itself; one dispatch per mip level) into buffers laid out as
-the textures, then a copy per mip level into them. Only the leading cascades the frame draws are
-updated. The initial spectrum h0 is made (on the CPU, float64, by spectrum.SpectrumModel) and
-uploaded only when a parameter other than the choppiness changes; a new size or cascade count also
-remakes the textures.
+Runs: when the time, the spectrum, the cascades drawn or the foam changed since the last call: a
+compute pass of the transforms (per cascade, each in two dispatches, STEPS: evolve + FFT along z
+over its wavenumber columns that hold waves, then FFT along x, which writes level 0 of the texels
+into buffers laid out as the textures and, with foam, the frame's foam on the breaking cascade's
+layer; before that, with foam, the same transforms at the foam history's new lattice times, each
+folded into the history (spectrum/foam.py) by the FFT along x itself), a copy of level 0 into the
+textures, and a pass of the mips (one dispatch per level, reading the level above as a texture,
+writing its own as a storage texture). Only the leading cascades the frame draws are updated. The
+initial spectrum h0 is made (on the CPU, float64, by spectrum.SpectrumModel) and uploaded only
+when a parameter other than the choppiness changes; a new size or cascade count also remakes the
+textures.
 Why a pass of its own: it is compute work whose result outlives the frame (a still frame reuses
 it), and both water passes sample it.
 
@@ -22,7 +25,10 @@ The textures are rgba32float where the device can filter it (``float32-filterabl
 rgba16float: a half float is off by up to one unit in its last place (lavapipe truncates when it
 stores one), about 1e-3 of the height itself, which is the whole error budget against the float64
 twin; float32 keeps the GPU within 1e-6 of it. The mip chain (2x2 means) is the anti-aliasing:
-the sampling chunk picks each cascade's level from a pixel's footprint.
+the sampling chunk picks each cascade's level from a pixel's footprint. Loads come from textures
+(on lavapipe a storage-buffer or workgroup-memory load reads each 32-bit word in a loop over the
+SIMD lanes, several times a texel load: spectrum_fft.wgsl), stores go to buffers or storage
+textures.
 """
 
 from __future__ import annotations
