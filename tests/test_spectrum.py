@@ -501,9 +501,8 @@ def test_a_still_frame_records_nothing_and_h0_is_made_only_on_change(fft):
         fft.record(encoder, p, t)
         fft.device.queue.submit([encoder.finish()])
         counts.append((encoder.passes, encoder.dispatches, encoder.copies))
-    # The transforms' pass (two steps of each transform per cascade), level 0 of each texture copied,
-    # the mips' pass (6 levels).
-    moving = (2, 4 * 3 + 6, 2)
+    # One pass: two steps of each transform per cascade, then 6 mip levels; nothing copied.
+    moving = (1, 4 * 3 + 6, 0)
     assert counts == [moving, (0, 0, 0), moving, moving, (0, 0, 0)]
     assert fft.update(dataclasses.replace(params, choppiness=0.9)) is False, "choppiness is a uniform, not a new h0"
     assert fft.update(dataclasses.replace(params, wind_speed=7.0)) is True

@@ -48,16 +48,6 @@ class PassTimer:
         return {"query_set": self.query_set, "beginning_of_pass_write_index": 2 * i,
                 "end_of_pass_write_index": 2 * i + 1}
 
-    def span_writes(self, name: str) -> tuple[dict | None, dict | None]:
-        """``timestamp_writes`` for a run of passes timed as one entry (what is recorded between them
-        included): the first pass's begin stamp and the last pass's end stamp."""
-        writes = self.writes(name)
-        if writes is None:
-            return None, None
-        query_set = writes["query_set"]
-        return ({"query_set": query_set, "beginning_of_pass_write_index": writes["beginning_of_pass_write_index"]},
-                {"query_set": query_set, "end_of_pass_write_index": writes["end_of_pass_write_index"]})
-
     def resolve(self, encoder) -> None:
         if self.enabled and self.names:
             encoder.resolve_query_set(self.query_set, 0, 2 * len(self.names), self.resolve_buffer, 0)

@@ -1,7 +1,7 @@
 // The spectrum sea's per-frame update (wgpu_ocean/passes/spectrum_fft.py): evolve the initial
 // spectrum h0 to the frame's time, inverse-FFT it along z (columns_first, columns_second), then
 // along x (rows_first, rows_second), which writes mip level 0 of the displacement and derivatives
-// texels into buffers laid out as the textures (copied into them afterwards).
+// textures.
 //
 // Why z first: the second transform runs over every line of the patch, the first only over the
 // lines that hold waves. Going along z first over wavenumber columns (the modes texture is laid
@@ -93,9 +93,9 @@ fn block_live(i: u32) -> bool {
 @group(0) @binding(18) var along_z_b: texture_2d_array<f32>;
 {{TEXEL_CODEC}}
 
-// Texels [cascade][z][x] of mip level 0 (spectrum_mips.wgsl makes the further levels).
-@group(0) @binding(3) var<storage, read_write> displacement: array<Texel>;
-@group(0) @binding(4) var<storage, read_write> derivatives: array<Texel>;
+// Mip level 0 (spectrum_mips.wgsl makes the further levels).
+@group(0) @binding(3) var displacement: texture_storage_2d_array<{{FORMAT}}, write>;
+@group(0) @binding(4) var derivatives: texture_storage_2d_array<{{FORMAT}}, write>;
 
 #include "spectrum_foam.wgsl"
 
@@ -222,26 +222,25 @@ fn store_column(kx: u32, k1: u32, x: PointsM) {
     //unroll M: textureStore(along_z_a_out, vec2<u32>(kx, k1 + 16 * {i}), c, x.a[{i}]); if (all_fields()) { textureStore(along_z_b_out, vec2<u32>(kx, k1 + 16 * {i}), c, x.b[{i}]); }
 }
 
-// Level-0 texel i (also its index in the foam history) from its two vec4 of fields.
-fn store_texel(i: u32, a: vec4<f32>, b: vec4<f32>) {
+// Level-0 texel (x, z) of the cascade from its two vec4 of fields; its index in the foam history
+// is (cascade N + z) N + x.
+fn store_texel(x: u32, z: u32, a: vec4<f32>, b: vec4<f32>) {
+    let c = of_cascade.cascade;
+    let i = (c * N + z) * N + x;
     if (!all_fields()) {
         // a = (dDx/dx, dDz/dz, dDx/dz, 0): the fold of the texels as they would hold these.
-        let d = unpack_texel(pack_texel(vec4<f32>(0.0, 0.0, 0.0, a.z)));
-        let g = unpack_texel(pack_texel(vec4<f32>(0.0, 0.0, a.x, a.y)));
-        advance_history(i, fold(d, g));
+        advance_history(i, fold(as_stored(vec4<f32>(0.0, 0.0, 0.0, a.z)), as_stored(vec4<f32>(0.0, 0.0, a.x, a.y))));
         return;
     }
-    let d = pack_texel(a);
-    let g = pack_texel(b);
-    displacement[i] = d;
-    derivatives[i] = g;
+    textureStore(displacement, vec2<u32>(x, z), c, a);
+    textureStore(derivatives, vec2<u32>(x, z), c, b);
     if (foam_step == TEXELS_AND_FOAM) {
-        compose_foam(i, fold(unpack_texel(d), unpack_texel(g)));  // as the texels hold them
+        compose_foam(vec2<u32>(x, z), i, fold(as_stored(a), as_stored(b)));  // as the texels hold them
     }
 }
 
-fn store_texels(first: u32, k1: u32, v: PointsM) {
-    //unroll M: store_texel(first + k1 + 16 * {i}, v.a[{i}], v.b[{i}]);
+fn store_texels(z: u32, k1: u32, v: PointsM) {
+    //unroll M: store_texel(k1 + 16 * {i}, z, v.a[{i}], v.b[{i}]);
 }
 
 // The invocation's line (a live column's place in live_columns, or a row) and its place in it
@@ -281,5 +280,5 @@ fn rows_first(@builtin(global_invocation_id) id: vec3<u32>) {
 @compute @workgroup_size(WORKGROUP)
 fn rows_second(@builtin(global_invocation_id) id: vec3<u32>) {
     let at = line_and_place(id, 16u);
-    store_texels((of_cascade.cascade * N + at.x) * N, at.y, second_step(at.x, at.y));
+    store_texels(at.x, at.y, second_step(at.x, at.y));
 }

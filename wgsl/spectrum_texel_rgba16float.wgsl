@@ -1,10 +1,5 @@
-// Spectrum texels as rgba16float stores them: four f16 in two u32 (see passes/spectrum_fft.py).
-alias Texel = vec2<u32>;
-
-fn pack_texel(v: vec4<f32>) -> Texel {
-    return vec2<u32>(pack2x16float(v.xy), pack2x16float(v.zw));
-}
-
-fn unpack_texel(t: Texel) -> vec4<f32> {
-    return vec4<f32>(unpack2x16float(t.x), unpack2x16float(t.y));
+// A spectrum texel's fields as an rgba16float texture holds them: each rounded to a half float
+// (see passes/spectrum_fft.py).
+fn as_stored(v: vec4<f32>) -> vec4<f32> {
+    return vec4<f32>(unpack2x16float(pack2x16float(v.xy)), unpack2x16float(pack2x16float(v.zw)));
 }

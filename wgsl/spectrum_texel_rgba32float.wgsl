@@ -1,10 +1,4 @@
-// Spectrum texels as rgba32float stores them: four f32 (see passes/spectrum_fft.py).
-alias Texel = vec4<f32>;
-
-fn pack_texel(v: vec4<f32>) -> Texel {
+// A spectrum texel's fields as an rgba32float texture holds them: as they are (see passes/spectrum_fft.py).
+fn as_stored(v: vec4<f32>) -> vec4<f32> {
     return v;
-}
-
-fn unpack_texel(t: Texel) -> vec4<f32> {
-    return t;
 }

@@ -53,7 +53,6 @@ WORKGROUP = 8
 MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side
 UNIFORM_OFFSET_ALIGNMENT = 256
 NO_CASCADE = 0xFFFFFFFF  # spectrum_foam.wgsl's SpectrumFoam.cascade when no crest breaks
-TEXEL_BYTES = {wgpu.TextureFormat.rgba32float: 16, wgpu.TextureFormat.rgba16float: 8}
 # spectrum_fft.wgsl's foam_step, what both transforms make: the frame without foam, the frame with it,
 # a foam lattice time (the Jacobian's terms alone, folded into the history).
 FOAM_STEPS = {"texels only": 0, "texels and foam": 1, "fold only": 2}
@@ -69,9 +68,9 @@ STEPS = {
                              5: _UNIFORM, 6: _READ_ONLY, 11: _POINTS_OUT, 12: _POINTS_OUT}),
     "columns_second": (True, {5: _UNIFORM, 6: _READ_ONLY, 13: _POINTS_IN, 14: _POINTS_IN, 15: _POINTS_OUT, 16: _POINTS_OUT}),
     "rows_first": (False, {5: _UNIFORM, 17: _POINTS_IN, 18: _POINTS_IN, 11: _POINTS_OUT, 12: _POINTS_OUT}),
-    "rows_second": (False, {5: _UNIFORM, 13: _POINTS_IN, 14: _POINTS_IN, 3: _STORAGE, 4: _STORAGE, 7: _UNIFORM,
-                            8: _STORAGE, 9: _STORAGE}),
-}
+    "rows_second": (False, {5: _UNIFORM, 13: _POINTS_IN, 14: _POINTS_IN, 3: "texels", 4: "texels", 7: _UNIFORM,
+                            8: _STORAGE, 9: "texels"}),
+}  # "texels": level 0 of a spectrum texture, a storage texture of SpectrumFFT.format
 
 
 def dft_wgsl(name: str, size: int) -> str:
@@ -157,7 +156,7 @@ def fft_source(n: int, fmt: str) -> str:
     layout = fft_layout(n)
     functions = dft_wgsl("dft_16", FIRST_RADIX) + "\n" + dft_wgsl("dft_m", layout["M"])
     source = load_wgsl("spectrum_fft.wgsl", {**{k: str(v) for k, v in layout.items()}, "DFT_FUNCTIONS": functions,
-                                              "TEXEL_CODEC": _codec(fmt)})
+                                              "TEXEL_CODEC": _codec(fmt), "FORMAT": fmt})
     return expand_unrolled(source, layout)
 
 
@@ -237,8 +236,9 @@ class SpectrumFFT:
             device.create_compute_pipeline(label=f"spectrum {entry}", layout="auto",
                                            compute={"module": mips, "entry_point": entry})
             for entry in ("downsample", "downsample_foam"))
+        texels = {"storage_texture": {"access": "write-only", "format": self.format, "view_dimension": "2d-array"}}
         self._step_layouts = {step: device.create_bind_group_layout(entries=[
-            {"binding": b, "visibility": COMPUTE, **entry} for b, entry in bindings.items()])
+            {"binding": b, "visibility": COMPUTE, **(texels if entry == "texels" else entry)} for b, entry in bindings.items()])
             for step, (_, bindings) in STEPS.items()}
         self._modules: dict[int, object] = {}  # the FFT shader module per N
         # per (N, live blocks): {step: {foam step: pipeline}}
@@ -319,29 +319,18 @@ class SpectrumFFT:
         slots["block"]["tick"] = [tick, *lattice_ticks]
         slots["block"]["choppiness"] = choppiness
         self.device.queue.write_buffer(self.evolve_uniforms, 0, slots.tobytes())
-        # One span from the transforms' pass to the mips' (the copies between them included).
-        first, last = timer.span_writes(self.name) if timer is not None else (None, None)
-        cpass = encoder.begin_compute_pass(label=self.name, timestamp_writes=first)
+        writes = timer.writes(self.name) if timer is not None else None
+        cpass = encoder.begin_compute_pass(label=self.name, timestamp_writes=writes)
         breaking = {} if foam is None or foam.breaking.cascade is None else {foam.breaking.cascade: "fold only"}
         for slot in range(1, len(slots)):
             self._transform(cpass, slot, breaking)
         # The foam is made on its one layer (the chunk samples no other): the breaking cascade's.
         foam_layer = None if foam is None else foam.breaking.cascade or 0
         self._transform(cpass, 0, {c: "texels and foam" if c == foam_layer else "texels only" for c in range(cascades)})
-        cpass.end()
-        n = self.resolution
-        layer_bytes = n * n * TEXEL_BYTES[self.format]
-        copies = [(self._texels[0], self.displacement, 0, cascades), (self._texels[1], self.derivatives, 0, cascades)]
-        if foam is not None:
-            copies.append((self._foam_texels, self.foam, foam_layer, 1))
-        for source, texture, layer, layers in copies:
-            encoder.copy_buffer_to_texture(
-                {"buffer": source, "offset": layer * layer_bytes, "bytes_per_row": n * TEXEL_BYTES[self.format],
-                 "rows_per_image": n}, {"texture": texture, "mip_level": 0, "origin": (0, 0, layer)}, (n, n, layers))
         mip_chains = [(self.mip_pipeline, self._mip_groups, cascades)]
         if foam is not None:
             mip_chains.append((self.foam_mip_pipeline, self._foam_mip_groups[foam_layer], 1))
-        cpass = encoder.begin_compute_pass(label=f"{self.name} mips", timestamp_writes=last)
+        n = self.resolution
         for pipeline, groups, layers in mip_chains:
             cpass.set_pipeline(pipeline)
             for level, group in enumerate(groups, start=1):
@@ -387,8 +376,7 @@ class SpectrumFFT:
     def _build(self, n: int, cascades: int) -> None:
         """Textures, buffers and bind groups for ``cascades`` patches of ``n`` x ``n``."""
         device = self.device
-        usage = (wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.STORAGE_BINDING | wgpu.TextureUsage.COPY_DST
-                 | wgpu.TextureUsage.COPY_SRC)
+        usage = wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.STORAGE_BINDING | wgpu.TextureUsage.COPY_SRC
         self.displacement, self.derivatives, self.foam = (
             device.create_texture(label=f"spectrum {name}", size=(n, n, cascades), format=self.format,
                                   mip_level_count=n.bit_length(), usage=usage)
@@ -407,12 +395,6 @@ class SpectrumFFT:
                                  for half in "ab"] for name in ("stage", "along z"))
         self._live_columns = device.create_buffer(label="spectrum live columns", size=cascades * n * 4,
                                                   usage=storage | wgpu.BufferUsage.COPY_DST)
-        texel_bytes = points * TEXEL_BYTES[self.format]  # mip level 0
-        self._texels = [device.create_buffer(label=f"spectrum {name} texels", size=texel_bytes,
-                                             usage=storage | wgpu.BufferUsage.COPY_SRC)
-                        for name in ("displacement", "derivatives")]
-        self._foam_texels = device.create_buffer(label="spectrum foam texels", size=texel_bytes,
-                                                 usage=storage | wgpu.BufferUsage.COPY_SRC)
         self._history_buffer = device.create_buffer(label="spectrum foam history", size=points * 4,
                                                     usage=storage | wgpu.BufferUsage.COPY_DST)
         cascade_dtype = struct_dtype("SpectrumCascade", "spectrum_fft.wgsl")
@@ -422,15 +404,18 @@ class SpectrumFFT:
         per_cascade["block"]["first"] = np.arange(cascades) * n
         of_cascade = device.create_buffer_with_data(data=per_cascade.tobytes(), usage=wgpu.BufferUsage.UNIFORM)
 
+        def level_zero(texture):
+            return texture.create_view(dimension="2d-array", base_mip_level=0, mip_level_count=1)
+
         def cascade_block(c: int) -> dict:
             return {"binding": 5, "resource": {"buffer": of_cascade, "offset": c * UNIFORM_OFFSET_ALIGNMENT,
                                                "size": cascade_dtype.itemsize}}
 
         resources = {
             0: {"buffer": self.evolve_uniforms, "offset": 0, "size": self._evolve_dtype.itemsize},
-            1: self._modes.create_view(dimension="2d-array"), 3: {"buffer": self._texels[0]}, 4: {"buffer": self._texels[1]},
-            6: {"buffer": self._live_columns}, 7: {"buffer": self.foam_uniforms}, 8: {"buffer": self._history_buffer},
-            9: {"buffer": self._foam_texels}, 11: stage[0], 12: stage[1], 13: stage[0], 14: stage[1],
+            1: self._modes.create_view(dimension="2d-array"), 3: level_zero(self.displacement),
+            4: level_zero(self.derivatives), 6: {"buffer": self._live_columns}, 7: {"buffer": self.foam_uniforms},
+            8: {"buffer": self._history_buffer}, 9: level_zero(self.foam), 11: stage[0], 12: stage[1], 13: stage[0], 14: stage[1],
             15: self._along_z[0], 16: self._along_z[1], 17: self._along_z[0], 18: self._along_z[1]}
         self._step_groups = {step: [device.create_bind_group(layout=self._step_layouts[step], entries=[
             cascade_block(c) if b == 5 else {"binding": b, "resource": resources[b]} for b in bindings])
