@@ -102,6 +102,21 @@ def test_whitecaps_are_where_the_breaking_cascade_breaks_now(gpu):
     assert np.all(got[1] == 0.0)
 
 
+def test_only_the_breaking_cascades_layer_holds_foam(gpu):
+    """The foam is made on the breaking cascade's layer alone (the chunk samples no other); when a
+    new sea breaks on another cascade, the old layer is cleared at every mip level."""
+    fft = SpectrumFFT(gpu.device)
+    fft.update(STORMY)
+    foam = Foam.of(FoamParams(lifetime=0.0), fft.model)
+    record(fft, STORMY, 41.3, foam)
+    levels = range(STORMY.resolution.bit_length())
+    assert np.abs(read_level(fft, fft.foam, 1)[0]).max() > 0.0
+    moved = dataclasses.replace(foam, breaking=dataclasses.replace(foam.breaking, cascade=1))
+    record(fft, STORMY, 41.4, moved)
+    assert all(np.all(read_level(fft, fft.foam, level)[0] == 0.0) for level in levels)
+    assert np.abs(read_level(fft, fft.foam, 0)[1]).max() > 0.0, "the 9 m patch's crests are compressed too"
+
+
 def test_whitecaps_trail_behind_the_crests_exactly(gpu):
     """With a lifetime the foam is the history on the lattice of earlier times (foam.py), each
     fold fading linearly: the same from a fresh start as carried on from an earlier frame."""

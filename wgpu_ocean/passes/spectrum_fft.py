@@ -4,7 +4,7 @@ Reads: the spectrum parameters (``scene.spectrum``), the time, the foam's covera
 Writes: ``displacement``, ``derivatives`` and ``foam``, float 2-D arrays (one layer per cascade,
 N x N, full mip chain): displacement texel (dx, h, dz, dDx/dz), derivatives texel (dh/dx, dh/dz,
 dDx/dx, dDz/dz), the choppiness lambda already applied, foam texel (whitecap coverage, 0, 0, 0)
-on the breaking cascade's layer (the chunk samples no other, so the others are not kept current);
+on the breaking cascade's layer (the chunk samples no other, the others hold 0);
 texel (i, j) of layer c is the field at x = i L_c / N, z = j L_c / N, repeating with period L_c.
 wgsl/spectrum_surface.wgsl samples them.
 Runs: when the time, the spectrum, the cascades drawn or the foam changed since the last call: a
@@ -52,6 +52,7 @@ FIRST_RADIX = 16  # step one of each line's transform; step two has N / 16 point
 WORKGROUP = 8
 MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side
 UNIFORM_OFFSET_ALIGNMENT = 256
+TEXEL_BYTES = {wgpu.TextureFormat.rgba32float: 16, wgpu.TextureFormat.rgba16float: 8}
 NO_CASCADE = 0xFFFFFFFF  # spectrum_foam.wgsl's SpectrumFoam.cascade when no crest breaks
 # spectrum_fft.wgsl's foam_step, what both transforms make: the frame without foam, the frame with it,
 # a foam lattice time (the Jacobian's terms alone, folded into the history).
@@ -247,6 +248,7 @@ class SpectrumFFT:
         self._h0_params = None
         self._recorded_state = None  # what the textures hold: (tick, choppiness, cascades, foam)
         self._history = None  # (what the foam history depends on, its lattice index)
+        self._foam_layer = None  # the foam texture's layer that holds the foam (the others hold 0)
         self.model: SpectrumModel | None = None
 
     # -- what the water binds ------------------------------------------------------------------
@@ -326,6 +328,9 @@ class SpectrumFFT:
             self._transform(cpass, slot, breaking)
         # The foam is made on its one layer (the chunk samples no other): the breaking cascade's.
         foam_layer = None if foam is None else foam.breaking.cascade or 0
+        if foam is not None and foam_layer != self._foam_layer:
+            self._clear_foam_layer()
+            self._foam_layer = foam_layer
         self._transform(cpass, 0, {c: "texels and foam" if c == foam_layer else "texels only" for c in range(cascades)})
         mip_chains = [(self.mip_pipeline, self._mip_groups, cascades)]
         if foam is not None:
@@ -376,7 +381,8 @@ class SpectrumFFT:
     def _build(self, n: int, cascades: int) -> None:
         """Textures, buffers and bind groups for ``cascades`` patches of ``n`` x ``n``."""
         device = self.device
-        usage = wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.STORAGE_BINDING | wgpu.TextureUsage.COPY_SRC
+        usage = (wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.STORAGE_BINDING | wgpu.TextureUsage.COPY_SRC
+                 | wgpu.TextureUsage.COPY_DST)
         self.displacement, self.derivatives, self.foam = (
             device.create_texture(label=f"spectrum {name}", size=(n, n, cascades), format=self.format,
                                   mip_level_count=n.bit_length(), usage=usage)
@@ -424,6 +430,17 @@ class SpectrumFFT:
         self._foam_mip_groups = [self._make_mip_groups(self.foam_mip_pipeline, [(self.foam, 4, 5)], layer=c)
                                  for c in range(cascades)]
         self._shape = (n, cascades)
+        self._foam_layer = None  # new textures hold 0
+
+    def _clear_foam_layer(self) -> None:
+        """Zero every mip level of the foam texture's layer that held the foam (a new sea breaks on another)."""
+        if self._foam_layer is None:
+            return
+        for level in range(self.foam.mip_level_count):
+            size = self.resolution >> level
+            row = size * TEXEL_BYTES[self.format]
+            self.device.queue.write_texture({"texture": self.foam, "mip_level": level, "origin": (0, 0, self._foam_layer)},
+                                            bytes(row * size), {"bytes_per_row": row, "rows_per_image": size}, (size, size, 1))
 
     def _upload_live_columns(self) -> None:
         """Each cascade's wavenumber columns (kx) that hold a wave, padded to whole workgroups by
