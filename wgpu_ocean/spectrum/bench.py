@@ -5,7 +5,7 @@
 
 - the update (``SpectrumFFT.record`` to a new time) timed over ``--updates`` frames after a warm-up:
   the compute pass's GPU time from timestamp queries, and the CPU time from submit until the GPU is
-  done (which includes the copies into the textures, outside the pass); median, p10, p90;
+  done (the submit and the wait included); median, p10, p90;
 - a still frame (the same time again): the compute passes it records (0) and so its GPU time (0);
 - the process's resident memory before and after the timed updates (lavapipe leaks a compiled
   shader at every dispatch whose control flow reads a uniform: a growth here would show it);
