@@ -91,7 +91,6 @@ fn block_live(i: u32) -> bool {
 @group(0) @binding(16) var along_z_b_out: texture_storage_2d_array<rgba32float, write>;
 @group(0) @binding(17) var along_z_a: texture_2d_array<f32>;
 @group(0) @binding(18) var along_z_b: texture_2d_array<f32>;
-{{TEXEL_CODEC}}
 
 // Mip level 0 (spectrum_mips.wgsl makes the further levels).
 @group(0) @binding(3) var displacement: texture_storage_2d_array<{{FORMAT}}, write>;
@@ -228,14 +227,16 @@ fn store_texel(x: u32, z: u32, a: vec4<f32>, b: vec4<f32>) {
     let c = of_cascade.cascade;
     let i = (c * N + z) * N + x;
     if (!all_fields()) {
-        // a = (dDx/dx, dDz/dz, dDx/dz, 0): the fold of the texels as they would hold these.
-        advance_history(i, fold(as_stored(vec4<f32>(0.0, 0.0, 0.0, a.z)), as_stored(vec4<f32>(0.0, 0.0, a.x, a.y))));
+        // a = (dDx/dx, dDz/dz, dDx/dz, 0): the fold of the texels these would make.
+        advance_history(i, fold(vec4<f32>(0.0, 0.0, 0.0, a.z), vec4<f32>(0.0, 0.0, a.x, a.y)));
         return;
     }
     textureStore(displacement, vec2<u32>(x, z), c, a);
     textureStore(derivatives, vec2<u32>(x, z), c, b);
     if (foam_step == TEXELS_AND_FOAM) {
-        compose_foam(vec2<u32>(x, z), i, fold(as_stored(a), as_stored(b)));  // as the texels hold them
+        // The fields as computed: what an rgba32float texel holds, within a half float's rounding of
+        // what an rgba16float one does (the store's conversion is the device's).
+        compose_foam(vec2<u32>(x, z), i, fold(a, b));
     }
 }
 

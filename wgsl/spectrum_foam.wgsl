@@ -1,8 +1,8 @@
 // Whitecaps of the spectrum sea (wgpu_ocean/passes/spectrum_fft.py): where the breaking cascade's
 // crests break (its Jacobian below foam.threshold, see spectrum/foam.py), and the trail they leave,
 // as a pure function of time. The other cascades make no foam.
-// Included by spectrum_fft.wgsl, whose row transform hands each level-0 texel's fields, as they
-// are stored, straight to these functions (so the foam costs no second read of the texels).
+// Included by spectrum_fft.wgsl, whose row transform hands each level-0 texel's fields, as it
+// stores them, straight to these functions (so the foam costs no second read of the texels).
 //
 // The trail is a history kept per texel in fixed point: on a lattice of times (lattice_step
 // apart), h_n = max(h_(n-1) - decay, fold_n), which is exactly max over j <= n of

@@ -149,15 +149,11 @@ def expand_unrolled(source: str, constants: dict[str, int]) -> str:
     return _UNROLL.sub(expand, source)
 
 
-def _codec(fmt: str) -> str:
-    return load_wgsl(f"spectrum_texel_{fmt}.wgsl")
-
-
 def fft_source(n: int, fmt: str) -> str:
     layout = fft_layout(n)
     functions = dft_wgsl("dft_16", FIRST_RADIX) + "\n" + dft_wgsl("dft_m", layout["M"])
     source = load_wgsl("spectrum_fft.wgsl", {**{k: str(v) for k, v in layout.items()}, "DFT_FUNCTIONS": functions,
-                                              "TEXEL_CODEC": _codec(fmt), "FORMAT": fmt})
+                                              "FORMAT": fmt})
     return expand_unrolled(source, layout)
 
 
