@@ -20,7 +20,7 @@ from wgpu_ocean.passes.spectrum_fft import Foam, SpectrumFFT
 from wgpu_ocean.readback import SurfaceReadback
 from wgpu_ocean.renderer import Renderer
 from wgpu_ocean import surface
-from wgpu_ocean.spectrum.foam import FOAM_ONE
+from wgpu_ocean.spectrum.foam import FOAM_ONE, Breaking
 from wgpu_ocean.spectrum.model import SpectrumModel, jacobian
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
@@ -115,6 +115,10 @@ def test_only_the_breaking_cascades_layer_holds_foam(gpu):
     record(fft, STORMY, 41.4, moved)
     assert all(np.all(read_level(fft, fft.foam, level)[0] == 0.0) for level in levels)
     assert np.abs(read_level(fft, fft.foam, 0)[1]).max() > 0.0, "the 9 m patch's crests are compressed too"
+    # No cascade breaks: no foam, even at a threshold every texel's Jacobian is below.
+    calm = dataclasses.replace(foam, breaking=Breaking(None, 2.0, 1.0))
+    record(fft, STORMY, 41.5, calm)
+    assert np.all(gpu_foam(fft) == 0.0)
 
 
 def test_whitecaps_trail_behind_the_crests_exactly(gpu):
