@@ -21,7 +21,7 @@ from wgpu_ocean.surface.spectrum_fft import SpectrumFFT
 from wgpu_ocean.readback import SurfaceReadback
 from wgpu_ocean.renderer import Renderer
 from wgpu_ocean import surface
-from wgpu_ocean.spectrum.foam import FOAM_ONE
+from wgpu_ocean.spectrum.foam import FOAM_ONE, Breaking
 from wgpu_ocean.spectrum.model import SpectrumModel, jacobian
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
@@ -101,6 +101,25 @@ def test_whitecaps_are_where_the_breaking_cascade_breaks_now(gpu):
     assert np.max(np.abs(got - expected)) < 2e-3
     assert 0.002 < np.mean(expected[0] > 0.0) < 0.3
     assert np.all(got[1] == 0.0)
+
+
+def test_only_the_breaking_cascades_layer_holds_foam(gpu):
+    """The foam is made on the breaking cascade's layer alone (the chunk samples no other); when a
+    new sea breaks on another cascade, the old layer is cleared at every mip level."""
+    fft = SpectrumFFT(gpu.device)
+    fft.update(STORMY)
+    foam = Foam.of(FoamParams(lifetime=0.0), fft.model)
+    record(fft, STORMY, 41.3, foam)
+    levels = range(STORMY.resolution.bit_length())
+    assert np.abs(read_level(fft, fft.foam, 1)[0]).max() > 0.0
+    moved = dataclasses.replace(foam, breaking=dataclasses.replace(foam.breaking, cascade=1))
+    record(fft, STORMY, 41.4, moved)
+    assert all(np.all(read_level(fft, fft.foam, level)[0] == 0.0) for level in levels)
+    assert np.abs(read_level(fft, fft.foam, 0)[1]).max() > 0.0, "the 9 m patch's crests are compressed too"
+    # No cascade breaks: no foam, even at a threshold every texel's Jacobian is below.
+    calm = dataclasses.replace(foam, breaking=Breaking(None, 2.0, 1.0))
+    record(fft, STORMY, 41.5, calm)
+    assert np.all(gpu_foam(fft) == 0.0)
 
 
 def test_whitecaps_trail_behind_the_crests_exactly(gpu):
