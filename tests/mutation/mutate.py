@@ -40,6 +40,9 @@ ROOT = Path(__file__).resolve().parents[2]
 MUTATIONS = Path(__file__).with_name("mutations.toml")
 # Run first: they see the picture, so most mutations fail there within seconds.
 FIRST = ("tests/test_oracles.py", "tests/test_reference_images.py")
+# Not run on a mutated copy: it checks the list itself (every pattern lands), so it would fail on
+# every mutant and count each as killed.
+OWN_TEST = "tests/test_mutation_list.py"
 TIMEOUT_S = 1200
 
 
@@ -116,7 +119,7 @@ def run_suite(tree: Path, env: dict, timeout: float) -> tuple[str, str, float]:
     # Every test file named, the picture tests first (given a folder too, pytest collects the folder
     # in its own order and the files named before it are not run first).
     first = [f for f in FIRST if (tree / f).exists()]
-    rest = sorted(str(p.relative_to(tree)) for p in (tree / "tests").rglob("test_*.py") if str(p.relative_to(tree)) not in first)
+    rest = sorted(str(p.relative_to(tree)) for p in (tree / "tests").rglob("test_*.py") if str(p.relative_to(tree)) not in (*first, OWN_TEST))
     command = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *first, *rest]
     start = time.perf_counter()
     try:
