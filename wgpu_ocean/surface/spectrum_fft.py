@@ -9,12 +9,12 @@ texel (i, j) of layer c is the field at x = i L_c / N, z = j L_c / N, repeating 
 wgsl/spectrum_surface.wgsl samples them.
 Runs: when the time, the spectrum, the cascades drawn or the foam changed since the last call: a
 compute pass of the transforms (per cascade, each in two dispatches, STEPS: evolve + FFT along z
-over its wavenumber columns that hold waves, then FFT along x, which writes level 0 of the texels
-into buffers laid out as the textures and, with foam, the frame's foam on the breaking cascade's
-layer; before that, with foam, the same transforms at the foam history's new lattice times, each
-folded into the history (spectrum/foam.py) by the FFT along x itself), a copy of level 0 into the
-textures, and a pass of the mips (one dispatch per level, reading the level above as a texture,
-writing its own as a storage texture). Only the leading cascades the frame draws are updated. The
+over its wavenumber columns that hold waves, then FFT along x, which writes level 0 of the textures
+as storage textures and, with foam, the frame's foam on the breaking cascade's layer; before that,
+with foam, the same transforms at the foam history's new lattice times, each folded into the
+history (spectrum/foam.py) by the FFT along x itself), then in the same pass the mips (one dispatch
+per level, reading the level above as a texture, writing its own as a storage texture). The WGSL
+is generated for the size (spectrum_fft_wgsl.py). Only the leading cascades the frame draws are updated. The
 initial spectrum h0 is made (on the CPU, float64, by spectrum.SpectrumModel) and uploaded only
 when a parameter other than the choppiness changes; a new size or cascade count also remakes the
 textures.
@@ -27,8 +27,7 @@ stores one), about 1e-3 of the height itself, which is the whole error budget ag
 twin; float32 keeps the GPU within 1e-6 of it. The mip chain (2x2 means) is the anti-aliasing:
 the sampling chunk picks each cascade's level from a pixel's footprint. Loads come from textures
 (on lavapipe a storage-buffer or workgroup-memory load reads each 32-bit word in a loop over the
-SIMD lanes, several times a texel load: spectrum_fft.wgsl), stores go to buffers or storage
-textures.
+SIMD lanes, several times a texel load: spectrum_fft.wgsl), stores go to storage textures.
 """
 
 from __future__ import annotations
@@ -36,7 +35,6 @@ from __future__ import annotations
 import copy
 import dataclasses
 import math
-import re
 
 import numpy as np
 import wgpu
@@ -44,26 +42,13 @@ import wgpu
 from ..bindings import COMPUTE
 from ..shaders import load_wgsl, struct_dtype
 from ..spectrum import SpectrumModel
-from ..spectrum.cascades import TICKS_PER_LOOP
 from ..spectrum.foam import MAX_STEPS, Foam
+from .spectrum_fft_wgsl import FIRST_RADIX, FOAM_STEPS, WORKGROUP, fft_source
 
-FIRST_RADIX = 16  # step one of each line's transform; step two has N / 16 points
-# Invocations a workgroup of the transforms (one per line and place in it, no workgroup memory):
-# llvmpipe runs a workgroup as SIMD groups of 8 lanes (256-bit AVX2).
-WORKGROUP = 8
 MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side (its @workgroup_size, written from this)
 UNIFORM_OFFSET_ALIGNMENT = 256
 TEXEL_BYTES = {wgpu.TextureFormat.rgba32float: 16, wgpu.TextureFormat.rgba16float: 8}
 NO_CASCADE = 0xFFFFFFFF  # spectrum_foam.wgsl's SpectrumFoam.cascade when no crest breaks
-# spectrum_fft.wgsl's foam_step, what both transforms make: the frame without foam, the frame with it,
-# a foam lattice time (the Jacobian's terms alone, folded into the history). The WGSL's constants
-# (TEXELS_ONLY, ...) are written from this.
-FOAM_STEPS = {"texels only": 0, "texels and foam": 1, "fold only": 2}
-
-
-def foam_step_constants() -> str:
-    """FOAM_STEPS as spectrum_fft.wgsl's ``const`` declarations (``"texels only"``: TEXELS_ONLY)."""
-    return "\n".join(f"const {step.upper().replace(' ', '_')}: u32 = {value}u;" for step, value in FOAM_STEPS.items())
 # The transforms' steps in order (spectrum_fft.wgsl's entry points): whether each runs over the live
 # wavenumber columns (else every row), and its bindings. The evolve block is bound at a dynamic
 # offset, one slot per time the pass transforms (the frame's and the foam history's).
@@ -79,46 +64,6 @@ STEPS = {
     "rows_second": (False, {5: _UNIFORM, 13: _POINTS_IN, 14: _POINTS_IN, 3: "texels", 4: "texels", 7: _UNIFORM,
                             8: _STORAGE, 9: "texels"}),
 }  # "texels": level 0 of a spectrum texture, a storage texture of SpectrumFFT.format
-
-
-def dft_wgsl(name: str, size: int) -> str:
-    """WGSL ``fn name(x: array<vec4<f32>, size>) -> array<vec4<f32>, size>``: the inverse DFT
-    X[k] = sum_n x[n] e^{+2 pi i n k / size} of the two complex sequences in (xy, zw), as
-    straight-line radix-2 butterflies with the twiddles as literals (lavapipe runs loops and indexed
-    private arrays slowly, straight arithmetic fast)."""
-    bits = size.bit_length() - 1
-    current = [f"x[{int(format(i, f'0{bits}b')[::-1], 2)}]" for i in range(size)] if bits else ["x[0]"]
-    lines = []
-    for stage in range(bits):
-        half = 1 << stage
-        following = [""] * size
-        for start in range(0, size, 2 * half):
-            for pos in range(half):
-                i0, i1 = start + pos, start + pos + half
-                product = f"p{stage}_{i1}"
-                lines.append(f"    let {product} = {_twiddled(current[i1], pos, 2 * half)};")
-                lines.append(f"    let s{stage}_{i0} = {current[i0]} + {product};")
-                lines.append(f"    let s{stage}_{i1} = {current[i0]} - {product};")
-                following[i0], following[i1] = f"s{stage}_{i0}", f"s{stage}_{i1}"
-        current = following
-    body = "\n".join(lines)
-    return (f"fn {name}(x: array<vec4<f32>, {size}>) -> array<vec4<f32>, {size}> {{\n{body}\n"
-            f"    return array<vec4<f32>, {size}>({', '.join(current)});\n}}\n")
-
-
-def _twiddled(value: str, pos: int, span: int) -> str:
-    """``value`` times e^{+2 pi i pos / span}, with the trivial factors 1 and i spelled out."""
-    if pos == 0:
-        return value
-    if 4 * pos == span:
-        return f"times_i2({value})"
-    angle = 2.0 * math.pi * pos / span
-    return f"cmul2({value}, vec2<f32>({math.cos(angle):.17g}, {math.sin(angle):.17g}))"
-
-
-def fft_layout(n: int) -> dict[str, int]:
-    """The transform's constants for size ``n``: M = n / 16 points in step two, invocations a workgroup."""
-    return {"N": n, "M": n // FIRST_RADIX, "WORKGROUP": WORKGROUP}
 
 
 def per_line(step: str, n: int) -> int:
@@ -142,27 +87,6 @@ def texture_format(device) -> str:
     if "float32-filterable" in device.features:
         return wgpu.TextureFormat.rgba32float
     return wgpu.TextureFormat.rgba16float
-
-
-_UNROLL = re.compile(r"^(\s*)//unroll (\w+): (.*)$", re.M)
-
-
-def expand_unrolled(source: str, constants: dict[str, int]) -> str:
-    """Each line ``//unroll COUNT: BODY`` as COUNT lines of BODY with {i} = 0, 1, ... (COUNT: a number or a constant)."""
-    def expand(match):
-        indent, count, body = match.groups()
-        times = int(count) if count.isdigit() else constants[count]
-        return "\n".join(indent + body.replace("{i}", str(i)) for i in range(times))
-    return _UNROLL.sub(expand, source)
-
-
-def fft_source(n: int, fmt: str) -> str:
-    layout = fft_layout(n)
-    functions = dft_wgsl("dft_16", FIRST_RADIX) + "\n" + dft_wgsl("dft_m", layout["M"])
-    source = load_wgsl("spectrum_fft.wgsl", {**{k: str(v) for k, v in layout.items()}, "DFT_FUNCTIONS": functions,
-                                              "FORMAT": fmt, "FOAM_STEP_CONSTANTS": foam_step_constants(),
-                                              "TICK_MASK": hex(TICKS_PER_LOOP - 1), "TICKS_PER_LOOP": f"{float(TICKS_PER_LOOP)!r}"})
-    return expand_unrolled(source, layout)
 
 
 def mode_table(model: SpectrumModel) -> np.ndarray:
@@ -321,7 +245,7 @@ class SpectrumFFT:
 
     def _transform(self, cpass, slot: int, foam_steps: dict) -> None:
         """Evolve + FFT along z (wavenumber columns that hold waves), then along x, of the cascades
-        (indices) of ``foam_steps``, to the time of evolve slot ``slot``: level 0 of the texel buffers
+        (indices) of ``foam_steps``, to the time of evolve slot ``slot``: level 0 of the textures
         and the foam as each one's foam step (a FOAM_STEPS key) says."""
         n = self.resolution
         for step, (over_columns, _) in STEPS.items():
