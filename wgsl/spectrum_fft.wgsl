@@ -92,9 +92,11 @@ fn block_live(i: u32) -> bool {
 @group(0) @binding(17) var along_z_a: texture_2d_array<f32>;
 @group(0) @binding(18) var along_z_b: texture_2d_array<f32>;
 
-// Mip level 0 (spectrum_mips.wgsl makes the further levels).
+// Mip levels 0 and 1 (spectrum_mips.wgsl makes the further levels).
 @group(0) @binding(3) var displacement: texture_storage_2d_array<{{FORMAT}}, write>;
 @group(0) @binding(4) var derivatives: texture_storage_2d_array<{{FORMAT}}, write>;
+@group(0) @binding(19) var displacement_1: texture_storage_2d_array<{{FORMAT}}, write>;
+@group(0) @binding(20) var derivatives_1: texture_storage_2d_array<{{FORMAT}}, write>;
 
 #include "spectrum_foam.wgsl"
 
@@ -219,27 +221,46 @@ fn store_column(kx: u32, k1: u32, x: PointsM) {
     //unroll M: textureStore(along_z_a_out, vec2<u32>(kx, k1 + 16 * {i}), c, x.a[{i}]); if (all_fields()) { textureStore(along_z_b_out, vec2<u32>(kx, k1 + 16 * {i}), c, x.b[{i}]); }
 }
 
-// Level-0 texel (x, z) of the cascade from its two vec4 of fields; its index in the foam history
-// is (cascade N + z) N + x.
-fn store_texel(x: u32, z: u32, a: vec4<f32>, b: vec4<f32>) {
+// Level-0 texel (x, z) of the cascade from its two vec4 of fields, and with foam its whitecap
+// coverage (returned for mip level 1; 0 without); its index in the foam history is (cascade N + z) N + x.
+fn store_texel(x: u32, z: u32, a: vec4<f32>, b: vec4<f32>) -> f32 {
     let c = of_cascade.cascade;
     let i = (c * N + z) * N + x;
     if (!all_fields()) {
         // a = (dDx/dx, dDz/dz, dDx/dz, 0): the fold of the texels these would make.
         advance_history(i, fold(vec4<f32>(0.0, 0.0, 0.0, a.z), vec4<f32>(0.0, 0.0, a.x, a.y)));
-        return;
+        return 0.0;
     }
     textureStore(displacement, vec2<u32>(x, z), c, a);
     textureStore(derivatives, vec2<u32>(x, z), c, b);
     if (foam_step == TEXELS_AND_FOAM) {
         // The fields as computed: what an rgba32float texel holds, within a half float's rounding of
         // what an rgba16float one does (the store's conversion is the device's).
-        compose_foam(vec2<u32>(x, z), i, fold(a, b));
+        return compose_foam(vec2<u32>(x, z), i, fold(a, b));
     }
+    return 0.0;
 }
 
-fn store_texels(z: u32, k1: u32, v: PointsM) {
-    //unroll M: store_texel(k1 + 16 * {i}, z, v.a[{i}], v.b[{i}]);
+// Mip level 1 of a row pair's texels: sums of each 2x2 block, output i of step two at level-1
+// texel (k1 / 2 + 8 i, z / 2), added in spectrum_mips.wgsl's block_mean order: (2X, 2Z),
+// (2X + 1, 2Z), (2X, 2Z + 1), (2X + 1, 2Z + 1) (so the level is the one the mip pass would make).
+struct LevelOne {
+    a: array<vec4<f32>, M>,
+    b: array<vec4<f32>, M>,
+    foam: array<f32, M>,
+}
+
+// Level-0 texels of line z, k1 (step two's outputs v), added into the level-1 sums (the first
+// of a block, `first`, starts them).
+fn store_texels(z: u32, k1: u32, v: PointsM, sums: LevelOne, first: bool) -> LevelOne {
+    var s = sums;
+    //unroll M: { let f = store_texel(k1 + 16 * {i}, z, v.a[{i}], v.b[{i}]); if (first) { s.a[{i}] = v.a[{i}]; s.b[{i}] = v.b[{i}]; s.foam[{i}] = f; } else { s.a[{i}] = s.a[{i}] + v.a[{i}]; s.b[{i}] = s.b[{i}] + v.b[{i}]; s.foam[{i}] = s.foam[{i}] + f; } }
+    return s;
+}
+
+fn store_level_one(z: u32, k1: u32, s: LevelOne) {
+    let c = of_cascade.cascade;
+    //unroll M: textureStore(displacement_1, vec2<u32>(k1 / 2u + 8u * {i}, z / 2u), c, 0.25 * s.a[{i}]); textureStore(derivatives_1, vec2<u32>(k1 / 2u + 8u * {i}, z / 2u), c, 0.25 * s.b[{i}]); if (foam_step == TEXELS_AND_FOAM) { textureStore(foam_texture_1, vec2<u32>(k1 / 2u + 8u * {i}, z / 2u), c, 0.25 * vec4<f32>(s.foam[{i}], 0.0, 0.0, 0.0)); }
 }
 
 // The invocation's line (a live column's place in live_columns, or a row) and its place in it
@@ -275,9 +296,17 @@ fn rows_first(@builtin(global_invocation_id) id: vec3<u32>) {
     store_twiddled(at.x, at.y, load_points(at.x, at.y));
 }
 
-// Step two along x: row z, k1; write the texels (foam_step).
+// Step two along x: rows z, z + 1 (z even) by k1, k1 + 1 (k1 even): the four lines' texels
+// (foam_step) and, but at a foam lattice time, the level-1 texels they make.
 @compute @workgroup_size(WORKGROUP)
 fn rows_second(@builtin(global_invocation_id) id: vec3<u32>) {
-    let at = line_and_place(id, 16u);
-    store_texels(at.x, at.y, second_step(at.x, at.y));
+    let at = 2u * line_and_place(id, 8u);
+    var sums: LevelOne;
+    sums = store_texels(at.x, at.y, second_step(at.x, at.y), sums, true);
+    sums = store_texels(at.x, at.y + 1u, second_step(at.x, at.y + 1u), sums, false);
+    sums = store_texels(at.x + 1u, at.y, second_step(at.x + 1u, at.y), sums, false);
+    sums = store_texels(at.x + 1u, at.y + 1u, second_step(at.x + 1u, at.y + 1u), sums, false);
+    if (all_fields()) {
+        store_level_one(at.x, at.y, sums);
+    }
 }

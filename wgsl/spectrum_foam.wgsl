@@ -29,6 +29,7 @@ struct SpectrumFoam {
 @group(0) @binding(7) var<uniform> foam: SpectrumFoam;
 @group(0) @binding(8) var<storage, read_write> history: array<u32>;      // per level-0 texel
 @group(0) @binding(9) var foam_texture: texture_storage_2d_array<{{FORMAT}}, write>;
+@group(0) @binding(21) var foam_texture_1: texture_storage_2d_array<{{FORMAT}}, write>;  // mip level 1
 
 // The breaking of a texel, 0..1 in FOAM_ONE units: the cascade's own Jacobian
 // (1 + dDx/dx)(1 + dDz/dz) - (dDx/dz)^2 below the threshold, over the ramp; 0 but on the
@@ -44,8 +45,10 @@ fn advance_history(i: u32, fold_now: u32) {
     history[i] = max(h - min(h, foam.decay_step), fold_now);
 }
 
-// Level-0 texel `texel` of the cascade's foam, history index i.
-fn compose_foam(texel: vec2<u32>, i: u32, fold_now: u32) {
+// Level-0 texel `texel` of the cascade's foam, history index i; returns the coverage stored.
+fn compose_foam(texel: vec2<u32>, i: u32, fold_now: u32) -> f32 {
     let trail = max(f32(history[i]) - foam.decay_now, 0.0);
-    textureStore(foam_texture, texel, of_cascade.cascade, vec4<f32>(max(trail, f32(fold_now)) / FOAM_ONE, 0.0, 0.0, 0.0));
+    let coverage = max(trail, f32(fold_now)) / FOAM_ONE;
+    textureStore(foam_texture, texel, of_cascade.cascade, vec4<f32>(coverage, 0.0, 0.0, 0.0));
+    return coverage;
 }

@@ -46,6 +46,7 @@ from ..spectrum.foam import MAX_STEPS, Foam
 from .spectrum_fft_wgsl import FIRST_RADIX, FOAM_STEPS, WORKGROUP, fft_source
 
 MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side (its @workgroup_size, written from this)
+FIRST_MIP = 2  # the first mip level spectrum_mips.wgsl makes: the row transform writes levels 0 and 1
 UNIFORM_OFFSET_ALIGNMENT = 256
 TEXEL_BYTES = {wgpu.TextureFormat.rgba32float: 16, wgpu.TextureFormat.rgba16float: 8}
 NO_CASCADE = 0xFFFFFFFF  # spectrum_foam.wgsl's SpectrumFoam.cascade when no crest breaks
@@ -62,13 +63,16 @@ STEPS = {
     "columns_second": (True, {5: _UNIFORM, 6: _READ_ONLY, 13: _POINTS_IN, 14: _POINTS_IN, 15: _POINTS_OUT, 16: _POINTS_OUT}),
     "rows_first": (False, {5: _UNIFORM, 17: _POINTS_IN, 18: _POINTS_IN, 11: _POINTS_OUT, 12: _POINTS_OUT}),
     "rows_second": (False, {5: _UNIFORM, 13: _POINTS_IN, 14: _POINTS_IN, 3: "texels", 4: "texels", 7: _UNIFORM,
-                            8: _STORAGE, 9: "texels"}),
-}  # "texels": level 0 of a spectrum texture, a storage texture of SpectrumFFT.format
+                            8: _STORAGE, 9: "texels", 19: "texels", 20: "texels", 21: "texels"}),
+}  # "texels": level 0 or 1 of a spectrum texture, a storage texture of SpectrumFFT.format
 
 
 def per_line(step: str, n: int) -> int:
-    """Invocations a line of transform step ``step`` (a STEPS key): one per n2 in step one, per k1 in step two."""
-    return n // FIRST_RADIX if step.endswith("first") else FIRST_RADIX
+    """Invocations a line of transform step ``step`` (a STEPS key): one per n2 in step one, per k1 in
+    step two along z, and along x one per two k1 of two rows (each writes a texel of mip level 1)."""
+    if step.endswith("first"):
+        return n // FIRST_RADIX
+    return FIRST_RADIX // 4 if step == "rows_second" else FIRST_RADIX
 
 
 def live_blocks(cascade, n: int) -> int:
@@ -235,7 +239,7 @@ class SpectrumFFT:
         n = self.resolution
         for pipeline, groups, layers in mip_chains:
             cpass.set_pipeline(pipeline)
-            for level, group in enumerate(groups, start=1):
+            for level, group in enumerate(groups, start=FIRST_MIP):
                 size = -(-(n >> level) // MIP_WORKGROUP)
                 cpass.set_bind_group(0, group)
                 cpass.dispatch_workgroups(size, size, layers)
@@ -307,8 +311,8 @@ class SpectrumFFT:
         per_cascade["block"]["first"] = np.arange(cascades) * n
         of_cascade = device.create_buffer_with_data(data=per_cascade.tobytes(), usage=wgpu.BufferUsage.UNIFORM)
 
-        def level_zero(texture):
-            return texture.create_view(dimension="2d-array", base_mip_level=0, mip_level_count=1)
+        def level(texture, index: int = 0):
+            return texture.create_view(dimension="2d-array", base_mip_level=index, mip_level_count=1)
 
         def cascade_block(c: int) -> dict:
             return {"binding": 5, "resource": {"buffer": of_cascade, "offset": c * UNIFORM_OFFSET_ALIGNMENT,
@@ -316,10 +320,11 @@ class SpectrumFFT:
 
         resources = {
             0: {"buffer": self.evolve_uniforms, "offset": 0, "size": self._evolve_dtype.itemsize},
-            1: self._modes.create_view(dimension="2d-array"), 3: level_zero(self.displacement),
-            4: level_zero(self.derivatives), 6: {"buffer": self._live_columns}, 7: {"buffer": self.foam_uniforms},
-            8: {"buffer": self._history_buffer}, 9: level_zero(self.foam), 11: stage[0], 12: stage[1], 13: stage[0], 14: stage[1],
-            15: self._along_z[0], 16: self._along_z[1], 17: self._along_z[0], 18: self._along_z[1]}
+            1: self._modes.create_view(dimension="2d-array"), 3: level(self.displacement),
+            4: level(self.derivatives), 6: {"buffer": self._live_columns}, 7: {"buffer": self.foam_uniforms},
+            8: {"buffer": self._history_buffer}, 9: level(self.foam), 11: stage[0], 12: stage[1], 13: stage[0], 14: stage[1],
+            15: self._along_z[0], 16: self._along_z[1], 17: self._along_z[0], 18: self._along_z[1],
+            19: level(self.displacement, 1), 20: level(self.derivatives, 1), 21: level(self.foam, 1)}
         self._step_groups = {step: [device.create_bind_group(layout=self._step_layouts[step], entries=[
             cascade_block(c) if b == 5 else {"binding": b, "resource": resources[b]} for b in bindings])
             for c in range(cascades)] for step, (_, bindings) in STEPS.items()}
@@ -399,4 +404,4 @@ class SpectrumFFT:
             entry for texture, above, this in textures
             for entry in ({"binding": above, "resource": level_view(texture, level - 1)},
                           {"binding": this, "resource": level_view(texture, level)})
-        ]) for level in range(1, self.displacement.mip_level_count)]
+        ]) for level in range(FIRST_MIP, self.displacement.mip_level_count)]
