@@ -40,8 +40,10 @@ class Binding:
         return {"binding": binding, "visibility": visibility, key: dict(items)}
 
 
-def uniform(name: str, struct: str) -> Binding:
-    return Binding(name, f"<uniform> {name}: {struct}", ("buffer", (("type", "uniform"),)))
+def uniform(name: str, struct: str, dynamic_offset: bool = False) -> Binding:
+    """A uniform block; ``dynamic_offset``: bound at an offset given with each set_bind_group."""
+    items = (("type", "uniform"), ("has_dynamic_offset", True)) if dynamic_offset else (("type", "uniform"),)
+    return Binding(name, f"<uniform> {name}: {struct}", ("buffer", items))
 
 
 def storage(name: str, wgsl_type: str, writable: bool = False) -> Binding:
@@ -100,20 +102,30 @@ class Bindings:
         """The WGSL declarations, one line each, for the shader's ``{{BINDINGS}}`` placeholder."""
         return "\n".join(f"@group({self.index}) @binding({i}) var{b.wgsl_var};" for i, b in enumerate(self.items))
 
-    def layout_entries(self) -> list[dict]:
-        return [b.layout_entry(i, self.visibility) for i, b in enumerate(self.items)]
+    def numbered(self, only=None) -> list[tuple[int, Binding]]:
+        """(number, binding) of each binding, or of those named in ``only`` (one entry point of a
+        shader that declares several: its layout holds just what it binds, under the shader's numbers)."""
+        if only is not None:
+            unknown = sorted(set(only) - set(self.names))
+            if unknown:
+                raise KeyError(f"no binding named {', '.join(unknown)} (declared: {', '.join(self.names)})")
+        return [(i, b) for i, b in enumerate(self.items) if only is None or b.name in only]
 
-    def layout(self, device) -> wgpu.GPUBindGroupLayout:
-        return device.create_bind_group_layout(entries=self.layout_entries())
+    def layout_entries(self, only=None) -> list[dict]:
+        return [b.layout_entry(i, self.visibility) for i, b in self.numbered(only)]
 
-    def entries(self, resources: Mapping[str, Any]) -> list[dict]:
-        missing = [name for name in self.names if name not in resources]
+    def layout(self, device, only=None) -> wgpu.GPUBindGroupLayout:
+        return device.create_bind_group_layout(entries=self.layout_entries(only))
+
+    def entries(self, resources: Mapping[str, Any], only=None) -> list[dict]:
+        numbered = self.numbered(only)
+        missing = [b.name for _, b in numbered if b.name not in resources]
         if missing:
             raise KeyError(f"no resource for binding(s) {', '.join(missing)} (have: {', '.join(sorted(resources))})")
-        return [{"binding": i, "resource": _resource(resources[b.name])} for i, b in enumerate(self.items)]
+        return [{"binding": i, "resource": _resource(resources[b.name])} for i, b in numbered]
 
-    def group(self, device, layout, resources: Mapping[str, Any], label: str = "") -> wgpu.GPUBindGroup:
-        return device.create_bind_group(label=label, layout=layout, entries=self.entries(resources))
+    def group(self, device, layout, resources: Mapping[str, Any], label: str = "", only=None) -> wgpu.GPUBindGroup:
+        return device.create_bind_group(label=label, layout=layout, entries=self.entries(resources, only))
 
 
 def _flatten(items):

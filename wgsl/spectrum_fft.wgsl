@@ -75,28 +75,16 @@ fn block_live(i: u32) -> bool {
     return i < live_blocks || i >= 16u - live_blocks;
 }
 
-@group(0) @binding(0) var<uniform> evolve: SpectrumEvolve;
-// The modes, the bits of two Mode vectors a texel pair: texel (2 kz, kx) of layer c holds the
+// The bindings, numbered once (spectrum_fft_wgsl.fft_bindings, which each step's layout comes from):
+// evolve (the time, at a dynamic offset per transformed time), modes, of_cascade, live_columns (kx
+// indices, padded to whole workgroups), the points between the steps, levels 0 and 1 of the
+// displacement and derivatives (spectrum_mips.wgsl makes the further levels), and
+// spectrum_foam.wgsl's (foam, history, foam_texture and its level 1).
+// The modes hold the bits of two Mode vectors a texel pair: texel (2 kz, kx) of layer c holds the
 // amplitudes, (2 kz + 1, kx) the wave (as bits: a frequency index is no float).
-@group(0) @binding(1) var modes: texture_2d_array<u32>;
-@group(0) @binding(5) var<uniform> of_cascade: SpectrumCascade;
-@group(0) @binding(6) var<storage, read> live_columns: array<u32>;  // kx indices, padded to whole workgroups
-// Step one's twiddled results Y[n2][k1] of line y at texel (k1 M + n2, y): (C1, C2) in a, (C3, C4) in b.
-@group(0) @binding(11) var stage_a_out: texture_storage_2d_array<rgba32float, write>;
-@group(0) @binding(12) var stage_b_out: texture_storage_2d_array<rgba32float, write>;
-@group(0) @binding(13) var stage_a: texture_2d_array<f32>;
-@group(0) @binding(14) var stage_b: texture_2d_array<f32>;
-// The spectra transformed along z at texel (kx, z): (C1, C2) in a, (C3, C4) in b.
-@group(0) @binding(15) var along_z_a_out: texture_storage_2d_array<rgba32float, write>;
-@group(0) @binding(16) var along_z_b_out: texture_storage_2d_array<rgba32float, write>;
-@group(0) @binding(17) var along_z_a: texture_2d_array<f32>;
-@group(0) @binding(18) var along_z_b: texture_2d_array<f32>;
-
-// Mip levels 0 and 1 (spectrum_mips.wgsl makes the further levels).
-@group(0) @binding(3) var displacement: texture_storage_2d_array<{{FORMAT}}, write>;
-@group(0) @binding(4) var derivatives: texture_storage_2d_array<{{FORMAT}}, write>;
-@group(0) @binding(19) var displacement_1: texture_storage_2d_array<{{FORMAT}}, write>;
-@group(0) @binding(20) var derivatives_1: texture_storage_2d_array<{{FORMAT}}, write>;
+// stage_*: step one's twiddled results Y[n2][k1] of line y at texel (k1 M + n2, y), (C1, C2) in a,
+// (C3, C4) in b; along_z_*: the spectra transformed along z at texel (kx, z), likewise.
+{{BINDINGS}}
 
 #include "spectrum_foam.wgsl"
 

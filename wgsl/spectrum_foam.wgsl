@@ -26,10 +26,8 @@ struct SpectrumFoam {
     pad2: u32,
 }
 
-@group(0) @binding(7) var<uniform> foam: SpectrumFoam;
-@group(0) @binding(8) var<storage, read_write> history: array<u32>;      // per level-0 texel
-@group(0) @binding(9) var foam_texture: texture_storage_2d_array<{{FORMAT}}, write>;
-@group(0) @binding(21) var foam_texture_1: texture_storage_2d_array<{{FORMAT}}, write>;  // mip level 1
+// Its bindings (declared with spectrum_fft.wgsl's, spectrum_fft_wgsl.fft_bindings): the uniform block
+// `foam`, `history` (a u32 per level-0 texel), `foam_texture` and `foam_texture_1` (levels 0 and 1).
 
 // The breaking of a texel, 0..1 in FOAM_ONE units: the cascade's own Jacobian
 // (1 + dDx/dx)(1 + dDz/dz) - (dDx/dz)^2 below the threshold, over the ramp; 0 but on the

@@ -7,12 +7,9 @@
 // No uniform steers anything (lavapipe compiles a fresh shader whenever one steers a branch):
 // invocations past the level's edge redo its last texel.
 
-@group(0) @binding(0) var displacement_above: texture_2d_array<f32>;
-@group(0) @binding(1) var derivatives_above: texture_2d_array<f32>;
-@group(0) @binding(2) var displacement: texture_storage_2d_array<{{FORMAT}}, write>;
-@group(0) @binding(3) var derivatives: texture_storage_2d_array<{{FORMAT}}, write>;
-@group(0) @binding(4) var foam_above: texture_2d_array<f32>;  // spectrum_foam.wgsl's, when there is foam
-@group(0) @binding(5) var foam: texture_storage_2d_array<{{FORMAT}}, write>;
+// The bindings (spectrum_fft_wgsl.mip_bindings): each texture's level above (`displacement_above`,
+// `derivatives_above`, `foam_above`) and this level (`displacement`, `derivatives`, `foam`).
+{{BINDINGS}}
 
 // The mean of the 2x2 block of `above` under texel `texel`, added in the order
 // tests/test_spectrum.py's level_means checks.

@@ -39,34 +39,17 @@ import math
 import numpy as np
 import wgpu
 
-from ..bindings import COMPUTE
 from ..shaders import load_wgsl, struct_dtype
 from ..spectrum import SpectrumModel
 from ..spectrum.foam import MAX_STEPS, Foam
-from .spectrum_fft_wgsl import FIRST_RADIX, FOAM_STEPS, WORKGROUP, fft_source
+from .spectrum_fft_wgsl import (FIRST_RADIX, FOAM_STEPS, MIP_ENTRIES, STEPS, WORKGROUP, fft_bindings, fft_source,
+                                mip_bindings, mip_entry_bindings)
 
 MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side (its @workgroup_size, written from this)
 FIRST_MIP = 2  # the first mip level spectrum_mips.wgsl makes: the row transform writes levels 0 and 1
 UNIFORM_OFFSET_ALIGNMENT = 256
 TEXEL_BYTES = {wgpu.TextureFormat.rgba32float: 16, wgpu.TextureFormat.rgba16float: 8}
 NO_CASCADE = 0xFFFFFFFF  # spectrum_foam.wgsl's SpectrumFoam.cascade when no crest breaks
-# The transforms' steps in order (spectrum_fft.wgsl's entry points): whether each runs over the live
-# wavenumber columns (else every row), and its bindings. The evolve block is bound at a dynamic
-# offset, one slot per time the pass transforms (the frame's and the foam history's).
-_UNIFORM, _STORAGE, _READ_ONLY = ({"buffer": {"type": t}} for t in ("uniform", "storage", "read-only-storage"))
-_POINTS_IN = {"texture": {"sample_type": "unfilterable-float", "view_dimension": "2d-array"}}
-_POINTS_OUT = {"storage_texture": {"access": "write-only", "format": "rgba32float", "view_dimension": "2d-array"}}
-STEPS = {
-    "columns_first": (True, {0: {"buffer": {"type": "uniform", "has_dynamic_offset": True}},
-                             1: {"texture": {"sample_type": "uint", "view_dimension": "2d-array"}},
-                             5: _UNIFORM, 6: _READ_ONLY, 11: _POINTS_OUT, 12: _POINTS_OUT}),
-    "columns_second": (True, {5: _UNIFORM, 6: _READ_ONLY, 13: _POINTS_IN, 14: _POINTS_IN, 15: _POINTS_OUT, 16: _POINTS_OUT}),
-    "rows_first": (False, {5: _UNIFORM, 17: _POINTS_IN, 18: _POINTS_IN, 11: _POINTS_OUT, 12: _POINTS_OUT}),
-    "rows_second": (False, {5: _UNIFORM, 13: _POINTS_IN, 14: _POINTS_IN, 3: "texels", 4: "texels", 7: _UNIFORM,
-                            8: _STORAGE, 9: "texels", 19: "texels", 20: "texels", 21: "texels"}),
-}  # "texels": level 0 or 1 of a spectrum texture, a storage texture of SpectrumFFT.format
-
-
 def per_line(step: str, n: int) -> int:
     """Invocations a line of transform step ``step`` (a STEPS key): one per n2 in step one, per k1 in
     step two along z, and along x one per two k1 of two rows (each writes a texel of mip level 1)."""
@@ -134,16 +117,17 @@ class SpectrumFFT:
         self.foam_uniforms = device.create_buffer(
             label="spectrum foam", size=struct_dtype("SpectrumFoam", "spectrum_foam.wgsl").itemsize,
             usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
+        self.mip_bindings = mip_bindings(self.format)
         mips = device.create_shader_module(label="spectrum mips", code=load_wgsl(
-            "spectrum_mips.wgsl", {"FORMAT": self.format, "MIP_WORKGROUP": str(MIP_WORKGROUP)}))
+            "spectrum_mips.wgsl", {"BINDINGS": self.mip_bindings.wgsl(), "MIP_WORKGROUP": str(MIP_WORKGROUP)}))
+        self._mip_layouts = {entry: self.mip_bindings.layout(device, mip_entry_bindings(entry)) for entry in MIP_ENTRIES}
         self.mip_pipeline, self.foam_mip_pipeline = (
-            device.create_compute_pipeline(label=f"spectrum {entry}", layout="auto",
-                                           compute={"module": mips, "entry_point": entry})
-            for entry in ("downsample", "downsample_foam"))
-        texels = {"storage_texture": {"access": "write-only", "format": self.format, "view_dimension": "2d-array"}}
-        self._step_layouts = {step: device.create_bind_group_layout(entries=[
-            {"binding": b, "visibility": COMPUTE, **(texels if entry == "texels" else entry)} for b, entry in bindings.items()])
-            for step, (_, bindings) in STEPS.items()}
+            device.create_compute_pipeline(
+                label=f"spectrum {entry}", compute={"module": mips, "entry_point": entry},
+                layout=device.create_pipeline_layout(bind_group_layouts=[self._mip_layouts[entry]]))
+            for entry in MIP_ENTRIES)
+        self.bindings = fft_bindings(self.format)
+        self._step_layouts = {step: self.bindings.layout(device, names) for step, (_, names) in STEPS.items()}
         self._modules: dict[int, object] = {}  # the FFT shader module per N
         # per (N, live blocks): {step: {foam step: pipeline}}
         self._pipelines: dict[tuple[int, int], tuple] = {}
@@ -315,21 +299,24 @@ class SpectrumFFT:
             return texture.create_view(dimension="2d-array", base_mip_level=index, mip_level_count=1)
 
         def cascade_block(c: int) -> dict:
-            return {"binding": 5, "resource": {"buffer": of_cascade, "offset": c * UNIFORM_OFFSET_ALIGNMENT,
-                                               "size": cascade_dtype.itemsize}}
+            return {"buffer": of_cascade, "offset": c * UNIFORM_OFFSET_ALIGNMENT, "size": cascade_dtype.itemsize}
 
         resources = {
-            0: {"buffer": self.evolve_uniforms, "offset": 0, "size": self._evolve_dtype.itemsize},
-            1: self._modes.create_view(dimension="2d-array"), 3: level(self.displacement),
-            4: level(self.derivatives), 6: {"buffer": self._live_columns}, 7: {"buffer": self.foam_uniforms},
-            8: {"buffer": self._history_buffer}, 9: level(self.foam), 11: stage[0], 12: stage[1], 13: stage[0], 14: stage[1],
-            15: self._along_z[0], 16: self._along_z[1], 17: self._along_z[0], 18: self._along_z[1],
-            19: level(self.displacement, 1), 20: level(self.derivatives, 1), 21: level(self.foam, 1)}
-        self._step_groups = {step: [device.create_bind_group(layout=self._step_layouts[step], entries=[
-            cascade_block(c) if b == 5 else {"binding": b, "resource": resources[b]} for b in bindings])
-            for c in range(cascades)] for step, (_, bindings) in STEPS.items()}
-        self._mip_groups = self._make_mip_groups(self.mip_pipeline, [(self.displacement, 0, 2), (self.derivatives, 1, 3)])
-        self._foam_mip_groups = [self._make_mip_groups(self.foam_mip_pipeline, [(self.foam, 4, 5)], layer=c)
+            "evolve": {"buffer": self.evolve_uniforms, "offset": 0, "size": self._evolve_dtype.itemsize},
+            "modes": self._modes.create_view(dimension="2d-array"), "live_columns": self._live_columns,
+            "stage_a_out": stage[0], "stage_b_out": stage[1], "stage_a": stage[0], "stage_b": stage[1],
+            "along_z_a_out": self._along_z[0], "along_z_b_out": self._along_z[1],
+            "along_z_a": self._along_z[0], "along_z_b": self._along_z[1],
+            "displacement": level(self.displacement), "derivatives": level(self.derivatives),
+            "displacement_1": level(self.displacement, 1), "derivatives_1": level(self.derivatives, 1),
+            "foam": self.foam_uniforms, "history": self._history_buffer,
+            "foam_texture": level(self.foam), "foam_texture_1": level(self.foam, 1)}
+        self._step_groups = {step: [self.bindings.group(device, self._step_layouts[step],
+                                                        {**resources, "of_cascade": cascade_block(c)}, only=names)
+                                    for c in range(cascades)] for step, (_, names) in STEPS.items()}
+        self._mip_groups = self._make_mip_groups("downsample", {"displacement": self.displacement,
+                                                                "derivatives": self.derivatives})
+        self._foam_mip_groups = [self._make_mip_groups("downsample_foam", {"foam": self.foam}, layer=c)
                                  for c in range(cascades)]
         self._shape = (n, cascades)
         self._foam_layer = None  # new textures hold 0
@@ -390,18 +377,17 @@ class SpectrumFFT:
             self._pipelines[key] = pipelines
         return self._pipelines[key]
 
-    def _make_mip_groups(self, pipeline, textures: list, layer: int | None = None) -> list:
-        """One bind group of ``pipeline`` per mip level past 0: each of ``textures`` (texture, binding
-        of the level above, binding of this level) as views of one level, sampled and storage, of
-        every layer or only ``layer``."""
-        layout = pipeline.get_bind_group_layout(0)
+    def _make_mip_groups(self, entry: str, textures: dict, layer: int | None = None) -> list:
+        """One bind group of mip entry point ``entry`` per mip level from FIRST_MIP: each of
+        ``textures`` (by its binding's name) as views of one level, the level above sampled and this
+        one as a storage texture, of every layer or only ``layer``."""
         layers = {} if layer is None else {"base_array_layer": layer, "array_layer_count": 1}
 
         def level_view(texture, level: int):
             return texture.create_view(dimension="2d-array", base_mip_level=level, mip_level_count=1, **layers)
 
-        return [self.device.create_bind_group(layout=layout, entries=[
-            entry for texture, above, this in textures
-            for entry in ({"binding": above, "resource": level_view(texture, level - 1)},
-                          {"binding": this, "resource": level_view(texture, level)})
-        ]) for level in range(FIRST_MIP, self.displacement.mip_level_count)]
+        return [self.mip_bindings.group(self.device, self._mip_layouts[entry], {
+            key: view for name, texture in textures.items()
+            for key, view in ((f"{name}_above", level_view(texture, level - 1)), (name, level_view(texture, level)))
+        }, label=f"spectrum {entry} {level}", only=mip_entry_bindings(entry))
+            for level in range(FIRST_MIP, self.displacement.mip_level_count)]

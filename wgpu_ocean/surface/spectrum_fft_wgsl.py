@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 import re
 
+from ..bindings import COMPUTE, Bindings, storage, storage_texture, texture, uniform
 from ..shaders import load_wgsl
 from ..spectrum.cascades import TICKS_PER_LOOP
 
@@ -24,6 +25,56 @@ WORKGROUP = 8
 # a foam lattice time (the Jacobian's terms alone, folded into the history). The WGSL's constants
 # (TEXELS_ONLY, ...) are written from this.
 FOAM_STEPS = {"texels only": 0, "texels and foam": 1, "fold only": 2}
+
+
+def fft_bindings(fmt: str) -> Bindings:
+    """spectrum_fft.wgsl's bindings (spectrum_foam.wgsl's with them), declared and numbered here alone:
+    the WGSL's declarations and each step's layout and bind group come from this. ``fmt``: the
+    spectrum textures' format; the points between steps are rgba32float, read by textureLoad."""
+    def points_in(name):
+        return texture(name, "2d-array", "unfilterable-float")
+
+    def points_out(name):
+        return storage_texture(name, "rgba32float", "2d-array")
+
+    def texels(name):  # one mip level of a spectrum texture
+        return storage_texture(name, fmt, "2d-array")
+
+    return Bindings(
+        uniform("evolve", "SpectrumEvolve", dynamic_offset=True), texture("modes", "2d-array", "uint"),
+        uniform("of_cascade", "SpectrumCascade"), storage("live_columns", "array<u32>"),
+        points_out("stage_a_out"), points_out("stage_b_out"), points_in("stage_a"), points_in("stage_b"),
+        points_out("along_z_a_out"), points_out("along_z_b_out"), points_in("along_z_a"), points_in("along_z_b"),
+        texels("displacement"), texels("derivatives"), texels("displacement_1"), texels("derivatives_1"),
+        uniform("foam", "SpectrumFoam"), storage("history", "array<u32>", writable=True),
+        texels("foam_texture"), texels("foam_texture_1"), visibility=COMPUTE)
+
+
+# The transforms' steps in order (spectrum_fft.wgsl's entry points): whether each runs over the live
+# wavenumber columns (else every row), and what it binds (of fft_bindings).
+STEPS = {
+    "columns_first": (True, ("evolve", "modes", "of_cascade", "live_columns", "stage_a_out", "stage_b_out")),
+    "columns_second": (True, ("of_cascade", "live_columns", "stage_a", "stage_b", "along_z_a_out", "along_z_b_out")),
+    "rows_first": (False, ("of_cascade", "along_z_a", "along_z_b", "stage_a_out", "stage_b_out")),
+    "rows_second": (False, ("of_cascade", "stage_a", "stage_b", "displacement", "derivatives", "displacement_1",
+                            "derivatives_1", "foam", "history", "foam_texture", "foam_texture_1")),
+}
+
+
+# spectrum_mips.wgsl's entry points and the textures each makes a level of.
+MIP_TEXTURES = ("displacement", "derivatives", "foam")
+MIP_ENTRIES = {"downsample": ("displacement", "derivatives"), "downsample_foam": ("foam",)}
+
+
+def mip_bindings(fmt: str) -> Bindings:
+    """spectrum_mips.wgsl's bindings: each texture's level above (read) and its own level (written)."""
+    above = [texture(f"{name}_above", "2d-array", "unfilterable-float") for name in MIP_TEXTURES]
+    return Bindings(*above, *(storage_texture(name, fmt, "2d-array") for name in MIP_TEXTURES), visibility=COMPUTE)
+
+
+def mip_entry_bindings(entry: str) -> tuple[str, ...]:
+    """The bindings (of mip_bindings) the mip entry point ``entry`` binds."""
+    return tuple(name for texture_name in MIP_ENTRIES[entry] for name in (f"{texture_name}_above", texture_name))
 
 
 def foam_step_constants() -> str:
@@ -83,9 +134,10 @@ def expand_unrolled(source: str, constants: dict[str, int]) -> str:
 
 
 def fft_source(n: int, fmt: str) -> str:
+    """spectrum_fft.wgsl for N = ``n`` and spectrum textures of format ``fmt``."""
     layout = fft_layout(n)
     functions = dft_wgsl("dft_16", FIRST_RADIX) + "\n" + dft_wgsl("dft_m", layout["M"])
     source = load_wgsl("spectrum_fft.wgsl", {**{k: str(v) for k, v in layout.items()}, "DFT_FUNCTIONS": functions,
-                                              "FORMAT": fmt, "FOAM_STEP_CONSTANTS": foam_step_constants(),
+                                              "BINDINGS": fft_bindings(fmt).wgsl(), "FOAM_STEP_CONSTANTS": foam_step_constants(),
                                               "TICK_MASK": hex(TICKS_PER_LOOP - 1), "TICKS_PER_LOOP": f"{float(TICKS_PER_LOOP)!r}"})
     return expand_unrolled(source, layout)
