@@ -220,3 +220,53 @@ def test_building_the_frame_touches_no_gpu(gpu, monkeypatch):
     monkeypatch.undo()
     renderer.render(load_scene("breeze"))
     assert renderer.objects.slots and "spectrum_fft" in renderer.stats.passes
+
+
+def test_an_entry_point_binds_a_subset_of_a_declaration_under_its_numbers():
+    """A shader with several entry points (the spectrum FFT's steps) declares its bindings once;
+    each entry point's layout and bind group hold the ones it names, numbered as the WGSL says."""
+    b = Bindings(uniform("evolve", "Evolve", dynamic_offset=True), texture("modes", "2d-array", "uint"),
+                 storage("history", "array<u32>", writable=True), visibility=wgpu.ShaderStage.COMPUTE)
+    assert b.wgsl().splitlines()[1] == "@group(0) @binding(1) var modes: texture_2d_array<u32>;"
+    entries = b.layout_entries(only=("history", "evolve"))
+    assert [e["binding"] for e in entries] == [0, 2]
+    assert entries[0]["buffer"] == {"type": "uniform", "has_dynamic_offset": True}
+    assert entries[1]["visibility"] == wgpu.ShaderStage.COMPUTE
+    history = object()
+    assert b.entries({"history": history}, only=("history",)) == [{"binding": 2, "resource": history}]
+    with pytest.raises(KeyError, match="stage_a"):
+        b.layout_entries(only=("stage_a",))
+
+
+def test_the_spectrum_textures_are_frame_targets_counted_kept_and_stood_in_for(gpu):
+    """The spectrum pass's textures are the registry's (targets.py): built at the sea's size with full
+    mip chains, counted when the pass writes them, kept on a still frame (read as they are, no stand-in),
+    a 2-D array stand-in for a reader whose writer did not run, a texel where the water is another sea."""
+    from wgpu_ocean.params import load_scene
+    from wgpu_ocean.surface.spectrum_fft import TEXTURES
+    from wgpu_ocean.targets import FrameTargets
+
+    renderer = Renderer(SIZE, SIZE, ctx=gpu)
+    registry = renderer.targets
+    storm = load_scene("storm")
+    n, cascades = storm.spectrum.resolution, storm.spectrum.cascades
+    renderer.render(storm)
+    written = {name: registry.writes[name] for name in TEXTURES.values()}
+    fft = renderer.surface_for(storm).fft
+    for key, name in TEXTURES.items():
+        assert registry.extents[name] == (n, n, cascades), name
+        assert registry.textures[name].mip_level_count == n.bit_length(), name
+        assert getattr(fft, key) is registry.textures[name], "the FFT writes the registry's texture"
+    renderer.render(storm)  # the same time: the pass is kept, its textures read as they are
+    assert "spectrum_fft" in renderer.stats.kept and "spectrum_fft" not in renderer.stats.passes
+    assert {name: registry.writes[name] for name in written} == written
+    composite = renderer.pass_named("composite")
+    program = composite.program_for(renderer.surface_for(storm), storm.water.geometry)
+    bound = dict(zip(program.bindings.names, list(program.groups._groups.values())[-1][1]))
+    assert bound["spectrum_displacement_texture"] is registry.views["spectrum_displacement_texture"]
+    renderer.render(apply_overrides(storm, ["time=1.5"]))
+    assert "spectrum_fft" in renderer.stats.passes
+    assert all(registry.writes[name] == count + 1 for name, count in written.items())
+    assert FrameTargets(registry, renderer.writers).read("spectrum_foam_texture") is registry.array_stand_in
+    renderer.render(default_scene())
+    assert all(registry.extents[name] == (1, 1, 1) for name in TEXTURES.values())

@@ -17,7 +17,7 @@ import pytest
 from wgpu_ocean.params import FoamParams, ParamError, SpectrumParams, apply_overrides, default_scene, param_specs
 from wgpu_ocean.spectrum.foam import Foam
 from wgpu_ocean.surface.spectrum_fft import SpectrumFFT, live_blocks
-from wgpu_ocean.surface.spectrum_fft_wgsl import expand_unrolled
+from wgpu_ocean.surface.spectrum_fft_wgsl import STEPS, expand_unrolled, fft_bindings, fft_source
 from wgpu_ocean.spectrum import SpectrumModel, band_edges, jacobian, surface_normals, tick
 from wgpu_ocean.spectrum.cascades import patch_lengths
 from wgpu_ocean.bench import spectrum as spectrum_bench
@@ -439,6 +439,15 @@ def test_every_mip_level_of_every_texture_is_the_mean_of_the_level_above(fft):
             stored = read_level(fft, texture, level).astype(np.float32)
             assert np.array_equal(stored, level_means(above)), f"{texture.label} level {level}"
             above = stored
+
+
+def test_the_transforms_bindings_are_declared_once(fft):
+    # Every @binding line of the FFT's WGSL is fft_bindings', and each step's layout and groups bind
+    # a subset of it (a binding a step names that the WGSL lacks would fail here, not at a dispatch).
+    declared = fft_bindings(fft.format)
+    source = fft_source(64, fft.format)
+    assert [line for line in source.splitlines() if "@binding(" in line] == declared.wgsl().splitlines()
+    assert set(declared.names) == {name for _, names in STEPS.values() for name in names}
 
 
 def test_half_float_fallback_matches_within_its_precision(gpu):

@@ -5,10 +5,12 @@ A :class:`TargetSpec` names a target, its format and usage, and its size class:
 
     "screen"   the viewport
     "local"    ``water.local_scale`` of the viewport (the local reflection and refraction)
-    a function of the frame returning (width, height, layers) (the sky cube: ``sky.cubemap_size``)
+    a function of the frame returning (width, height, layers) (the sky cube: ``sky.cubemap_size``;
+               the spectrum sea's texture arrays, persistent: they hold a surface component's state)
 
 A spec whose format is :data:`COLOR` takes the renderer's colour format (a window's, or the
-offscreen one). A reader of a target whose writer did not run this frame gets a 1x1 stand-in that means "nothing
+offscreen one); a format given as a function of the device is what that device picks (the spectrum's
+rgba32float where it can filter it). ``mip_levels``: the count, or a function of the extent. A reader of a target whose writer did not run this frame gets a 1x1 stand-in that means "nothing
 there" (colour with alpha 0; depth 0, infinitely far in reversed-Z), unless its writer was kept:
 its targets already held this frame's content (renderer.py), so they are read as they are.
 """
@@ -39,7 +41,8 @@ class TargetSpec:
     format: str
     size: str | Callable = "screen"  # "screen", "local", or frame -> (width, height, layers)
     usage: int = SAMPLED
-    view_dimension: str = "2d"  # of the view readers bind ("cube" for the sky)
+    view_dimension: str = "2d"  # of the view readers bind ("cube" for the sky, "2d-array")
+    mip_levels: int | Callable = 1  # or extent -> count
 
     @property
     def readable(self) -> bool:
@@ -50,8 +53,21 @@ class TargetSpec:
     def is_depth(self) -> bool:
         return self.format.startswith("depth")
 
-    def resolved(self, color_format: str) -> "TargetSpec":
-        return dataclasses.replace(self, format=color_format) if self.format == COLOR else self
+    def resolved(self, color_format: str, device=None) -> "TargetSpec":
+        """The spec with its format decided: COLOR the renderer's, a function of the device (given one) its pick."""
+        if self.format == COLOR:
+            return dataclasses.replace(self, format=color_format)
+        if callable(self.format) and device is not None:
+            return dataclasses.replace(self, format=self.format(device))
+        return self
+
+    def mip_count(self, extent: tuple[int, int, int]) -> int:
+        return self.mip_levels(extent) if callable(self.mip_levels) else self.mip_levels
+
+    def create(self, device, extent: tuple[int, int, int]) -> wgpu.GPUTexture:
+        """A texture of this (resolved) spec and ``extent`` (width, height, layers)."""
+        return device.create_texture(label=self.name, size=extent, format=self.format, usage=self.usage,
+                                     mip_level_count=self.mip_count(extent))
 
     def extent(self, width: int, height: int, local_scale: float, frame=None) -> tuple[int, int, int]:
         if self.size == "screen":
@@ -117,7 +133,7 @@ class Targets:
     def __init__(self, ctx, specs, color_format: str):
         self.ctx, self.device = ctx, ctx.device
         self.specs: dict[str, TargetSpec] = {}
-        for spec in (s.resolved(color_format) for s in specs):
+        for spec in (s.resolved(color_format, self.device) for s in specs):
             if self.specs.setdefault(spec.name, spec) != spec:
                 raise ValueError(f"target {spec.name!r} declared twice, differently")
         self.textures: dict[str, wgpu.GPUTexture] = {}
@@ -130,7 +146,8 @@ class Targets:
         self.stand_ins = self._stand_ins()
 
     def _stand_ins(self) -> dict[bool, wgpu.GPUTextureView]:
-        """1x1 "nothing there" for skipped writers, by depth-ness: colour alpha 0, depth 0 (far)."""
+        """1x1 "nothing there" for skipped writers, by depth-ness: colour alpha 0, depth 0 (far); the
+        colour one also as a one-layer array (``array_stand_in``, for targets read as 2-D arrays)."""
         usage = wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.RENDER_ATTACHMENT
         color = self.device.create_texture(label="nothing (colour)", size=(1, 1, 1),
                                            format=wgpu.TextureFormat.rgba8unorm, usage=usage)
@@ -143,6 +160,7 @@ class Targets:
                                       "depth_clear_value": 0.0},
         ).end()
         self.device.queue.submit([encoder.finish()])
+        self.array_stand_in = color.create_view(dimension="2d-array")
         return {False: color.create_view(), True: depth.create_view()}
 
     def check(self, width, height, local_scale: float) -> None:
@@ -159,9 +177,7 @@ class Targets:
         built = {}
         try:
             for name in changed:
-                spec, (w, h, layers) = self.specs[name], wanted[name]
-                built[name] = self.device.create_texture(label=name, size=(w, h, layers), format=spec.format,
-                                                         usage=spec.usage)
+                built[name] = self.specs[name].create(self.device, wanted[name])
         except wgpu.GPUError as error:  # a driver that refuses what check() let through
             reason = " ".join(str(error).split())
             raise ValueError(f"size {width}x{height} is too large for this adapter: {reason}") from None
@@ -175,7 +191,8 @@ class Targets:
                                       for i in range(layers)] if layers > 1 else [self.views[name]]
 
     def stand_in(self, name: str) -> wgpu.GPUTextureView:
-        return self.stand_ins[self.specs[name].is_depth]
+        spec = self.specs[name]
+        return self.array_stand_in if spec.view_dimension == "2d-array" else self.stand_ins[spec.is_depth]
 
 
 class FrameTargets:

@@ -179,7 +179,7 @@ class SpectrumSurface:
         if self._fft is None:
             import wgpu
 
-            self._fft = SpectrumFFT(self.device)
+            self._fft = SpectrumFFT(self.device, own_textures=False)  # the registry's targets (spectrum_pass.py)
             self.buffer = self.device.create_buffer(size=struct_dtype("SpectrumSurface", CHUNK).itemsize,
                                                     usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
         return self._fft
@@ -199,12 +199,10 @@ class SpectrumSurface:
         scene = state.scene
         return Foam.of(scene.foam, state.model) if scene.foam.whitecaps > 0.0 else None
 
-    def pending(self, state: SpectrumState) -> bool:
-        """Whether the textures need an update for this frame (its time, cascades or foam are new)."""
-        return self.fft.pending(state.scene.spectrum, state.t, state.cascade_count, self.foam(state))
-
-    def record(self, encoder, state: SpectrumState, timer=None) -> bool:
-        return self.fft.record(encoder, state.scene.spectrum, state.t, timer, state.cascade_count, self.foam(state))
+    def record(self, encoder, state: SpectrumState, timer=None, textures: dict | None = None) -> bool:
+        """The FFT's update for this frame into ``textures`` (the registry's, by spectrum_fft.TEXTURES key)."""
+        return self.fft.record(encoder, state.scene.spectrum, state.t, timer, state.cascade_count, self.foam(state),
+                               textures)
 
     def upload(self, state: SpectrumState) -> None:
         """The frame's uploads: h0 where a parameter but the choppiness changed, and the uniforms."""

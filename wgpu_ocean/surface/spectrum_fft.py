@@ -40,6 +40,7 @@ import numpy as np
 import wgpu
 
 from ..shaders import load_wgsl, struct_dtype
+from ..targets import TargetSpec
 from ..spectrum import SpectrumModel
 from ..spectrum.foam import MAX_STEPS, Foam
 from .spectrum_fft_wgsl import (FIRST_RADIX, FOAM_STEPS, MIP_ENTRIES, STEPS, WORKGROUP, fft_bindings, fft_source,
@@ -76,6 +77,26 @@ def texture_format(device) -> str:
     return wgpu.TextureFormat.rgba16float
 
 
+def spectrum_extent(frame) -> tuple[int, int, int]:
+    """(N, N, cascades) of the frame's spectrum textures; a texel where the water is another surface."""
+    if frame.surface_model.name != "spectrum":
+        return 1, 1, 1
+    params = frame.scene.spectrum
+    return params.resolution, params.resolution, params.cascades
+
+
+# The spectrum textures as frame targets, by the names the sampling chunk binds them under
+# (spectrum.py's BINDINGS): the renderer's registry (targets.py) builds them, and counts, keys and
+# stands in for them, as for any pass's target; a SpectrumFFT without a renderer (tests, the bench)
+# makes its own from the same specs. Full mip chains; format by the device (texture_format).
+TEXTURES = {"displacement": "spectrum_displacement_texture", "derivatives": "spectrum_derivatives_texture",
+            "foam": "spectrum_foam_texture"}
+TARGETS = tuple(TargetSpec(name, texture_format, spectrum_extent, view_dimension="2d-array",
+                           usage=(wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.STORAGE_BINDING
+                                  | wgpu.TextureUsage.COPY_SRC | wgpu.TextureUsage.COPY_DST),
+                           mip_levels=lambda extent: extent[0].bit_length()) for name in TEXTURES.values())
+
+
 def mode_table(model: SpectrumModel) -> np.ndarray:
     """(cascades, N, N, 8) float32 per mode, [cascade][kx index][kz index] (the first transform runs
     along kz): h0(k), conj(h0(-k)), kx, kz, 1/|k|, frequency index (bits)."""
@@ -101,10 +122,14 @@ class SpectrumFFT:
 
     name = "spectrum_fft"
 
-    def __init__(self, device, fmt: str | None = None):
-        """``fmt`` forces the texture format (rgba32float or rgba16float); None picks by the device."""
+    def __init__(self, device, fmt: str | None = None, own_textures: bool = True):
+        """``fmt`` forces the texture format (rgba32float or rgba16float); None picks by the device.
+        ``own_textures``: make the spectrum textures (TARGETS) itself; False: record() is given them
+        (the renderer's registry's)."""
         self.device = device
         self.format = fmt or texture_format(device)
+        self.own_textures = own_textures
+        self._textures = None  # the textures the bind groups are made for, by TEXTURES key
         self.sampler = device.create_sampler(
             label="spectrum", mag_filter="linear", min_filter="linear", mipmap_filter="linear",
             address_mode_u="repeat", address_mode_v="repeat")
@@ -184,18 +209,20 @@ class SpectrumFFT:
         """What the textures hold after an update to ``t`` (record() does nothing when it is this already)."""
         return (self.model.tick(t), float(params.choppiness), cascades or params.cascades, foam)
 
-    def pending(self, params, t: float, cascades: int | None = None, foam: Foam | None = None) -> bool:
-        """Whether record() would record anything (call update(params) first)."""
-        return self.state(params, t, cascades, foam) != self._recorded_state
-
-    def record(self, encoder, params, t: float, timer=None, cascades: int | None = None, foam: Foam | None = None) -> bool:
+    def record(self, encoder, params, t: float, timer=None, cascades: int | None = None, foam: Foam | None = None,
+               textures: dict | None = None) -> bool:
         """Record the update to time ``t`` into ``encoder``; nothing when the textures already hold it.
 
         ``cascades``: how many of the leading cascades to update (None: all); ``foam``: make the
         whitecaps texture too. Returns whether anything was recorded. ``timer`` (timing.PassTimer)
-        times the compute pass.
+        times the compute pass. ``textures``: the spectrum textures to write, by TEXTURES key
+        (given where the FFT does not own them: the registry's targets).
         """
         self.update(params)
+        if textures is not None:
+            self.use_textures(textures)
+        if self._textures is None:
+            raise ValueError("the spectrum FFT has no textures to write: give record() the registry's (textures=)")
         state = self.state(params, t, cascades, foam)
         if state == self._recorded_state:
             return False
@@ -264,17 +291,9 @@ class SpectrumFFT:
     # -- resources --------------------------------------------------------------------------------
 
     def _build(self, n: int, cascades: int) -> None:
-        """Textures, buffers and bind groups for ``cascades`` patches of ``n`` x ``n``."""
+        """Buffers and the transforms' own textures for ``cascades`` patches of ``n`` x ``n``; the
+        spectrum textures (TARGETS) too where the FFT owns them."""
         device = self.device
-        usage = (wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.STORAGE_BINDING | wgpu.TextureUsage.COPY_SRC
-                 | wgpu.TextureUsage.COPY_DST)
-        self.displacement, self.derivatives, self.foam = (
-            device.create_texture(label=f"spectrum {name}", size=(n, n, cascades), format=self.format,
-                                  mip_level_count=n.bit_length(), usage=usage)
-            for name in ("displacement", "derivatives", "foam"))
-        self.displacement_view = self.displacement.create_view(dimension="2d-array")
-        self.derivatives_view = self.derivatives.create_view(dimension="2d-array")
-        self.foam_view = self.foam.create_view(dimension="2d-array")
         points = cascades * n * n
         storage = wgpu.BufferUsage.STORAGE
         self._modes = device.create_texture(label="spectrum modes", size=(2 * n, n, cascades), format="rgba32uint",
@@ -294,32 +313,52 @@ class SpectrumFFT:
         per_cascade["block"]["cascade"] = np.arange(cascades)
         per_cascade["block"]["first"] = np.arange(cascades) * n
         of_cascade = device.create_buffer_with_data(data=per_cascade.tobytes(), usage=wgpu.BufferUsage.UNIFORM)
-
-        def level(texture, index: int = 0):
-            return texture.create_view(dimension="2d-array", base_mip_level=index, mip_level_count=1)
-
-        def cascade_block(c: int) -> dict:
-            return {"buffer": of_cascade, "offset": c * UNIFORM_OFFSET_ALIGNMENT, "size": cascade_dtype.itemsize}
-
-        resources = {
+        self._cascade_blocks = [{"buffer": of_cascade, "offset": c * UNIFORM_OFFSET_ALIGNMENT, "size": cascade_dtype.itemsize}
+                                for c in range(cascades)]
+        self._resources = {
             "evolve": {"buffer": self.evolve_uniforms, "offset": 0, "size": self._evolve_dtype.itemsize},
             "modes": self._modes.create_view(dimension="2d-array"), "live_columns": self._live_columns,
             "stage_a_out": stage[0], "stage_b_out": stage[1], "stage_a": stage[0], "stage_b": stage[1],
             "along_z_a_out": self._along_z[0], "along_z_b_out": self._along_z[1],
             "along_z_a": self._along_z[0], "along_z_b": self._along_z[1],
-            "displacement": level(self.displacement), "derivatives": level(self.derivatives),
-            "displacement_1": level(self.displacement, 1), "derivatives_1": level(self.derivatives, 1),
-            "foam": self.foam_uniforms, "history": self._history_buffer,
-            "foam_texture": level(self.foam), "foam_texture_1": level(self.foam, 1)}
-        self._step_groups = {step: [self.bindings.group(device, self._step_layouts[step],
-                                                        {**resources, "of_cascade": cascade_block(c)}, only=names)
-                                    for c in range(cascades)] for step, (_, names) in STEPS.items()}
+            "foam": self.foam_uniforms, "history": self._history_buffer}
+        self._shape = (n, cascades)
+        self._textures = None
+        if self.own_textures:
+            extent = (n, n, cascades)
+            self.use_textures({key: dataclasses.replace(spec, format=self.format).create(device, extent)
+                               for key, spec in zip(TEXTURES, TARGETS)})
+
+    def use_textures(self, textures: dict) -> None:
+        """Write ``textures`` (by TEXTURES key, each (N, N, cascades) with a full mip chain) from now
+        on: their views and the bind groups that hold them (made again only for other textures)."""
+        if self._textures is not None and all(self._textures[k] is textures[k] for k in TEXTURES):
+            return
+        n, cascades = self._shape
+        for key, texture in textures.items():
+            if tuple(texture.size) != (n, n, cascades) or texture.mip_level_count != n.bit_length():
+                raise ValueError(f"spectrum {key} texture of {tuple(texture.size)} with {texture.mip_level_count} "
+                                 f"mip levels: the sea needs ({n}, {n}, {cascades}) with {n.bit_length()}")
+        self._textures = dict(textures)
+        self.displacement, self.derivatives, self.foam = (textures[k] for k in TEXTURES)
+        self.displacement_view, self.derivatives_view, self.foam_view = (
+            textures[k].create_view(dimension="2d-array") for k in TEXTURES)
+
+        def level(texture, index: int = 0):
+            return texture.create_view(dimension="2d-array", base_mip_level=index, mip_level_count=1)
+
+        resources = {**self._resources, "displacement": level(self.displacement), "derivatives": level(self.derivatives),
+                     "displacement_1": level(self.displacement, 1), "derivatives_1": level(self.derivatives, 1),
+                     "foam_texture": level(self.foam), "foam_texture_1": level(self.foam, 1)}
+        self._step_groups = {step: [self.bindings.group(self.device, self._step_layouts[step],
+                                                        {**resources, "of_cascade": block}, only=names)
+                                    for block in self._cascade_blocks] for step, (_, names) in STEPS.items()}
         self._mip_groups = self._make_mip_groups("downsample", {"displacement": self.displacement,
                                                                 "derivatives": self.derivatives})
         self._foam_mip_groups = [self._make_mip_groups("downsample_foam", {"foam": self.foam}, layer=c)
                                  for c in range(cascades)]
-        self._shape = (n, cascades)
         self._foam_layer = None  # new textures hold 0
+        self._recorded_state = None
 
     def _clear_foam_layer(self) -> None:
         """Zero every mip level of the foam texture's layer that held the foam (a new sea breaks on another)."""

@@ -1,17 +1,19 @@
 """Spectrum pass: the FFT sea's textures at the frame's time, before anything samples them.
 
-Reads: the frame's spectrum state (``frame.surface`` of the "spectrum" component: its time,
-parameters, the cascades it draws, the foam). Writes: the model's displacement, derivatives and
-foam texture arrays (spectrum_fft.py; they persist between frames and are not screen-sized).
-Runs: when the frame's water is the spectrum sea and what the textures hold is not this frame's
-(its time, spectrum, cascades or foam changed), so a still frame computes nothing. A pass of its
-own: compute work whose result outlives the frame, sampled by both water passes after it. It is
-the spectrum component's (surface/spectrum.py: COMPONENT), which joins it to the frame's passes.
+Reads: the spectrum parameters, the foam settings, the time and the cascades the frame draws.
+Writes: the displacement, derivatives and foam texture arrays (spectrum_fft.TARGETS: frame targets
+of their own size, (N, N, cascades) with full mip chains; they persist between frames and are not
+screen-sized). Runs: when the frame's water is the spectrum sea; kept (nothing recorded, its
+textures read as they are) where what it reads is what its textures were last made from, so a
+still frame, or one where only the camera moved, computes nothing. A pass of its own: compute work
+whose result outlives the frame, sampled by both water passes after it. It is the spectrum
+component's (surface/spectrum.py: COMPONENT), which joins it to the frame's passes.
 """
 
 from __future__ import annotations
 
 from ..passes.base import SCENE_VIEWS, Pass
+from .spectrum_fft import TARGETS, TEXTURES
 
 
 class SpectrumPass(Pass):
@@ -19,10 +21,13 @@ class SpectrumPass(Pass):
     runs = "when the water is the spectrum sea and its time, spectrum, cascades or foam changed (its textures persist)"
     shows = SCENE_VIEWS
     component = "spectrum"  # the surface component whose textures it makes
+    writes = TARGETS
+    reads = ("scene.spectrum", "scene.foam", "scene.time", "frame.surface.cascade_count")
 
     def needed(self, frame) -> bool:
-        return frame.surface_model.name == self.component and frame.surface_model.pending(frame.surface)
+        return frame.surface_model.name == self.component
 
     def record(self, encoder, frame, targets, timer) -> None:
         if frame.surface_model.name == self.component:  # Renderer.always_run records it whatever the water is
-            frame.surface_model.record(encoder, frame.surface, timer)
+            textures = {key: targets.texture(name) for key, name in TEXTURES.items()}
+            frame.surface_model.record(encoder, frame.surface, timer, textures)
