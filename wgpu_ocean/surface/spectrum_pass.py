@@ -18,7 +18,7 @@ from .spectrum_fft import TARGETS, TEXTURES
 
 class SpectrumPass(Pass):
     name = "spectrum_fft"
-    runs = "when the water is the spectrum sea and its time, spectrum, cascades or foam changed (its textures persist)"
+    runs = "when the water is the spectrum sea; kept while its time, spectrum, cascades and foam hold still (its textures persist)"
     shows = SCENE_VIEWS
     component = "spectrum"  # the surface component whose textures it makes
     writes = TARGETS
