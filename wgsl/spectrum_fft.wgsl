@@ -1,7 +1,7 @@
-// The spectrum sea's per-frame update (wgpu_ocean/passes/spectrum_fft.py): evolve the initial
+// The spectrum sea's per-frame update (wgpu_ocean/surface/spectrum_fft.py): evolve the initial
 // spectrum h0 to the frame's time, inverse-FFT it along z (columns_first, columns_second), then
-// along x (rows_first, rows_second), which writes mip level 0 of the displacement and derivatives
-// textures.
+// along x (rows_first, rows_second), which writes mip levels 0 and 1 of the displacement and
+// derivatives textures (and of the foam).
 //
 // Why z first: the second transform runs over every line of the patch, the first only over the
 // lines that hold waves. Going along z first over wavenumber columns (the modes texture is laid

@@ -1,4 +1,4 @@
-// Whitecaps of the spectrum sea (wgpu_ocean/passes/spectrum_fft.py): where the breaking cascade's
+// Whitecaps of the spectrum sea (wgpu_ocean/surface/spectrum_fft.py): where the breaking cascade's
 // crests break (its Jacobian below foam.threshold, see spectrum/foam.py), and the trail they leave,
 // as a pure function of time. The other cascades make no foam.
 // Included by spectrum_fft.wgsl, whose row transform hands each level-0 texel's fields, as it

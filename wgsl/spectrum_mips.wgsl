@@ -1,8 +1,8 @@
 // One mip level of the spectrum textures from the level above: the mean of each 2x2 block, for every
-// cascade. The fields are linear in the spectrum, so a block's mean is the sea with its shortest
+// cascade; from level 2 (spectrum_fft.FIRST_MIP: the row transform writes levels 0 and 1). The fields are linear in the spectrum, so a block's mean is the sea with its shortest
 // waves filtered out: distant water samples a coarser level instead of aliasing.
 // The level above is read as a texture and this level written as a storage texture (views of one
-// level each, wgpu_ocean/passes/spectrum_fft.py): on lavapipe a texel load is several times
+// level each, wgpu_ocean/surface/spectrum_fft.py): on lavapipe a texel load is several times
 // cheaper than a load from a storage buffer (which reads each 32-bit word in a loop over the lanes).
 // No uniform steers anything (lavapipe compiles a fresh shader whenever one steers a branch):
 // invocations past the level's edge redo its last texel.

@@ -9,15 +9,19 @@ texel (i, j) of layer c is the field at x = i L_c / N, z = j L_c / N, repeating 
 wgsl/spectrum_surface.wgsl samples them.
 Runs: when the time, the spectrum, the cascades drawn or the foam changed since the last call: a
 compute pass of the transforms (per cascade, each in two dispatches, STEPS: evolve + FFT along z
-over its wavenumber columns that hold waves, then FFT along x, which writes level 0 of the textures
-as storage textures and, with foam, the frame's foam on the breaking cascade's layer; before that,
-with foam, the same transforms at the foam history's new lattice times, each folded into the
-history (spectrum/foam.py) by the FFT along x itself), then in the same pass the mips (one dispatch
-per level, reading the level above as a texture, writing its own as a storage texture). The WGSL
-is generated for the size (spectrum_fft_wgsl.py). Only the leading cascades the frame draws are updated. The
-initial spectrum h0 is made (on the CPU, float64, by spectrum.SpectrumModel) and uploaded only
-when a parameter other than the choppiness changes; a new size or cascade count also remakes the
-textures.
+over its wavenumber columns that hold waves, then FFT along x, whose second step writes levels 0
+and 1 of the textures as storage textures (an invocation two rows by two outputs: each 2x2 block
+of level 0 summed as the mip pass would) and, with foam, the frame's foam on the breaking
+cascade's layer; before that, with foam, the same transforms at the foam history's new lattice
+times, each folded into the history (spectrum/foam.py) by the FFT along x itself), then in the same
+pass the further mips (one dispatch per level from FIRST_MIP, reading the level above as a
+texture, writing its own as a storage texture). The WGSL is generated for the size, its bindings
+declared once (spectrum_fft_wgsl.py: each step's layout binds its part of them). Only the leading
+cascades the frame draws are updated. The initial spectrum h0 is made (on the CPU, float64, by
+spectrum.SpectrumModel) and uploaded only when a parameter other than the choppiness changes; a
+new size or cascade count also remakes the buffers. The textures are TARGETS: in a renderer the
+registry (targets.py) makes them and record() is given them; alone (tests, the bench) the FFT
+makes its own from the same specs.
 Why a pass of its own: it is compute work whose result outlives the frame (a still frame reuses
 it), and both water passes sample it.
 
