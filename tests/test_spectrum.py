@@ -601,6 +601,13 @@ def test_bench_times_the_update_and_a_still_frame(tmp_path):
     assert update_report["gpu_ms"] is None or update_report["gpu_ms"]["median"] > 0
 
 
+def test_bench_times_the_renderers_pass_with_the_scenes_foam(gpu):
+    scene = apply_overrides(default_scene(), ["water.surface=spectrum", "spectrum.resolution=64", "foam.whitecaps=1"])
+    timed = spectrum_bench.time_pass(gpu, scene, (48, 32), updates=3, warmup=1)
+    assert timed["updates"] == 3 and timed["cpu_ms"]["median"] > 0
+    assert timed["gpu_ms"] is None or timed["gpu_ms"]["median"] > 0
+
+
 def test_bench_sweep_rows(gpu):
     rows = spectrum_bench.sweep(gpu, spectrum(), resolutions=(64, 128), cascade_counts=(1, 2), updates=2)
     assert [(r["resolution"], r["cascades"]) for r in rows] == [(64, 1), (64, 2), (128, 1), (128, 2)]

@@ -7,6 +7,10 @@
   the compute pass's GPU time from timestamp queries, and the CPU time from submit until the GPU is
   done (the submit and the wait included); median, p10, p90;
 - a still frame (the same time again): the compute passes it records (0) and so its GPU time (0);
+- with ``--pass``: the renderer's ``spectrum_fft`` pass alone as a frame of the scene records it
+  (its foam and the cascades its camera shows at ``--size``), over ``--updates`` animated frames:
+  the pass's GPU time and the process's CPU time from submit to done (all of lavapipe's threads;
+  it moves less with other work on the machine than the GPU time does), medians;
 - the process's resident memory before and after the timed updates (lavapipe leaks a compiled
   shader at every dispatch whose control flow reads a uniform: a growth here would show it);
 - with ``--sweep``: each N (64..512) and cascade count (1..4) with the update's median time and
@@ -109,6 +113,36 @@ def time_updates(ctx, params, updates: int = 30, warmup: int = 3, fft: SpectrumF
     }
 
 
+def time_pass(ctx, scene, size, updates: int = 30, warmup: int = 3) -> dict:
+    """The renderer's spectrum_fft pass as a frame of ``scene`` records it (module docstring)."""
+    from ..renderer import Renderer
+    from ..targets import FrameTargets
+
+    renderer = Renderer(*size, ctx=ctx)
+    spectrum_pass = renderer.pass_named(SpectrumFFT.name)
+    timer = PassTimer(ctx, capacity=1)
+    gpu, cpu = [], []
+    for i in range(warmup + updates):
+        frame = renderer.frame(dataclasses.replace(scene, time=scene.time + i * FRAME_DT))
+        renderer.targets.update(renderer.width, renderer.height, renderer.local_scale, frame)
+        frame.surface_model.upload(frame.surface)
+        timer.begin()
+        encoder = ctx.device.create_command_encoder()
+        spectrum_pass.record(encoder, frame, FrameTargets(renderer.targets, renderer.writers), timer)
+        encoder.begin_compute_pass().end()  # lets lavapipe write the end stamp (module docstring)
+        timer.resolve(encoder)
+        start = time.process_time()
+        ctx.device.queue.submit([encoder.finish()])
+        pass_ms = timer.read().get(SpectrumFFT.name)
+        if not timer.enabled:
+            wait_for_gpu(frame.surface_model.fft)
+        if i >= warmup:
+            cpu.append((time.process_time() - start) * 1000.0)
+            gpu.append(pass_ms)
+    return {"size": list(size), "updates": updates, "timing": timer.kind, "cpu_ms": percentiles(cpu),
+            "gpu_ms": percentiles(gpu) if timer.enabled else None}
+
+
 def sample_heights(fft: SpectrumFFT, readback: SpectrumReadback, params, points: np.ndarray, t: float) -> np.ndarray:
     """Heights the water would sample at rest ``points``."""
     encoder = fft.device.create_command_encoder()
@@ -195,6 +229,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--warmup", type=positive_size, default=3, help="untimed updates first")
     parser.add_argument("--sweep", action="store_true", help="also sweep N 64..512 and 1..4 cascades")
     parser.add_argument("--sweep-updates", type=positive_size, default=10, help="timed updates per sweep row")
+    parser.add_argument("--pass", dest="renderer_pass", action="store_true",
+                        help="also time the renderer's spectrum_fft pass as a frame of the scene records it (at --size)")
     parser.add_argument("--image-sweep", action="store_true",
                         help="also render the scene at each N and cascade count: image error and frame time")
     add_size_argument(parser, f"{IMAGE_SIZE[0]}x{IMAGE_SIZE[1]}", "image sweep size in pixels")
@@ -218,6 +254,11 @@ def main(argv: list[str] | None = None) -> int:
               + (f"GPU median {gpu['median']:.2f} ms (p10 {gpu['p10']:.2f}, p90 {gpu['p90']:.2f}), " if gpu else "")
               + f"CPU submit-to-done median {u['cpu_ms']['median']:.2f} ms; still frame: "
               f"{u['still_frame']['compute_passes']} passes, {u['still_frame']['gpu_ms']:.2f} ms GPU")
+        if args.renderer_pass:
+            timed = report["pass"] = time_pass(ctx, scene, args.size, args.updates, args.warmup)
+            print(f"renderer's pass at {args.size[0]}x{args.size[1]}: CPU submit-to-done median "
+                  f"{timed['cpu_ms']['median']:.2f} ms" + (f", GPU median {timed['gpu_ms']['median']:.2f} ms"
+                                                           if timed["gpu_ms"] else ""))
         if args.sweep:
             report["sweep"] = sweep(ctx, params, updates=args.sweep_updates)
         if args.image_sweep:
