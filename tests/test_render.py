@@ -455,3 +455,26 @@ def test_the_entry_point_prints_no_runtime_dir_warnings(tmp_path):
                             env=env, capture_output=True, text=True, timeout=120)
     assert result.returncode == 0 and out.exists(), result.stderr
     assert result.stderr == ""
+
+
+def test_the_frame_sized_targets_have_a_budget_too(monkeypatch):
+    """The sky cube and the spectrum's texture arrays (sized by the scene, not the screen): each
+    against what a texture may hold, all of them against host memory on a CPU adapter; nothing is
+    allocated."""
+    from types import SimpleNamespace
+
+    from wgpu_ocean import targets
+    from wgpu_ocean.surface.spectrum_fft import TARGETS
+
+    spec = TARGETS[0].resolved("rgba8unorm", SimpleNamespace(features={"float32-filterable"}))
+    specs, extents = {spec.name: spec}, {spec.name: (512, 512, 4)}
+    # 512^2 + 256^2 + 128^2 + 64^2 (seven levels padded to 64) texels, 4 layers of 16 bytes.
+    size = (512**2 + 256**2 + 128**2 + 7 * 64**2) * 4 * 16
+    assert targets.texture_bytes(spec, extents[spec.name]) == size
+    monkeypatch.setattr(targets, "available_host_memory", lambda: size)
+    targets.check_frame_sized(fake_context("CPU"), specs, extents)
+    with pytest.raises(ValueError, match=r"over the 1,048,576 a texture may have"):
+        targets.check_frame_sized(fake_context("CPU", max_buffer=2**20), specs, extents)
+    monkeypatch.setattr(targets, "available_host_memory", lambda: size - 1)
+    with pytest.raises(ValueError, match="spectrum_displacement_texture need 0.02 GiB of memory"):
+        targets.check_frame_sized(fake_context("CPU"), specs, extents)

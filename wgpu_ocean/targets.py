@@ -10,7 +10,9 @@ A :class:`TargetSpec` names a target, its format and usage, and its size class:
 
 A spec whose format is :data:`COLOR` takes the renderer's colour format (a window's, or the
 offscreen one); a format given as a function of the device is what that device picks (the spectrum's
-rgba32float where it can filter it). ``mip_levels``: the count, or a function of the extent. A reader of a target whose writer did not run this frame gets a 1x1 stand-in that means "nothing
+rgba32float where it can filter it). ``mip_levels``: the count, or a function of the extent.
+Budgets: the screen and local targets are checked before any is built (check_budget), those sized
+by the frame whenever one of them changes (check_frame_sized), mip chains included. A reader of a target whose writer did not run this frame gets a 1x1 stand-in that means "nothing
 there" (colour with alpha 0; depth 0, infinitely far in reversed-Z), unless its writer was kept:
 its targets already held this frame's content (renderer.py), so they are read as they are.
 """
@@ -81,6 +83,14 @@ def _padded(n: int) -> int:
     return -(-n // TILE) * TILE
 
 
+def texture_bytes(spec: TargetSpec, extent: tuple[int, int, int]) -> int:
+    """The estimated bytes of a texture of ``spec`` (resolved) at ``extent``: every mip level, each
+    with both sides padded to TILE."""
+    w, h, layers = extent
+    texels = sum(_padded(max(1, w >> level)) * _padded(max(1, h >> level)) for level in range(spec.mip_count(extent)))
+    return texels * layers * TEXEL_BYTES[spec.format]
+
+
 def available_host_memory() -> int | None:
     """Bytes of memory the system can still give (Linux MemAvailable), or None where unknown."""
     try:
@@ -108,10 +118,7 @@ def check_budget(ctx, specs, width, height, local_scale: float) -> None:
         if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= side:
             raise ValueError(f"{name} = {value!r} is not allowed: an integer 1..{side} pixels")
     sized = {s.name: s for s in specs if s.size in ("screen", "local")}
-    sizes = {}
-    for name, spec in sized.items():
-        w, h, layers = spec.extent(width, height, local_scale)
-        sizes[name] = _padded(w) * _padded(h) * layers * TEXEL_BYTES[spec.format]
+    sizes = {name: texture_bytes(spec, spec.extent(width, height, local_scale)) for name, spec in sized.items()}
     per_texture = limits["max-buffer-size"]
     name, largest = max(sizes.items(), key=lambda item: item[1])
     if largest > per_texture:
@@ -125,6 +132,22 @@ def check_budget(ctx, specs, width, height, local_scale: float) -> None:
     if available is not None and needed > available:
         raise ValueError(f"size {width}x{height} is too large for this adapter: its targets need "
                          f"{needed / GIB:.2f} GiB of memory, and {available / GIB:.2f} GiB is available")
+
+
+def check_frame_sized(ctx, specs: dict, extents: dict) -> None:
+    """ValueError (one line) unless each target sized by the frame (the sky cube, the spectrum's
+    arrays), at ``extents`` (by name), fits what a texture may hold and, on a CPU adapter, all of
+    them the memory the system has available (check_budget covers the screen-sized ones)."""
+    sizes = {name: texture_bytes(specs[name], extent) for name, extent in extents.items()}
+    per_texture = ctx.device.limits["max-buffer-size"]
+    for name, size in sizes.items():
+        if size > per_texture:
+            raise ValueError(f"target {name} of {extents[name]} ({specs[name].format}) would take {size:,} bytes, "
+                             f"over the {per_texture:,} a texture may have on this adapter")
+    available = available_host_memory() if ctx.adapter.info["adapter_type"] == "CPU" else None
+    if available is not None and sum(sizes.values()) > available:
+        raise ValueError(f"targets {', '.join(sizes)} need {sum(sizes.values()) / GIB:.2f} GiB of memory, "
+                         f"and {available / GIB:.2f} GiB is available")
 
 
 class Targets:
@@ -174,6 +197,9 @@ class Targets:
         changed = {name for name, extent in wanted.items() if self.extents.get(name) != extent}
         if changed & {n for n, s in self.specs.items() if s.size in ("screen", "local")}:
             self.check(width, height, local_scale)
+        frame_sized = {name: wanted[name] for name in wanted if callable(self.specs[name].size)}
+        if changed & set(frame_sized):
+            check_frame_sized(self.ctx, self.specs, frame_sized)
         built = {}
         try:
             for name in changed:

@@ -1,6 +1,7 @@
 """The spectrum FFT's WGSL, written for one size: spectrum_fft.wgsl with its sizes, its DFTs as
 straight-line code and its unrolled lines filled in, and the constants both sides share written
-from the Python side.
+from the Python side; its bindings and the mip pass's, declared once here (fft_bindings,
+mip_bindings: the WGSL declarations and every step's layout and bind group come from them).
 
 Why generated: lavapipe compiles a fresh shader at every dispatch whose loops or branches read a
 uniform, and runs loops and indexed private arrays slowly, so every size is a constant and the
