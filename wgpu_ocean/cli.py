@@ -241,5 +241,19 @@ def main(argv: list[str] | None = None) -> int:
             signal.signal(signum, handler)
 
 
+def program(argv: list[str] | None = None) -> None:
+    """``main`` as the program (the ``wgpu-ocean`` command, ``python -m wgpu_ocean``): exits with its
+    status. An interrupted command ends the process at once with 130: CPython kills itself with
+    SIGINT at exit (status -2, not 130) once an interrupt has passed out of any code it ran from C
+    during the run, which makes the status depend on where the Ctrl-C landed (measured: 2 of 6
+    Ctrl-Cs 0.1 s into an animation's first frame); what the command writes is closed by then."""
+    status = main(argv)
+    if status == EXIT_INTERRUPTED:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(status)
+    sys.exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    program()
