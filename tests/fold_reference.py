@@ -4,7 +4,7 @@ under several sheets, so that reference.first_crossing (which follows one sheet 
 position under the ray) has no single answer.
 
 The sea is the FFT's own float64 grid sampled bilinearly at full detail, as the GPU samples its
-textures at mip 0 (the exact Fourier sum is 3.5 ms a point, far too slow for dense rays). A ray's
+textures at mip 0, the bound waves added to the sums as the chunk adds them (the exact Fourier sum is 3.5 ms a point, far too slow for dense rays). A ray's
 crossings all lie on one curve in rest space: the rest positions whose displaced points lie in the
 ray's vertical plane. The curve is walked at a quarter of the finest cascade's texel in the rest
 coordinate along the ray, never inverting the Jacobian (so a fold is walked through, its sheets in
@@ -31,6 +31,7 @@ class GridSea:
     def __init__(self, state):
         model = state.model
         self.grids = model.grid_fields(state.t)
+        self.bound = model.bound_waves()
         self.lengths = np.array([c.length for c in model.cascades])
         self.n = model.params.resolution
         self.origin = np.asarray(state.origin, dtype=np.float64)[[0, 2]]
@@ -50,7 +51,7 @@ class GridSea:
             fx, fz = f[:, 0:1], f[:, 1:2]
             out += ((grid[i[:, 1], i[:, 0]] * (1 - fx) + grid[i[:, 1], i1[:, 0]] * fx) * (1 - fz)
                     + (grid[i1[:, 1], i[:, 0]] * (1 - fx) + grid[i1[:, 1], i1[:, 0]] * fx) * fz)
-        return out
+        return self.bound.add_to(out)
 
 
 

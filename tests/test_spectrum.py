@@ -75,7 +75,8 @@ def block_means(fields: np.ndarray, level: int) -> np.ndarray:
 
 
 def bilinear(model, grids, xz, level: int = 0) -> np.ndarray:
-    """Sum over cascades of the bilinear interpolation of level-``level`` grids (cascades, s, s, 8) at rest positions."""
+    """Sum over cascades of the bilinear interpolation of level-``level`` grids (cascades, s, s, 8) at
+    rest positions, the bound waves added as the chunk adds them."""
     out = np.zeros((len(xz), grids.shape[-1]))
     for c in model.cascades:
         size = grids.shape[1]
@@ -91,7 +92,7 @@ def bilinear(model, grids, xz, level: int = 0) -> np.ndarray:
 
         wx, wz = f[:, 0:1], f[:, 1:2]
         out += at(0, 0) * (1 - wx) * (1 - wz) + at(1, 0) * wx * (1 - wz) + at(0, 1) * (1 - wx) * wz + at(1, 1) * wx * wz
-    return out
+    return model.bound_waves().add_to(out)
 
 
 # -- physics -----------------------------------------------------------------------------------
@@ -238,7 +239,7 @@ def test_point_sums_match_the_grid_and_invert_the_displacement():
     for cascade in model.cascades:  # a texel of one cascade is not a texel of the others: one at a time
         alone = SpectrumModel(spectrum())
         alone.cascades = [cascade]
-        exact = alone.fields_at(texels * cascade.texel, t)
+        exact = alone.linear_fields_at(texels * cascade.texel, t)
         assert np.allclose(exact, grid[cascade.index, texels[:, 1], texels[:, 0]], atol=1e-9)
     rest = np.array([[1.0, 2.0], [-40.0, 17.5]])
     d = model.displacement_at(rest, t)
@@ -251,13 +252,14 @@ def test_point_sums_match_the_grid_and_invert_the_displacement():
 def test_bounds_hold_over_the_loop():
     model = SpectrumModel(spectrum(resolution=128, choppiness=1.5))
     vertical, horizontal = model.bounds()
+    bound = model.bound_waves()
     for t in np.linspace(0.0, model.params.loop_period, 13):
-        f = model.grid_fields(t).sum(axis=0)
+        f = bound.add_to(model.grid_fields(t).sum(axis=0).reshape(-1, 8))
         assert np.abs(f[..., 1]).max() <= vertical
         assert np.hypot(f[..., 0], f[..., 2]).max() <= horizontal
     assert vertical < 3.0 * model.significant_wave_height(), "the bound is useful, not only safe"
-    one = single_component(spectrum(cascades=1, choppiness=1.0), 2, 0, amplitude=0.3)
-    assert one.bounds() == pytest.approx((0.3, 0.3)), "a single wave's bound is its amplitude"
+    one = single_component(spectrum(cascades=1, choppiness=1.0, bound_waves=0.0), 2, 0, amplitude=0.3)
+    assert one.bounds() == pytest.approx((0.3, 0.3)), "a single linear wave's bound is its amplitude"
 
 
 def test_time_ticks_repeat_with_the_loop():
@@ -569,7 +571,8 @@ def test_sampling_chunk_filters_by_footprint(fft):
     expected = bilinear(fft.model, level_one, points, level=1)
     assert np.abs(sampled["displacement"] - expected[:, :3]).max() <= filter_tolerance([level_one[0, ..., :3]])
     far = readback.sample(points, 1e4)  # a pixel larger than the patch: the mean of a zero-mean sea
-    assert np.abs(far["displacement"]).max() < 1e-5
+    level = fft.model.bound_waves().mean_level
+    assert np.abs(far["displacement"] - [0.0, level, 0.0]).max() < 1e-5
     assert np.allclose(far["normal"], [0.0, 1.0, 0.0], atol=1e-5) and np.allclose(far["jacobian"], 1.0, atol=1e-5)
 
 

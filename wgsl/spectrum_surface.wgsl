@@ -9,6 +9,12 @@
 //
 // Filtering: each cascade is sampled at the mip level whose texels match the pixel's footprint,
 // so waves shorter than a pixel average out instead of aliasing; footprint 0 is full detail.
+//
+// The textures hold the linear sea; the height and its slopes gain the second-order bound waves
+// (spectrum/bound.py) from the summed fields, with no texture of their own: the choppy
+// displacement D is the height's quadrature field, so the term is
+// (k / 2)(h^2 + q |D|^2) + level and its gradient k (h grad h + q J_D^T D), exact from the same
+// samples (q = (2 lambda - 1) / lambda^2; k = 0: a linear sea).
 
 // The cascades drawn: the leading ones whose waves a pixel can show at this camera (the others
 // are not updated either, see spectrum/visibility.py).
@@ -16,6 +22,7 @@ override spectrum_cascades: u32;
 
 struct SpectrumSurface {
     cascades: array<vec4<f32>, 4>,  // per cascade: 1 / patch side, uv offset of the origin (2), texels per m
+    bound: vec4<f32>,  // the bound waves: coefficient k (rad/m), quadrature weight q, mean level (m), 0
 }
 
 fn spectrum_uv(cascade: u32, xz: vec2<f32>) -> vec2<f32> {
@@ -28,13 +35,19 @@ fn spectrum_lod(cascade: u32, footprint: f32) -> f32 {
     return log2(max(footprint * spectrum.cascades[cascade].w, 1e-6));
 }
 
+// The bound waves' height over the linear displacement d = (dx, h, dz).
+fn spectrum_bound_height(d: vec3<f32>) -> f32 {
+    let b = spectrum.bound;
+    return 0.5 * b.x * (d.y * d.y + b.y * dot(d.xz, d.xz)) + b.z;
+}
+
 // Displacement (dx, height, dz) of rest position xz, filtered for a pixel of `footprint` units.
 fn spectrum_displacement_filtered(xz: vec2<f32>, footprint: f32) -> vec3<f32> {
     var d = vec3<f32>(0.0);
     for (var i = 0u; i < spectrum_cascades; i++) {
         d += textureSampleLevel(spectrum_displacement_texture, spectrum_sampler, spectrum_uv(i, xz), i, spectrum_lod(i, footprint)).xyz;
     }
-    return d;
+    return vec3<f32>(d.x, d.y + spectrum_bound_height(d), d.z);
 }
 
 // Displacement (dx, height, dz) of rest position xz at full detail: the surface point is
@@ -49,16 +62,23 @@ struct SpectrumDerivatives {
     dxdz: f32,
 }
 
+// The slopes include the bound waves' (the displacement samples the cross term needs give the rest).
 fn spectrum_derivatives(xz: vec2<f32>, footprint: f32) -> SpectrumDerivatives {
     var d = vec4<f32>(0.0);
-    var cross_term = 0.0;
+    var displacement = vec4<f32>(0.0);
     for (var i = 0u; i < spectrum_cascades; i++) {
         let uv = spectrum_uv(i, xz);
         let lod = spectrum_lod(i, footprint);
         d += textureSampleLevel(spectrum_derivatives_texture, spectrum_sampler, uv, i, lod);
-        cross_term += textureSampleLevel(spectrum_displacement_texture, spectrum_sampler, uv, i, lod).w;
+        displacement += textureSampleLevel(spectrum_displacement_texture, spectrum_sampler, uv, i, lod);
     }
-    return SpectrumDerivatives(d, cross_term);
+    let b = spectrum.bound;
+    let h = displacement.y;
+    let shift = displacement.xz;
+    // J_D^T D with J_D = (dDx/dx, dDx/dz; dDz/dx, dDz/dz).
+    let jd = vec2<f32>(d.z * shift.x + displacement.w * shift.y, displacement.w * shift.x + d.w * shift.y);
+    let bound_slope = b.x * (h * d.xy + b.y * jd);
+    return SpectrumDerivatives(vec4<f32>(d.xy + bound_slope, d.zw), displacement.w);
 }
 
 // The tangents d(position)/dx = (1 + dDx/dx, dh/dx, dDz/dx) and d(position)/dz = (dDx/dz, dh/dz, 1 + dDz/dz).

@@ -150,6 +150,9 @@ class SpectrumParams:
                                 "75 long-travelled)", 1.0, 200.0)
     depth: float = param(1000.0, "water depth in m: finite-depth dispersion and the TMA depth factor", 0.1, 1e4)
     choppiness: float = param(1.0, "lambda: horizontal displacement scale (0: heights only; crests fold past about 1)", 0.0, 3.0)
+    bound_waves: float = param(1.0, "second-order bound waves (Tayfun 1980): 1 gives the crest-trough asymmetry "
+                               "(skewness) of Fedele & Tayfun 2009 for the sea's steepness and bandwidth; 0 a linear "
+                               "sea; the choppy displacement is its quadrature field, so choppiness 0 stays linear", 0.0, 2.0)
     cascades: int = param(4, "number of FFT cascades (patches), each band-limited to its own wavenumber annulus", 1, 4)
     patch_lengths: tuple[float, float, float, float] = param(
         (0.0, 0.0, 0.0, 0.0), "side in m of each cascade's square patch, the first `cascades` decreasing, each at "

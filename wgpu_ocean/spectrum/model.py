@@ -9,6 +9,8 @@ takes a time and evaluates the sea from them in float64:
   between texels too; ``height_at`` and ``normal_at`` take world positions, whose rest points
   they find by fixed-point iteration (exact where the surface does not fold over);
 - ``bounds()``: how far the surface reaches vertically and sideways.
+The points' fields hold the second-order bound waves (bound.py) on the height and its slopes;
+the grid's are the linear fields the FFT makes (the chunk adds the term where it samples them).
 Displacement convention: D = sum i (k / |k|) h(k) e^{i k.x}, the surface point of rest position
 x is x + lambda D(x); crests pull points in (dDx/dx < 0 there), as Gerstner waves do.
 """
@@ -23,6 +25,7 @@ import math
 import numpy as np
 
 from ..params import SpectrumParams
+from .bound import BoundWaves
 from .cascades import Cascade, make_cascades, phase, tick
 from .physics import SeaState
 
@@ -113,11 +116,12 @@ class SpectrumModel:
     def tick(self, t: float) -> int:
         return tick(t, self.params.loop_period)
 
-    def view(self, cascades: int, choppiness: float) -> "SpectrumModel":
-        """The same sea limited to its first ``cascades``, at ``choppiness``: the cascades (and their
-        initial spectra) are shared, not copied."""
+    def view(self, cascades: int, choppiness: float, bound_waves: float | None = None) -> "SpectrumModel":
+        """The same sea limited to its first ``cascades``, at ``choppiness`` (and ``bound_waves``,
+        None: this sea's): the cascades (and their initial spectra) are shared, not copied."""
         view = copy.copy(self)
-        view.params = dataclasses.replace(self.params, choppiness=choppiness)
+        bound = self.params.bound_waves if bound_waves is None else bound_waves
+        view.params = dataclasses.replace(self.params, choppiness=choppiness, bound_waves=bound)
         view.cascades = self.cascades[:cascades]
         return view
 
@@ -146,7 +150,12 @@ class SpectrumModel:
     # -- points: the exact Fourier sum -------------------------------------------------------------
 
     def fields_at(self, xz, t: float) -> np.ndarray:
-        """(M, 8) float64 fields at rest positions ``xz`` (M, 2), summed over cascades."""
+        """(M, 8) float64 fields at rest positions ``xz`` (M, 2), summed over cascades, the bound
+        waves on the height and slopes."""
+        return self.bound_waves().add_to(self.linear_fields_at(xz, t))
+
+    def linear_fields_at(self, xz, t: float) -> np.ndarray:
+        """(M, 8) the linear sea's fields at rest positions ``xz`` (M, 2): the grid's between texels."""
         xz = np.atleast_2d(np.asarray(xz, dtype=np.float64))
         ticks = self.tick(t)
         out = np.zeros((len(xz), len(FIELDS)))
@@ -156,6 +165,9 @@ class SpectrumModel:
                 sums = np.einsum("pm,mf->pf", waves, spectra) if len(waves) <= FEW_POINTS else waves @ spectra
                 out[start:start + POINT_BLOCK] += sums.real
         return out
+
+    def bound_waves(self) -> BoundWaves:
+        return BoundWaves.of(self)
 
     def live_modes(self) -> list[LiveModes]:
         return self.per_cascade("live modes", LiveModes.of)
@@ -204,20 +216,35 @@ class SpectrumModel:
         amplitudes: the first holds always but is far too wide for a broad spectrum; the second is
         what a Gaussian sea does not exceed in practice (tests check the fields over a loop).
         """
+        vertical = self._linear_vertical()
+        bound, _ = self._bound_reach(vertical)
+        return vertical + bound, self.params.choppiness * vertical
+
+    def _linear_vertical(self) -> float:
         strict = sum(self.per_cascade("amplitude", lambda c: float(np.sum(np.abs(c.h0) + np.abs(c.h0_mirror)))))
-        variance = sum(self.cascade_variances())
-        vertical = min(strict, STATISTICAL_REACH * math.sqrt(variance))
-        return vertical, self.params.choppiness * vertical
+        return min(strict, STATISTICAL_REACH * math.sqrt(sum(self.cascade_variances())))
+
+    def _bound_reach(self, vertical: float) -> tuple[float, float]:
+        """(height, slope) reach of the bound waves, on the linear sea's ``vertical`` reach."""
+        variance, slope_variance = sum(self.cascade_variances()), self._slope_variance()
+        return self.bound_waves().reach(vertical, STATISTICAL_REACH * math.sqrt(slope_variance), math.sqrt(variance),
+                                        math.sqrt(slope_variance))
 
     def cascade_variances(self) -> list[float]:
         """Each cascade's realised height variance (m^2): the sum of its modes' powers."""
         return self.per_cascade("power", lambda c: float(np.sum(mode_power(c))))
 
+    def _slope_variance(self) -> float:
+        return sum(self.per_cascade("gradient", lambda c: float(np.sum((c.kx ** 2 + c.kz ** 2) * mode_power(c)))))
+
     def gradient_reach(self) -> float:
-        """STATISTICAL_REACH standard deviations of |grad h|: the bound of the height's slope along
-        any direction; lambda times it bounds the sideways shift's gradient |dD/dx|."""
-        variance = sum(self.per_cascade("gradient", lambda c: float(np.sum((c.kx ** 2 + c.kz ** 2) * mode_power(c)))))
-        return STATISTICAL_REACH * math.sqrt(variance)
+        """STATISTICAL_REACH standard deviations of |grad h|: the bound of the linear height's slope
+        along any direction; lambda times it bounds the sideways shift's gradient |dD/dx|."""
+        return STATISTICAL_REACH * math.sqrt(self._slope_variance())
+
+    def height_slope_reach(self) -> float:
+        """The bound of the drawn height's slope: the linear sea's and the bound waves'."""
+        return self.gradient_reach() + self._bound_reach(self._linear_vertical())[1]
 
 
 def mode_power(cascade: Cascade) -> np.ndarray:
@@ -246,5 +273,5 @@ def _shared_model(h0_fields: tuple) -> SpectrumModel:
 def model_for(params) -> SpectrumModel:
     """The sea of ``params`` for float64 queries without a GPU (wgpu_ocean.waves, surface.twin): the
     initial spectra made once per parameter set (the last few kept), viewed at its choppiness."""
-    h0_fields = dataclasses.astuple(dataclasses.replace(params, choppiness=0.0))
-    return _shared_model(h0_fields).view(params.cascades, params.choppiness)
+    h0_fields = dataclasses.astuple(dataclasses.replace(params, choppiness=0.0, bound_waves=0.0))
+    return _shared_model(h0_fields).view(params.cascades, params.choppiness, params.bound_waves)

@@ -41,13 +41,15 @@ def surface_uniforms(model: SpectrumModel, origin_xz=(0.0, 0.0)) -> np.ndarray:
     """The SpectrumSurface block of ``model``'s cascades for camera-relative positions around world ``origin_xz``.
 
     Per cascade (1 / L, uv offset, texels per m); the offset is the origin modulo the patch,
-    reduced in float64, plus half a texel (texel centres sit at (i + 0.5) / N).
+    reduced in float64, plus half a texel (texel centres sit at (i + 0.5) / N); and the bound
+    waves' term (spectrum/bound.py).
     """
     block = np.zeros((), dtype=struct_dtype("SpectrumSurface", CHUNK))
     n = model.params.resolution
     for c in model.cascades:
         offset = [math.fmod(o, c.length) / c.length + 0.5 / n for o in origin_xz]
         block["cascades"][c.index] = (1.0 / c.length, offset[0], offset[1], n / c.length)
+    block["bound"] = model.bound_waves().uniform()
     return block
 
 
@@ -66,8 +68,8 @@ class SpectrumState:
         self.cascade_count = len(model.cascades)
         self.vertical, self.horizontal = model.bounds()
         self.height_range = (-self.vertical, self.vertical)
-        self.height_slope = model.gradient_reach()
-        self.horizontal_gain = model.params.choppiness * self.height_slope
+        self.height_slope = model.height_slope_reach()
+        self.horizontal_gain = model.params.choppiness * model.gradient_reach()
 
     def _world(self, rest_xz) -> np.ndarray:
         return np.atleast_2d(np.asarray(rest_xz, dtype=np.float64)) + self.origin[[0, 2]]
