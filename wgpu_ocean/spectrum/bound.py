@@ -79,15 +79,19 @@ class BoundWaves:
         f[:, 5] += k * (h * fields[:, 5] + (fields[:, 3] * dx + fields[:, 7] * dz) * q)
         return f
 
-    def reach(self, vertical: float, slope: float, height_sigma: float, slope_sigma: float) -> tuple[float, float]:
-        """(height, slope) reach of the term from the linear sea's reaches and standard deviations:
-        |term| <= k / 2 (eta^2 + |2 lambda - 1| etahat^2) + |level|, |grad term| <= k (|eta grad eta|
-        + |2 lambda - 1| |J_D D| / lambda^2), each product of an eta-sized and a slope-sized Gaussian
-        within PRODUCT_REACH of their standard deviations' product."""
-        weight = 1.0 + abs(2.0 * self.choppiness - 1.0)
-        height = 0.5 * self.coefficient * weight * vertical * vertical + abs(self.mean_level)
-        return height, self.coefficient * weight * min(vertical * slope, PRODUCT_REACH * height_sigma * slope_sigma)
-
+    def reach(self, vertical: float, slope: float, height_sigma: float, slope_sigma: float) -> tuple[float, float, float]:
+        """(below, above, slope): how far the term moves the height down and up, and tilts it, from the
+        linear sea's reaches and standard deviations. The term is (k / 2)(eta^2 + (2 lambda - 1)
+        etahat^2) + level with eta^2 + etahat^2 <= vertical^2, so at lambda >= 1/2 it only raises
+        the surface; |grad term| <= k (|eta grad eta| + |2 lambda - 1| |J_D D| / lambda^2), each a
+        product of an eta-sized and a slope-sized Gaussian, within PRODUCT_REACH of their
+        standard deviations' product (and of the reaches' product)."""
+        quadrature = 2.0 * self.choppiness - 1.0
+        square = 0.5 * self.coefficient * vertical * vertical
+        level = abs(self.mean_level)
+        products = min(vertical * slope, PRODUCT_REACH * height_sigma * slope_sigma)
+        return (square * max(-quadrature, 0.0) + level, square * max(quadrature, 1.0) + level,
+                self.coefficient * (1.0 + abs(quadrature)) * products)
 
 def _bound_waves(model) -> BoundWaves:
     params = model.params

@@ -214,18 +214,24 @@ class SpectrumModel:
         Per field the lesser of the strict bound (the sum of every mode's |h0(k)| + |h0(-k)|, times
         lambda sideways, as |k / |k|| = 1) and STATISTICAL_REACH standard deviations of the realised
         amplitudes: the first holds always but is far too wide for a broad spectrum; the second is
-        what a Gaussian sea does not exceed in practice (tests check the fields over a loop).
+        what a Gaussian sea does not exceed in practice (tests check the fields over a loop). The
+        bound waves add to the height's (height_range: by how much on either side).
         """
+        low, high = self.height_range()
+        return max(-low, high), self.params.choppiness * self._linear_vertical()
+
+    def height_range(self) -> tuple[float, float]:
+        """(lowest, highest) height of the drawn surface: the linear sea's reach, the bound waves' on it."""
         vertical = self._linear_vertical()
-        bound, _ = self._bound_reach(vertical)
-        return vertical + bound, self.params.choppiness * vertical
+        below, above, _ = self._bound_reach(vertical)
+        return -vertical - below, vertical + above
 
     def _linear_vertical(self) -> float:
         strict = sum(self.per_cascade("amplitude", lambda c: float(np.sum(np.abs(c.h0) + np.abs(c.h0_mirror)))))
         return min(strict, STATISTICAL_REACH * math.sqrt(sum(self.cascade_variances())))
 
-    def _bound_reach(self, vertical: float) -> tuple[float, float]:
-        """(height, slope) reach of the bound waves, on the linear sea's ``vertical`` reach."""
+    def _bound_reach(self, vertical: float) -> tuple[float, float, float]:
+        """BoundWaves.reach on the linear sea's ``vertical`` reach."""
         variance, slope_variance = sum(self.cascade_variances()), self._slope_variance()
         return self.bound_waves().reach(vertical, STATISTICAL_REACH * math.sqrt(slope_variance), math.sqrt(variance),
                                         math.sqrt(slope_variance))
@@ -244,7 +250,7 @@ class SpectrumModel:
 
     def height_slope_reach(self) -> float:
         """The bound of the drawn height's slope: the linear sea's and the bound waves'."""
-        return self.gradient_reach() + self._bound_reach(self._linear_vertical())[1]
+        return self.gradient_reach() + self._bound_reach(self._linear_vertical())[2]
 
 
 def mode_power(cascade: Cascade) -> np.ndarray:

@@ -67,7 +67,7 @@ class SpectrumState:
         self.t = scene.time
         self.cascade_count = len(model.cascades)
         self.vertical, self.horizontal = model.bounds()
-        self.height_range = (-self.vertical, self.vertical)
+        self.height_range = model.height_range()
         self.height_slope = model.height_slope_reach()
         self.horizontal_gain = model.params.choppiness * model.gradient_reach()
 
@@ -118,7 +118,8 @@ class SpectrumState:
         A floating object asks this every frame, so what does not depend on it is made once: each
         cascade's fields as one (8, modes) matrix (a field is a fixed multiple of h per mode), its
         distinct frequencies (the transfer is evaluated on those, not on every mode) and, per
-        frame, the modes' two parts at its time. Per object: one matrix-vector product a cascade
+        frame, the modes' two parts at its time; the bound waves (a product of fields, not a sum of
+        oscillations) are added to the result. Per object: one matrix-vector product a cascade
         (about 90 ms an object was eight full field arrays, two transfers and two sincs per mode)."""
         world = self._world(rest_xz)[0]
         step = 2.0 * math.pi / self.model.params.loop_period
@@ -136,7 +137,8 @@ class SpectrumState:
             # numpy's own loop, not BLAS: OpenBLAS's threads spinning after the product run against
             # lavapipe's (the breeze's frame with its buoy took twice as long; see model.FEW_POINTS).
             out += np.einsum("fm,m->f", matrix, (backward + forward) * at).real
-        return out
+        # The bound waves of the averaged, transferred sea, as the chunk adds them to filtered samples.
+        return self.model.bound_waves().add_to(out[None])[0]
 
     def _parts(self) -> list[tuple[np.ndarray, np.ndarray]]:
         """Each cascade's two travelling parts at this state's time (made once for all its objects)."""
