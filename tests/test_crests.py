@@ -87,7 +87,8 @@ def test_the_drawn_sea_has_the_second_order_skewness(name):
 def test_the_gpu_draws_the_skewness(gpu):
     """The chunk's own sampling (surface_position, read back at 40000 rest points of the storm),
     weighted by the Jacobian (the area each rest point's surface covers over the plane), skews as
-    Fedele & Tayfun's sea does, within 20 %."""
+    Fedele & Tayfun's sea does, within 20 %; its normals are the twin grid's, the bound waves'
+    slopes included (without them 0.02 rad off at worst)."""
     params = dataclasses.replace(load_scene("scenes/storm.toml").spectrum, resolution=128)
     fft = SpectrumFFT(gpu.device)
     update(fft, params, T)
@@ -96,6 +97,8 @@ def test_the_gpu_draws_the_skewness(gpu):
     expected, _ = second_order_skewness(fft.model.params, fft.model.cascades[-1].band[1])
     area = np.clip(sampled["jacobian"], 0.0, None)
     assert skewness(sampled["displacement"][:, 1], area) == pytest.approx(expected, rel=0.2)
+    twin = surface_normals(GridSea(_State(fft.model)).fields(points))
+    assert np.abs(sampled["normal"] - twin).max() < 2e-3
 
 
 def test_the_bound_waves_slopes_are_their_heights_gradient():
