@@ -34,6 +34,7 @@ import math
 
 import numpy as np
 
+from .cascades import mode_power
 from .physics import omega, wavenumber
 
 # |X Y| of two independent unit Gaussians stays below this (its tail e^-t: about 2e-9 at 20, the
@@ -98,8 +99,6 @@ def _bound_waves(model) -> BoundWaves:
     lam = params.choppiness
     if lam == 0.0 or params.bound_waves == 0.0:
         return BoundWaves(0.0, lam, 0.0)
-    from .model import mode_power  # model.py adds the term to its fields: imported late, not in a cycle
-
     power, k = [], []
     for c in model.cascades:
         power.append(mode_power(c)[c.live])

@@ -119,6 +119,11 @@ class Cascade:
         return self.h0 / rotation + self.h0_mirror * rotation
 
 
+def mode_power(cascade: Cascade) -> np.ndarray:
+    """|h0(k)|^2 + |h0(-k)|^2 per mode: each mode's share of the height variance (m^2)."""
+    return np.abs(cascade.h0) ** 2 + np.abs(cascade.h0_mirror) ** 2
+
+
 def make_cascade(sea: SeaState, index: int, length: float, n: int, band: tuple[float, float]) -> Cascade:
     params = sea.params
     dk = 2.0 * math.pi / length

@@ -26,7 +26,7 @@ import numpy as np
 
 from ..params import SpectrumParams
 from .bound import BoundWaves
-from .cascades import Cascade, make_cascades, phase, tick
+from .cascades import Cascade, make_cascades, mode_power, phase, tick
 from .physics import SeaState
 
 # Fields per texel, in texture order: displacement texture, then derivatives texture.
@@ -251,11 +251,6 @@ class SpectrumModel:
     def height_slope_reach(self) -> float:
         """The bound of the drawn height's slope: the linear sea's and the bound waves'."""
         return self.gradient_reach() + self._bound_reach(self._linear_vertical())[2]
-
-
-def mode_power(cascade: Cascade) -> np.ndarray:
-    """|h0(k)|^2 + |h0(-k)|^2 per mode: each mode's share of the height variance (m^2)."""
-    return np.abs(cascade.h0) ** 2 + np.abs(cascade.h0_mirror) ** 2
 
 
 def surface_normals(fields: np.ndarray) -> np.ndarray:

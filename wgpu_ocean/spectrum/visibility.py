@@ -22,7 +22,8 @@ import math
 
 import numpy as np
 
-from .model import STATISTICAL_REACH, SpectrumModel, mode_power
+from .cascades import mode_power
+from .model import STATISTICAL_REACH, SpectrumModel
 
 VISIBLE_PIXELS = 0.5  # displacement, in pixels, a viewer could notice
 VISIBLE_SLOPE = 5e-4  # normal tilt in radians: under 1/255 of shading, even on the sun's highlight
