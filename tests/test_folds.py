@@ -55,7 +55,8 @@ def screen_error(normals, dirs, exact, measured, angle):
 
 @pytest.mark.parametrize("name", ["storm", "breeze"])
 def test_the_pixel_solve_meets_the_folded_sea_first(renderer, name):
-    scene = load_scene(SCENES / f"{name}.toml")
+    # The spectrum sea's folds alone: the breeze's ripples (an added component, test_ripples.py) off.
+    scene = apply_overrides(load_scene(SCENES / f"{name}.toml"), ["ripples.strength=0"])
     camera = renderer.camera(scene)
     x, y = lattice_rays(camera)
     dirs = pixel_rays(camera, SIZE, SIZE, x, y)

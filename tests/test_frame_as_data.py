@@ -192,10 +192,10 @@ def test_one_registry_of_surface_components_is_what_the_frame_runs(gpu, monkeypa
     monkeypatch.setitem(surface.COMPONENTS, "gerstner", SurfaceComponent(
         "gerstner", ("waves",), surface.COMPONENTS["gerstner"].model, lambda s, c: calls.append(s) or "twin"))
     assert surface.twin(scene) == "twin" and calls == [scene]
-    monkeypatch.setitem(surface.COMPONENTS, "ripples", SurfaceComponent("ripples", (), spectrum.model, spectrum.twin))
+    monkeypatch.setitem(surface.COMPONENTS, "wakes", SurfaceComponent("wakes", (), spectrum.model, spectrum.twin))
     with pytest.raises(ValueError, match="SURFACE_COMPONENTS"):
         surface._check_registry()
-    monkeypatch.delitem(surface.COMPONENTS, "ripples")
+    monkeypatch.delitem(surface.COMPONENTS, "wakes")
     monkeypatch.setitem(surface.COMPONENTS, "gerstner", SurfaceComponent(
         "gerstner", ("waves",), spectrum.model, spectrum.twin, compute_passes=spectrum.compute_passes))
     with pytest.raises(ValueError, match="says it is 'spectrum'"):
@@ -216,7 +216,7 @@ def test_building_the_frame_touches_no_gpu(gpu, monkeypatch):
     for name in ("write_buffer", "write_texture", "submit"):
         monkeypatch.setattr(device.queue, name, lambda *a, _name=name, **k: touched.append(_name))
     frame = renderer.frame(load_scene("breeze"))
-    assert touched == [] and frame.has_objects and frame.surface_model.name == "spectrum"
+    assert touched == [] and frame.has_objects and frame.surface_model.name == "spectrum+ripples"
     monkeypatch.undo()
     renderer.render(load_scene("breeze"))
     assert renderer.objects.slots and "spectrum_fft" in renderer.stats.passes

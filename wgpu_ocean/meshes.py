@@ -234,17 +234,22 @@ def placement(key, anchor, scale, color, cache: "GeometryCache", where: str = "o
     return Placement(key, tuple(anchor), tuple(scale), None if color is None else tuple(color), (min(ys), max(ys)))
 
 
+def floating_footprint(key, obj, cache: "GeometryCache", origin: np.ndarray, where: str) -> tuple[np.ndarray, np.ndarray]:
+    """(centre, half size), xz relative to ``origin``: a floating object's footprint, its mesh's xz
+    box scaled (what it rides, and where its ripples start: surface/ripples.py)."""
+    lo, hi = cache.geometry(key, where).bounds
+    scale = np.asarray(obj.scale, dtype=np.float64)
+    centre = np.asarray(obj.position, dtype=np.float64) + 0.5 * (lo + hi) * scale - origin
+    return centre[[0, 2]], 0.5 * np.abs((hi - lo) * scale)[[0, 2]]
+
+
 def floating_placement(key, obj, cache: "GeometryCache", surface, origin: np.ndarray, where: str) -> Placement:
     """An object riding the water (floating.py): its footprint is its mesh's xz box, scaled; the
     pose moves and tilts it about its anchor; its y range is that of its tilted box."""
     lo, hi = cache.geometry(key, where).bounds
     scale = np.asarray(obj.scale, dtype=np.float64)
-    centre = 0.5 * (lo + hi) * scale
-    half = 0.5 * np.abs((hi - lo) * scale)
-    anchor = np.asarray(obj.position, dtype=np.float64)
-    footprint = anchor[[0, 2]] + centre[[0, 2]] - origin[[0, 2]]
-    pose = float_pose(surface, footprint, half[[0, 2]], obj.mass, obj.damping)
-    anchor = anchor + pose.offset
+    pose = float_pose(surface, *floating_footprint(key, obj, cache, origin, where), obj.mass, obj.damping)
+    anchor = np.asarray(obj.position, dtype=np.float64) + pose.offset
     corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]) * scale
     ys = anchor[1] + corners @ pose.rotation[1]
     return Placement(key, tuple(anchor), tuple(obj.scale), tuple(obj.color), (float(ys.min()), float(ys.max())),

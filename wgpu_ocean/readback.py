@@ -1,7 +1,7 @@
 """GPU read-backs of the water: the shaders' own WGSL run for chosen inputs.
 
 :class:`SurfaceReadback` returns the surface model's surface_position() for rest positions (its
-chunk) and :class:`RayReadback` the per-pixel solve's surface_hit() for rays (ray_surface.wgsl),
+chunk), :class:`NormalReadback` its surface_normal() and :class:`RayReadback` the per-pixel solve's surface_hit() for rays (ray_surface.wgsl),
 each fed by the frame's own uniform packing, so the tests compare the very code that draws with the
 float64 twin and reference.first_crossing.
 """
@@ -38,7 +38,8 @@ class _Readback:
             bindings = Bindings(uniform("frame", "Frame"), surface.bindings, storage("inputs", self.INPUT),
                                 storage("outputs", "array<vec4<f32>>", writable=True), visibility=COMPUTE)
             module = self.device.create_shader_module(code=load_wgsl(
-                self.SHADER, {"BINDINGS": bindings.wgsl(), "SURFACE_CHUNK": surface.chunk}))
+                self.SHADER, {"BINDINGS": bindings.wgsl(), "SURFACE_CHUNK": surface.chunk,
+                                 **surface.chunk_defines}))
             self.programs[surface.name] = (bindings, bindings.layout(self.device), module, {})
         return self.programs[surface.name]
 
@@ -91,6 +92,16 @@ class SurfaceReadback(_Readback):
         result = self.run(scene, local, len(local), len(local))[:, :3].astype(np.float64)
         result[:, [0, 2]] += origin
         return result
+
+
+class NormalReadback(_Readback):
+    SHADER = "normal_readback.wgsl"
+    INPUT = "array<vec2<f32>>"
+
+    def normals(self, scene, xz_world) -> np.ndarray:
+        """Unit shading normals (N, 3) at world rest positions ``xz_world`` (N, 2), full detail, as the GPU computes them."""
+        local = np.asarray(xz_world, dtype=np.float64) - self.renderer.camera(scene).origin[[0, 2]]
+        return self.run(scene, local, len(local), len(local))[:, :3].astype(np.float64)
 
 
 class RayReadback(_Readback):

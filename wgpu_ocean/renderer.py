@@ -50,7 +50,7 @@ from .passes.composite import DEPTH_READBACK_FORMAT
 from .passes.objects import SceneObjects
 from .projected_grid import grid_corners
 from .shaders import struct_dtype
-from .surface import COMPONENTS, COMPUTE_PASSES
+from .surface import COMPONENTS, COMPUTE_PASSES, surface_model
 from .targets import FrameTargets, Targets, check_budget
 from .timing import PassTimer
 
@@ -135,9 +135,9 @@ class Renderer:
         return self.ctx.has("polygon-mode-line")
 
     def surface_for(self, scene):
-        """The surface model (surface/) that draws ``scene``'s water (``water.surface``): its chunk,
-        resources and float64 twin."""
-        return self.shared.surfaces[scene.water.surface]
+        """The surface model (surface/) that draws ``scene``'s water (``water.surface``, and the
+        components the scene adds on it): its chunk, resources and float64 twin."""
+        return surface_model(scene, self.shared.surfaces)
 
     @property
     def objects(self) -> SceneObjects:

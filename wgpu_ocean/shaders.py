@@ -1,7 +1,9 @@
 """WGSL loading: files from wgsl/, a light include step, and uniform layouts read from the WGSL.
 
 A line ``#include "name.wgsl"`` is replaced by that file (once per module, recursively), so the
-shared structs and helpers live in common.wgsl only; ``{{KEY}}`` placeholders are filled from a
+shared structs and helpers live in common.wgsl only; ``#include "name.wgsl" renaming old_ new_``
+gives the names in that file's own text that begin ``old_`` the prefix ``new_`` instead (a sum of
+surface components calls the surface beneath under its own names, surface/sum.py); ``{{KEY}}`` placeholders are filled from a
 dict (generated binding blocks, layer lists, the constants of constants.py). The uniform structs are declared once, in
 WGSL; :func:`struct_dtype` computes their host layout from the WGSL alignment rules, so the Python
 side fills fields by name and cannot drift out of step with the shader.
@@ -17,7 +19,7 @@ import numpy as np
 from . import constants
 from .resources import data_file
 
-_INCLUDE = re.compile(r'^\s*#include\s+"([\w./-]+)"\s*$', re.M)
+_INCLUDE = re.compile(r'^\s*#include\s+"([\w./-]+)"(?:\s+renaming\s+(\w+)\s+(\w+))?\s*$', re.M)
 _PLACEHOLDER = re.compile(r"\{\{(\w+)\}\}")
 
 
@@ -34,12 +36,15 @@ def load_wgsl(name: str, defines: dict[str, str] | None = None) -> str:
     def fill(text: str) -> str:
         return _PLACEHOLDER.sub(lambda m: values.get(m.group(1), m.group(0)), text)
 
-    def expand(filename: str) -> str:
+    def expand(filename: str, old: str | None = None, new: str | None = None) -> str:
         if filename in seen:
             return ""
         seen.add(filename)
         text = fill(data_file("wgsl", filename).read_text())
-        return _INCLUDE.sub(lambda m: expand(m.group(1)), text)
+        if old is not None:
+            # Names only: a member (frame.surface_bounds) or a longer name holding old_ keeps its own.
+            text = re.sub(rf"(?<![\w.]){old}(?=\w)", new, text)
+        return _INCLUDE.sub(lambda m: expand(*m.groups()), text)
 
     source = expand(name)
     leftover = _PLACEHOLDER.search(source)

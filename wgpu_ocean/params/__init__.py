@@ -22,16 +22,16 @@ from ..constants import MAX_WAVES
 from .fields import ParamError, shown, surface_of
 from .keys import (ParamSpec, apply_overrides, get_param, override_keys, param_specs, params_markdown,
                    parse_value_list, set_in_place, set_param, set_params)
-from .schema import (KEYFRAMES, MAX_CAMERA_COORDINATE, MOTIONS, SURFACE_COMPONENTS, SURFACE_MODELS, SURFACE_SECTIONS, CameraParams, FoamParams,
-                     FogParams, Keyframe, ObjectParams, Scene, SkyParams, SpectrumParams, TerrainParams, WaterParams,
+from .schema import (ADDED_SURFACE_COMPONENTS, KEYFRAMES, MAX_CAMERA_COORDINATE, MOTIONS, SURFACE_COMPONENTS, SURFACE_MODELS, SURFACE_SECTIONS, CameraParams, FoamParams,
+                     FogParams, Keyframe, ObjectParams, RipplesParams, Scene, SkyParams, SpectrumParams, TerrainParams, WaterParams,
                      WaveParams, default_scene)
 from .toml_io import find_scene, load_scene, scene_description, scene_from_dict, scene_to_toml, shipped_scenes
 from .values import check_surface_keys, keyframe_motion, validate
 
 __all__ = [
-    "KEYFRAMES", "MAX_CAMERA_COORDINATE", "MAX_WAVES", "MOTIONS", "SURFACE_COMPONENTS", "SURFACE_MODELS", "SURFACE_SECTIONS", "CameraParams", "FoamParams",
+    "ADDED_SURFACE_COMPONENTS", "KEYFRAMES", "MAX_CAMERA_COORDINATE", "MAX_WAVES", "MOTIONS", "SURFACE_COMPONENTS", "SURFACE_MODELS", "SURFACE_SECTIONS", "CameraParams", "FoamParams",
     "FogParams", "Keyframe",
-    "ObjectParams", "ParamError", "ParamSpec", "Scene", "SkyParams", "SpectrumParams", "TerrainParams", "WaterParams",
+    "ObjectParams", "ParamError", "ParamSpec", "RipplesParams", "Scene", "SkyParams", "SpectrumParams", "TerrainParams", "WaterParams",
     "WaveParams", "apply_overrides", "check_surface_keys", "default_scene", "find_scene", "get_param", "keyframe_motion", "load_scene", "override_keys",
     "param_specs", "params_markdown", "parse_value_list", "scene_description", "scene_from_dict", "scene_to_toml",
     "set_in_place", "set_param", "set_params", "shipped_scenes", "shown", "surface_of", "validate",

@@ -85,6 +85,9 @@ class FogParams:
 # (single fields say so with param(surface=)). The original's Gerstner waves, the FFT spectrum sea.
 SURFACE_COMPONENTS = {"gerstner": ("waves",), "spectrum": ("spectrum",)}
 SURFACE_MODELS = tuple(SURFACE_COMPONENTS)
+# Components added to whichever surface lies beneath, each switched on by its own section: the
+# ripples that floating objects and the camera send out.
+ADDED_SURFACE_COMPONENTS = {"ripples": ("ripples",)}
 SURFACE_SECTIONS = {section: name for name, sections in SURFACE_COMPONENTS.items() for section in sections}
 
 
@@ -179,6 +182,22 @@ class FoamParams:
 
 
 @dataclass
+class RipplesParams:
+    """Ring waves that floating objects and the camera send over the sea beneath (surface/ripples.py)."""
+
+    strength: float = param(0.0, "m of ring height, at a source's edge, per m/s it moves up or down through the water "
+                            "(0: no ripples)", 0.0, 1.0)
+    wavelength: float = param(0.3, "m between the rings' crests: their frequency and speeds follow the "
+                              "capillary-gravity dispersion omega^2 = g k + (tension / density) k^3", 0.005, 5.0)
+    lifetime: float = param(8.0, "s a ring travels before it has faded out", 0.5, 60.0)
+    viscosity: float = param(1e-6, "kinematic viscosity in m^2/s: rings die away as exp(-2 viscosity k^2 t) "
+                             "(1e-6: clean water; more stands for a surface film)", 0.0, 0.01)
+    surface_tension: float = param(0.074, "N/m, sea water's (0: pure gravity waves)", 0.0, 0.2)
+    camera_radius: float = param(0.5, "m: the eye disturbs the water while the surface is within this distance "
+                                 "of it (0: never)", 0.0, 10.0)
+
+
+@dataclass
 class TerrainParams:
     enabled: bool = param(True, "draw the procedural mountain terrain")
     seed: int = param(7, "seed of the terrain heightfield", 0)
@@ -246,6 +265,7 @@ class Scene:
     waves: list[WaveParams] = field(default_factory=_default_waves)
     spectrum: SpectrumParams = field(default_factory=SpectrumParams)
     foam: FoamParams = field(default_factory=FoamParams)
+    ripples: RipplesParams = field(default_factory=RipplesParams)
     time: float = param(0.0, "wave animation time in seconds", 0.0, 1e9)
     objects: list[ObjectParams] = field(default_factory=list)
     keyframes: list[Keyframe] = field(default_factory=list)

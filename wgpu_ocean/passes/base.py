@@ -154,7 +154,8 @@ class Pass:
         if key not in programs:
             label = f"{self.name} ({' '.join(filter(None, (surface.name, variant)))})"
             module = self.device.create_shader_module(label=label, code=load_wgsl(
-                filename, {"BINDINGS": bindings.wgsl(), "SURFACE_CHUNK": surface.chunk, **(defines or {})}))
+                filename, {"BINDINGS": bindings.wgsl(), "SURFACE_CHUNK": surface.chunk, **surface.chunk_defines,
+                           **(defines or {})}))
             layout = bindings.layout(self.device)
             programs[key] = Program(bindings, module, self.device.create_pipeline_layout(bind_group_layouts=[layout]),
                                     BindGroupCache(bindings, layout))

@@ -3,7 +3,8 @@
 Every kind of surface is one :class:`SurfaceComponent` in :data:`COMPONENTS`, the one registry the
 renderer, the frame's passes and the twin read: ``gerstner`` (gerstner.py, the original's waves,
 bumps and bounce) and ``spectrum`` (spectrum.py, the FFT sea of the ``spectrum`` section), chosen
-per scene by ``water.surface``. A component declares, in its module: its parameters (the scene
+per scene by ``water.surface``, and ``ripples`` (ripples.py, rings from floating objects and the
+camera), added to whichever lies beneath where the scene turns it on (sum.py: the sum's chunk and twin). A component declares, in its module: its parameters (the scene
 sections that act on it alone; params.SURFACE_COMPONENTS holds them, since the scene's schema sits
 below this package, and the registry checks the two agree), its GPU half (the model below: its WGSL
 chunk with its bindings declared once, its resources), its compute passes (joining the frame's
@@ -21,6 +22,7 @@ the WGSL chunk for the GPU and the float64 twin for the CPU.
                     finer than ``footprint``, the ray's footprint on the water there, so that a
                     pixel meets the surface it can show rather than a sub-pixel crest) and
                     ``surface_whitecaps(rest_xz, footprint) -> f32`` (foam coverage 0..1)
+    ``chunk_defines``  the chunk's own placeholders' values (a sum's: the chunks it is made of)
     ``bindings``    what the chunk reads (bindings.Bindings); a pass that includes the chunk adds them
     ``has_whitecaps``  whether surface_whitecaps can be above 0 (the whitecaps layer is compiled out if not)
     ``prepare(scene, camera, pixel_angle=None) -> SurfaceState``  once per frame, float64 in, on
@@ -56,9 +58,10 @@ from typing import Protocol
 import numpy as np
 
 from ..camera import Camera
-from ..params import SURFACE_COMPONENTS
-from . import gerstner, spectrum
-from .component import TIME_CONTRACTS, SurfaceComponent
+from ..params import ADDED_SURFACE_COMPONENTS, SURFACE_COMPONENTS
+from . import gerstner, ripples, spectrum
+from .component import TIME_CONTRACTS, WORLD_CAMERA, SurfaceComponent
+from .sum import SummedState, SummedSurface
 
 
 class SurfaceState(Protocol):
@@ -84,6 +87,7 @@ class SurfaceState(Protocol):
 class SurfaceModel(Protocol):
     name: str
     chunk: str
+    chunk_defines: dict
     has_whitecaps: bool
 
     def prepare(self, scene, camera, pixel_angle: float | None = None) -> SurfaceState: ...
@@ -95,8 +99,10 @@ class SurfaceModel(Protocol):
     def constants(self, state: SurfaceState) -> dict: ...
 
 
-# The registry: every surface component, by the name water.surface gives it.
-COMPONENTS: dict[str, SurfaceComponent] = {c.name: c for c in (gerstner.COMPONENT, spectrum.COMPONENT)}
+# The registry: every surface component by name; water.surface picks one of the bases, and the
+# added ones lie on whichever it picks, where the scene turns them on.
+COMPONENTS: dict[str, SurfaceComponent] = {c.name: c for c in (gerstner.COMPONENT, spectrum.COMPONENT, ripples.COMPONENT)}
+ADDED = tuple(c.name for c in COMPONENTS.values() if c.adds_to_beneath is not None)
 # The components' compute passes (passes.base.Pass), run before the frame's drawing passes.
 COMPUTE_PASSES = tuple(p for c in COMPONENTS.values() for p in c.compute_passes)
 
@@ -104,10 +110,12 @@ COMPUTE_PASSES = tuple(p for c in COMPONENTS.values() for p in c.compute_passes)
 def _check_registry() -> None:
     """ValueError naming what disagrees: the registry and the scene's declared components, a time
     contract, a compute pass that names another component."""
-    declared = {name: tuple(sections) for name, sections in SURFACE_COMPONENTS.items()}
-    registered = {c.name: c.sections for c in COMPONENTS.values()}
-    if declared != registered:
-        raise ValueError(f"surface components {registered} are not the scene's params.SURFACE_COMPONENTS {declared}")
+    for kind, declared_by, added in (("", SURFACE_COMPONENTS, False), ("added ", ADDED_SURFACE_COMPONENTS, True)):
+        declared = {name: tuple(sections) for name, sections in declared_by.items()}
+        registered = {c.name: c.sections for c in COMPONENTS.values() if (c.adds_to_beneath is not None) == added}
+        if declared != registered:
+            raise ValueError(f"{kind}surface components {registered} are not the scene's params."
+                             f"{'ADDED_' if added else ''}SURFACE_COMPONENTS {declared}")
     for c in COMPONENTS.values():
         if c.time not in TIME_CONTRACTS:
             raise ValueError(f"surface component {c.name!r}: time contract {c.time!r} is not one of {', '.join(TIME_CONTRACTS)}")
@@ -119,12 +127,30 @@ def _check_registry() -> None:
 
 _check_registry()
 
-# A camera whose render origin is the world's: a twin made for it takes and gives world positions.
-WORLD_CAMERA = Camera((0.0, 0.0, 0.0), 0.0, 0.0, 60.0, 1.0, 0.1, 100.0)
+
+def added_to(scene) -> tuple[str, ...]:
+    """The added components ``scene`` turns on, in the registry's order."""
+    return tuple(name for name in ADDED if COMPONENTS[name].adds_to_beneath(scene))
+
+
+def surface_model(scene, models: dict) -> SurfaceModel:
+    """The model drawing ``scene``'s water, from ``models`` (by name, each component's model): the
+    one water.surface names, or the sum of it and the added components the scene turns on (made
+    on first use and kept in ``models`` under its name)."""
+    beneath, added = scene.water.surface, added_to(scene)
+    if not added:
+        return models[beneath]
+    name = "+".join((beneath, *added))
+    if name not in models:
+        models[name] = SummedSurface(models[beneath], COMPONENTS[beneath], {n: models[n] for n in added})
+    return models[name]
 
 
 def twin(scene, camera: Camera = WORLD_CAMERA) -> SurfaceState:
     """The float64 surface of ``scene`` at its time for ``camera`` (by default in world
     coordinates), without a GPU: tests, the bench, wgpu_ocean.waves. Every cascade of a spectrum
     sea is in it (the renderer's leaves out those its pixels cannot show)."""
-    return COMPONENTS[scene.water.surface].twin(scene, camera)
+    component = COMPONENTS[scene.water.surface]
+    beneath = component.twin(scene, camera)
+    added = {name: COMPONENTS[name].twin(scene, camera, beneath, component) for name in added_to(scene)}
+    return SummedState(beneath, added) if added else beneath

@@ -230,6 +230,7 @@ class GerstnerSurface:
 
     name = "gerstner"
     chunk = CHUNK
+    chunk_defines: dict = {}  # its chunk fills no placeholders of its own
     bindings = BINDINGS
     has_whitecaps = False  # its chunk's surface_whitecaps is 0
 

@@ -164,6 +164,7 @@ class SpectrumSurface:
 
     name = "spectrum"
     chunk = CHUNK
+    chunk_defines: dict = {}  # its chunk fills no placeholders of its own
     bindings = BINDINGS
     has_whitecaps = True
 

@@ -12,6 +12,7 @@ the spectrum component's (surface/spectrum.py: COMPONENT), which joins it to the
 from __future__ import annotations
 
 from ..passes.base import SCENE_VIEWS, Pass
+from .sum import surface_part
 
 
 class SpectrumPass(Pass):
@@ -21,8 +22,10 @@ class SpectrumPass(Pass):
     component = "spectrum"  # the surface component whose textures it makes
 
     def needed(self, frame) -> bool:
-        return frame.surface_model.name == self.component and frame.surface_model.pending(frame.surface)
+        part = surface_part(frame, self.component)
+        return part is not None and part[0].pending(part[1])
 
     def record(self, encoder, frame, targets, timer) -> None:
-        if frame.surface_model.name == self.component:  # Renderer.always_run records it whatever the water is
-            frame.surface_model.record(encoder, frame.surface, timer)
+        part = surface_part(frame, self.component)
+        if part is not None:  # Renderer.always_run records it whatever the water is
+            part[0].record(encoder, part[1], timer)

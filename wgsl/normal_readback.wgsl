@@ -1,0 +1,15 @@
+// Read-back of the surface's shading normal: surface_normal() at full detail for given rest
+// positions, so tests compare the GPU's own normals with the surface model's float64 twin.
+#include "common.wgsl"
+
+{{BINDINGS}}
+
+#include "{{SURFACE_CHUNK}}"
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
+    if (id.x >= arrayLength(&inputs)) {
+        return;
+    }
+    outputs[id.x] = vec4<f32>(surface_normal(inputs[id.x], 0.0), 0.0);
+}
