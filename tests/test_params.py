@@ -264,7 +264,8 @@ def test_param_specs_cover_every_field(tmp_path):
     s = modified_scene(tmp_path)
     s.waves = P.default_scene().waves
     specs = P.param_specs(s)
-    sections = [P.CameraParams, P.SkyParams, P.FogParams, P.WaterParams, P.TerrainParams, P.SpectrumParams, P.FoamParams]
+    sections = [P.CameraParams, P.SkyParams, P.FogParams, P.WaterParams, P.TerrainParams, P.SpectrumParams, P.FoamParams,
+                P.RipplesParams]
     expected = (
         sum(field_count(c) for c in sections)
         + len(s.waves) * field_count(P.WaveParams)
