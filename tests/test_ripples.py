@@ -13,7 +13,8 @@ import pytest
 from wgpu_ocean.camera import Camera
 from wgpu_ocean.io import png_bytes
 from wgpu_ocean.params import ObjectParams, ParamError, apply_overrides, default_scene, load_scene
-from wgpu_ocean.readback import NormalReadback, SurfaceReadback
+from wgpu_ocean.readback import NormalReadback, RayReadback, SurfaceReadback
+from wgpu_ocean.reference import first_crossing
 from wgpu_ocean.renderer import Renderer
 from wgpu_ocean.surface import COMPONENTS, WORLD_CAMERA, twin
 from wgpu_ocean.surface.ripples import History, RippleState
@@ -143,6 +144,25 @@ def test_the_gpu_normals_match_the_twin(renderer):
     assert angle(beneath, exact).max() > 2.0  # the rings tilt the normals, far beyond the tolerance
 
 
+def test_the_per_pixel_solve_meets_the_rings_where_the_twin_does(renderer):
+    """View rays onto the rings round the buoy: the GPU's solve (its Newton steps use the summed
+    probe's tangents) against the float64 first crossing of the summed twin."""
+    scene = rippled()
+    camera = renderer.camera(scene)
+    eye = camera.local_position
+    buoy = np.array(BUOY) - camera.origin
+    rng = np.random.default_rng(7)
+    targets = buoy + np.column_stack([rng.uniform(-3.0, 3.0, 300), np.zeros(300), rng.uniform(-3.0, 3.0, 300)])
+    dirs = (targets - eye) / np.linalg.norm(targets - eye, axis=1, keepdims=True)
+    state = renderer.surface_for(scene).prepare(scene, camera)
+    exact, _ = first_crossing(state, eye, dirs, 0.1)
+    hit, t, _, _ = RayReadback(renderer).hits(scene, eye, dirs, 0.1, height=2048)
+    assert hit.all() and np.isfinite(exact).all()
+    assert np.abs(t - exact).max() < 2e-3
+    flat, _ = first_crossing(state.beneath, eye, dirs, 0.1)
+    assert np.abs(flat - exact).max() > 10 * 2e-3  # the rings moved the crossings
+
+
 def test_the_eye_at_the_surface_sends_out_rings_and_above_it_none():
     scene = apply_overrides(default_scene(), ["ripples.strength=0.3", "camera.position=0,0.05,70", "time=4.1"])
     near = twin(scene, Camera.from_params(scene.camera, 1.0)).added["ripples"]
@@ -167,6 +187,9 @@ def test_the_rings_are_the_same_whatever_frames_came_before():
     alone = [rings(s, None) for s in scenes]
     assert forwards == backwards == alone
     assert len(set(forwards)) == len(forwards)  # and they move
+    # Another sea beneath: what was kept of the old one is not used.
+    rougher = apply_overrides(scenes[-1], ["waves.0.amplitude=0.2"])
+    assert rings(rougher, history) == rings(rougher, None) != forwards[-1]
 
 
 def test_frames_are_the_same_in_any_order_on_any_renderer(gpu):
