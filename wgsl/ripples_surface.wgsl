@@ -8,13 +8,14 @@ struct Ripples {
     ring: array<vec4<f32>, 64>,     // centre x, z (camera-relative), envelope radius, amplitude (m)
     core: array<vec4<f32>, 64>,     // x: the source's radius (the ring's r is sqrt(d.d + core^2))
     carrier: vec4<f32>,             // wavenumber k, phase omega t (mod 2 pi), envelope width sigma, 0
+    reach: vec4<f32>,               // a circle (centre x, z, radius^2) beyond which every envelope is left out, 0
 }
 
-// The rings drawn (ripples.ring[0..ripple_rings]): a pipeline constant, as every loop bound.
+// The rings drawn (ripples.ring[0..ripple_rings]): a pipeline constant, as every loop bound; and
+// the sigmas from its radius past which an envelope is left out (ripples.py: ENVELOPE_REACH). A
+// uniform there crashes lavapipe (Mesa 22.3) at draw time.
 override ripple_rings: u32;
-
-// Envelopes are left out past this many widths from their radius (exp(-12.5): 4e-6 of a ring).
-const RIPPLE_ENVELOPE_REACH: f32 = 5.0;
+override ripple_envelope_reach: f32;
 
 // (height, d/dx, d/dz) of the rings over camera-relative horizontal position xz, faded out where a
 // pixel of `footprint` world units spans a wavelength (1 up to a quarter of one).
@@ -22,7 +23,8 @@ fn ripples_height(xz: vec2<f32>, footprint: f32) -> vec3<f32> {
     let k = ripples.carrier.x;
     let fade = 1.0 - smoothstep(0.5 * PI / k, 2.0 * PI / k, footprint);
     var out = vec3<f32>(0.0);
-    if (fade <= 0.0) {
+    let outside = xz - ripples.reach.xy;
+    if (fade <= 0.0 || dot(outside, outside) > ripples.reach.z) {
         return out;
     }
     let sigma = ripples.carrier.z;
@@ -32,7 +34,7 @@ fn ripples_height(xz: vec2<f32>, footprint: f32) -> vec3<f32> {
         let d = xz - ring.xy;
         let r = sqrt(dot(d, d) + core * core);
         let u = (r - ring.z) / sigma;
-        if (abs(u) > RIPPLE_ENVELOPE_REACH) {
+        if (abs(u) > ripple_envelope_reach) {
             continue;
         }
         let theta = k * r - ripples.carrier.y;

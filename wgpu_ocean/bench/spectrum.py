@@ -151,9 +151,10 @@ def image_sweep(ctx, scene, size=IMAGE_SIZE, resolutions=SWEEP_RESOLUTIONS, casc
                 frames: int = 6) -> list[dict]:
     """Each (N, cascades) drawn: frame and FFT pass times, image error against the finest (module docstring)."""
     from ..renderer import Renderer
+    from ..surface.sum import surface_part
 
     renderer = Renderer(*size, ctx=ctx)
-    model = renderer.surface_for(dataclasses.replace(scene, water=dataclasses.replace(scene.water, surface="spectrum")))
+    model = renderer.shared.surfaces["spectrum"]  # the spectrum component's own model, whatever is added on it
     last = scene.time + (frames - 1) * FRAME_DT
 
     def setting(n: int, cascades: int):
@@ -161,7 +162,8 @@ def image_sweep(ctx, scene, size=IMAGE_SIZE, resolutions=SWEEP_RESOLUTIONS, casc
         return dataclasses.replace(scene, water=dataclasses.replace(scene.water, surface="spectrum"), spectrum=spectrum)
 
     model.skip_invisible = True
-    picked = {n: renderer.frame(setting(n, max(cascade_counts))).surface.cascade_count for n in resolutions}
+    picked = {n: surface_part(renderer.frame(setting(n, max(cascade_counts))), "spectrum")[1].cascade_count
+              for n in resolutions}
     model.skip_invisible = False
     reference = renderer.render(dataclasses.replace(setting(max(resolutions), max(cascade_counts)), time=last))
     rows = []

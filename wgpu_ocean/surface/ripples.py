@@ -52,6 +52,8 @@ CHUNK = "ripples_surface.wgsl"
 BINDINGS = Bindings(uniform("ripples", "Ripples"))
 LAYOUT = struct_dtype("Ripples", CHUNK)
 MAX_RINGS = LAYOUT["ring"].shape[0]  # the chunk's array length, declared there once
+# The chunk leaves an envelope out past this many sigma from its radius (exp(-12.5): 4e-6 of a ring).
+ENVELOPE_REACH = 5.0
 
 
 def angular_frequency(k, tension: float):
@@ -210,6 +212,11 @@ class RippleState:
         u["ring"][:n] = np.column_stack([self.centres, self.radii, self.amplitudes])
         u["core"][:n, 0] = self.cores
         u["carrier"] = (self.k, self.phase, self.sigma, 0.0)
+        # The chunk leaves out whatever lies farther from every ring than its envelopes reach.
+        centre = self.centres.mean(axis=0) if n else np.zeros(2)
+        outer = max((np.hypot(*(c - centre)) + r + ENVELOPE_REACH * self.sigma for c, r in zip(self.centres, self.radii)),
+                    default=0.0)
+        u["reach"] = (*centre, outer * outer, 0.0)
         return u
 
 
@@ -243,7 +250,7 @@ class RippleSurface:
         return {"ripples": self.buffer}
 
     def constants(self, state: RippleState) -> dict:
-        return {"ripple_rings": state.ring_count}
+        return {"ripple_rings": state.ring_count, "ripple_envelope_reach": ENVELOPE_REACH}
 
 
 COMPONENT = SurfaceComponent(RippleSurface.name, sections=("ripples",), model=RippleSurface, twin=RippleState,
