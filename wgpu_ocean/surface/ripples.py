@@ -52,8 +52,8 @@ CHUNK = "ripples_surface.wgsl"
 BINDINGS = Bindings(uniform("ripples", "Ripples"))
 LAYOUT = struct_dtype("Ripples", CHUNK)
 MAX_RINGS = LAYOUT["ring"].shape[0]  # the chunk's array length, declared there once
-# The chunk leaves an envelope out past this many sigma from its radius (exp(-12.5): 4e-6 of a ring).
-ENVELOPE_REACH = 5.0
+# The chunk leaves an envelope out past this many sigma from its radius (exp(-8): 3e-4 of a ring).
+ENVELOPE_REACH = 4.0
 
 
 def angular_frequency(k, tension: float):
