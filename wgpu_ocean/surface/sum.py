@@ -61,6 +61,15 @@ class SummedState:
     def footprint_fields(self, rest_xz, half_size, transfer=None) -> np.ndarray:
         return self.beneath.footprint_fields(rest_xz, half_size, transfer)
 
+    def uniforms(self) -> np.ndarray:
+        """The fields of the parts' blocks together, by name (each part's model uploads its own block)."""
+        blocks = [self.beneath.uniforms(), *(state.uniforms() for state in self.added.values())]
+        out = np.zeros((), dtype=[(name, block.dtype[name]) for block in blocks for name in block.dtype.names])
+        for block in blocks:
+            for name in block.dtype.names:
+                out[name] = block[name]
+        return out
+
 
 class SummedSurface:
     """The GPU half of a sum: the beneath's model and the added ones', one chunk."""
