@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from ..passes.base import SCENE_VIEWS, Pass
 from .spectrum_fft import TARGETS, TEXTURES
+from .sum import SummedState, surface_part
 
 
 class SpectrumPass(Pass):
@@ -25,9 +26,15 @@ class SpectrumPass(Pass):
     reads = ("scene.spectrum", "scene.foam", "scene.time", "frame.surface.cascade_count")
 
     def needed(self, frame) -> bool:
-        return frame.surface_model.name == self.component
+        return surface_part(frame, self.component) is not None
+
+    def reads_of(self, frame) -> tuple[str, ...]:
+        if isinstance(frame.surface, SummedState):  # the sea beneath the added components
+            return tuple(name.replace("frame.surface.", "frame.surface.beneath.") for name in self.reads)
+        return self.reads
 
     def record(self, encoder, frame, targets, timer) -> None:
-        if frame.surface_model.name == self.component:  # Renderer.always_run records it whatever the water is
+        part = surface_part(frame, self.component)
+        if part is not None:  # Renderer.always_run records it whatever the water is
             textures = {key: targets.texture(name) for key, name in TEXTURES.items()}
-            frame.surface_model.record(encoder, frame.surface, timer, textures)
+            part[0].record(encoder, part[1], timer, textures)
