@@ -49,6 +49,7 @@ from ..spectrum import SpectrumModel
 from ..spectrum.foam import MAX_STEPS, Foam
 from .spectrum_fft_wgsl import (FIRST_RADIX, FOAM_STEPS, MIP_ENTRIES, STEPS, WORKGROUP, fft_bindings, fft_source,
                                 mip_bindings, mip_entry_bindings)
+from .sum import surface_part
 
 MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side (its @workgroup_size, written from this)
 FIRST_MIP = 2  # the first mip level spectrum_mips.wgsl makes: the row transform writes levels 0 and 1
@@ -82,8 +83,8 @@ def texture_format(device) -> str:
 
 
 def spectrum_extent(frame) -> tuple[int, int, int]:
-    """(N, N, cascades) of the frame's spectrum textures; a texel where the water is another surface."""
-    if frame.surface_model.name != "spectrum":
+    """(N, N, cascades) of the frame's spectrum textures; a texel where the sea is another surface."""
+    if surface_part(frame, "spectrum") is None:
         return 1, 1, 1
     params = frame.scene.spectrum
     return params.resolution, params.resolution, params.cascades
