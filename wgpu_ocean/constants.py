@@ -14,6 +14,9 @@ MAX_WAVES = 4
 # Beyond this distance along a view ray the per-pixel solve searches nothing (ray_surface.wgsl):
 # float32 positions there are coarser than the waves.
 RAY_FAR = 1.0e7
+# The solve's slab is this much thicker than the surface's reach, relative to the eye's height over
+# it (the composite's depth-tested water draw keeps its plane over that slab).
+RAY_SLAB_MARGIN = 1.0e-5
 # m/s^2: the spectrum's dispersion, the floating objects' buoyancy, the steepest swell allowed.
 GRAVITY = 9.81
 # Invocations per workgroup of the one-point-per-invocation compute shaders (the read-back).
@@ -25,6 +28,7 @@ WGSL = {
     "MAX_WAVES": ("u32", MAX_WAVES),
     "WORKGROUP_SIZE": ("u32", WORKGROUP_SIZE),
     "RAY_FAR": ("f32", RAY_FAR),
+    "RAY_SLAB_MARGIN": ("f32", RAY_SLAB_MARGIN),
     "VIEW_SHADED": ("u32", views.SHADED_ID),
 }
 

@@ -29,6 +29,8 @@ struct Shading {
     subsurface: f32,                // strength of the light through the crests
     crest_height: f32,              // height above the rest level where a crest is thinnest (m)
     whitecap_origin: vec2<f32>,     // the render origin modulo the whitecaps' coarse lace's period
+    slab_plane_drop: f32,           // pixel, eye above the water: the level plane over the slab that
+                                    // the depth-tested water draw lies on, its height less the eye's
 }
 
 // Whether the eye is below the surface: a pipeline constant, not a uniform, so that the view from
@@ -209,6 +211,10 @@ struct RayVertex {
 
 @vertex
 fn vs_view_rays(@builtin(vertex_index) vertex_index: u32) -> RayVertex {
+    return view_ray_vertex(vertex_index);
+}
+
+fn view_ray_vertex(vertex_index: u32) -> RayVertex {
     var out: RayVertex;
     out.clip = fullscreen_position(vertex_index);
     // Reversed-Z: ndc z 1 is the near plane. Relative to the eye, so a ray keeps its precision

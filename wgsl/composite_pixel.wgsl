@@ -25,6 +25,28 @@ fn water_in_front(pixel: vec2<f32>, to_near: vec3<f32>) -> WaterInFront {
     return out;
 }
 
+// The same rays for the water draw that skips what an object hides: drawn in bands of rows, each
+// triangle level at the depth where the band's lowest edge meets the level plane just over the
+// water's slab (composite.slab_plane_drop), the band's nearest (with no roll a ray's drop depends
+// on its row alone), so the depth test (reversed Z, greater-equal) passes every pixel where
+// nothing was drawn nearer than the ray's entry into the slab, and skips most of those an object
+// hides. There the solve finds nothing (its search ends at the object) and fs_water leaves the
+// pixel as it is; lavapipe skips a block of pixels that fails the depth test before shading it,
+// where a branch would run for all of them. A point of that plane is the near plane's point
+// `to_near` scaled by drop / to_near.y, at view depth near times that, so its depth (near over
+// view depth) is to_near.y / drop: clamped to 1 where the plane is nearer than the near plane, and
+// to 0 in a band whose rays all rise (they cannot reach the slab from above: only where nothing was
+// drawn does fs_water run, for the sky). The depth is the same over the triangle: a sloped one
+// would round the rays' interpolation otherwise.
+@vertex
+fn vs_view_rays_over_slab(@builtin(vertex_index) vertex_index: u32,
+                          @builtin(instance_index) band_end: u32) -> RayVertex {
+    var out = view_ray_vertex(vertex_index);
+    let edge = frame.inv_eye_view_proj * vec4<f32>(0.0, 1.0 - 2.0 * f32(band_end) * frame.viewport.w, 1.0, 1.0);
+    out.clip.z = clamp(edge.y / edge.w / shading.slab_plane_drop, 0.0, 1.0);
+    return out;
+}
+
 @fragment
 fn fs_water(@builtin(position) position: vec4<f32>, @location(0) to_near: vec3<f32>) -> @location(0) vec4<f32> {
     let water = water_in_front(position.xy, to_near);

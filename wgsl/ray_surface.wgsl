@@ -48,14 +48,13 @@ const RAY_MAX_GROWTH: f32 = 0.25;
 // A first-order clearance is trusted where it is this many slips of the rest position (times the
 // surface's slope bound) clear of zero: the bilinear bumps' slope jumps at texel edges.
 const RAY_TRUST: f32 = 2.0;
-// The slab is this much thicker than the surface's reach, relative to the eye's height over it.
-const RAY_SLAB_MARGIN: f32 = 1.0e-5;
 // A Newton step's predicted error must be this many times below the tolerance to end the solve
 // (at 1, rays 128+ rows below the horizon in the default view end up to 0.78 px off: the bilinear
 // bumps' slope jumps at texel edges, where Newton converges only linearly; at 2, 0.09 px, against
 // 0.02 px without the prediction; the p90 over the view 0.0055 px, against 0.0011).
 const RAY_PREDICT_SAFETY: f32 = 2.0;
-// RAY_FAR (constants.py): beyond it along the ray nothing is searched.
+// RAY_FAR (constants.py): beyond it along the ray nothing is searched. RAY_SLAB_MARGIN (constants.py):
+// the slab is this much thicker than the surface's reach, relative to the eye's height over it.
 
 struct SurfaceHit {
     hit: bool,

@@ -29,6 +29,7 @@ import numpy as np
 import wgpu
 
 from .. import views
+from ..constants import RAY_SLAB_MARGIN
 from ..bindings import FRAGMENT, VERTEX, Bindings, sampler, texture, uniform
 from ..shaders import struct_dtype
 from .base import ALPHA_BLEND, COLOUR, MOVING, SCENE_VIEWS, Pass, depth_state
@@ -52,6 +53,16 @@ FOAM_LACE_CELL = 0.25
 WHITECAP_LACE_CELL = 1.5
 FOAM_LACE_PERIOD = LACE_CELLS * FOAM_LACE_CELL
 WHITECAP_LACE_PERIOD = LACE_CELLS * WHITECAP_LACE_CELL
+# The depth-tested water draw's plane (composite_pixel.wgsl's vs_view_rays_over_slab) lies this
+# fraction of the eye's height over the slab above it, beyond the solve's own margin, so that no
+# rounding of its depth or the objects' skips a pixel whose ray can reach the water: a part in a
+# thousand of the view depth, against float32's few in ten million.
+SLAB_PLANE_GAP = 1e-3
+# The depth-tested water draw's bands of rows, each at its nearest row's depth, on multiples of this
+# many rows: shorter bands skip more of what the objects hide. Lavapipe bins in 64-pixel tiles and
+# shades a tile the draw covers whole faster than one it covers in part: bands of 16 rows not on
+# tile edges cost the default frame 7 ms (in 105), of 16, 32 or 64 on them about 1.
+SLAB_BAND_ROWS = 32
 
 
 def lace_constants() -> str:
@@ -93,6 +104,22 @@ def pipeline_constants(frame, layers=LAYERS) -> dict:
     return constants
 
 
+def slab_plane_drop(frame) -> float:
+    """The height of the depth-tested water draw's plane (just over the water's slab) less the
+    eye's: negative where the eye is above it, which is where that draw can apply."""
+    low, high = frame.surface.height_range
+    eye_y = float(frame.camera.position[1])
+    top = high + RAY_SLAB_MARGIN * (1.0 + abs(eye_y - 0.5 * (low + high)))
+    return top + SLAB_PLANE_GAP * (eye_y - top) - eye_y
+
+
+def slab_bands(first: int, end: int) -> list[tuple[int, int]]:
+    """The depth-tested water draw's bands of rows [row, band_end) over [first, end), their inner
+    edges on multiples of SLAB_BAND_ROWS."""
+    edges = list(range(first - first % SLAB_BAND_ROWS + SLAB_BAND_ROWS, end, SLAB_BAND_ROWS))
+    return list(zip([first, *edges], [*edges, end])) if end > first else []
+
+
 def shading_uniforms(frame) -> np.ndarray:
     u = np.zeros((), dtype=struct_dtype("Shading", "composite.wgsl"))
     water = frame.scene.water
@@ -109,6 +136,7 @@ def shading_uniforms(frame) -> np.ndarray:
     # A crest lets the most light through from this high up: two standard deviations of the spectrum
     # sea's height, Hs / 2 (a third of its 6-sigma reach); a third of the Gerstner waves' reach.
     u["subsurface"], u["crest_height"] = water.subsurface, frame.surface.vertical / 3.0
+    u["slab_plane_drop"] = slab_plane_drop(frame)
     return u
 
 
@@ -127,6 +155,8 @@ class CompositePass(Pass):
     runs = "when the view shows the scene: the water's layers, and the sky where nothing is"
     shows = SCENE_VIEWS
     writes = (COLOUR,)
+    render_passes = 2  # pixel geometry: the depth-tested water draw begins a second
+    depth_tests_water = True  # the saving "hidden water skipped" (bench --savings turns it off)
 
     def __init__(self, shared, layers=LAYERS):
         super().__init__(shared)
@@ -184,6 +214,21 @@ class CompositePass(Pass):
             }
         return program.pipelines[key]
 
+    def over_slab_pipeline(self, program, constants: dict):
+        """Pixel geometry, eye above the water: fs_water on the plane over the slab, depth-tested
+        against the objects' (read-only), so that the pixels they hide are not shaded; drawn by
+        bands of rows (record), the instance index the band's end."""
+        key = ("over slab", *sorted(constants.items()))
+        if key not in program.pipelines:
+            program.pipelines[key] = self.device.create_render_pipeline(
+                label="composite fs_water (pixel, over the slab)", layout=program.layout,
+                vertex={"module": program.module, "entry_point": "vs_view_rays_over_slab"},
+                fragment={"module": program.module, "entry_point": "fs_water", "constants": constants,
+                          "targets": [{"format": self.shared.color_format, "blend": ALPHA_BLEND}]},
+                primitive={"topology": "triangle-list"},
+                depth_stencil=depth_state(False, "greater-equal"))
+        return program.pipelines[key]
+
     def depth_pipeline(self, program, constants: dict):
         """Pixel geometry: fs_depth, the depth the frame shows, into an r32float target (read-backs)."""
         key = ("depth", *sorted(constants.items()))
@@ -209,24 +254,51 @@ class CompositePass(Pass):
         # The objects are the main pass's, which it keeps while nothing moves: drawn over a copy.
         encoder.copy_texture_to_texture({"texture": targets.texture("objects_colour")}, {"texture": targets.texture("colour")},
                                         (frame.width, frame.height, 1))
-        rpass = encoder.begin_render_pass(
-            color_attachments=[{"view": targets.write("colour"), "load_op": "load", "store_op": "store"}],
-            timestamp_writes=timer.writes(self.name), **depth,
-        )
-        rpass.set_bind_group(0, self._group(program, frame, targets))
-        pipelines = self.pipelines_for(program, pipeline_constants(frame, self.layers), geometry)
+        group = self._group(program, frame, targets)
+        constants = pipeline_constants(frame, self.layers)
+        pipelines = self.pipelines_for(program, constants, geometry)
+        rpass = self._begin(encoder, targets, timer, group, depth)
         if geometry == "grid":
             for pipeline in pipelines.values():
                 rpass.set_pipeline(pipeline)
                 rpass.draw(3)
-        else:
-            first, end = frame.water_rows
-            for entry, rows in (("fs_sky", (0, first)), ("fs_water", (first, end)), ("fs_sky", (end, frame.height))):
-                if rows[1] > rows[0]:
-                    rpass.set_pipeline(pipelines[entry])
-                    rpass.set_scissor_rect(0, rows[0], frame.width, rows[1] - rows[0])
-                    rpass.draw(3)
+            rpass.end()
+            return
+        first, end = frame.water_rows
+        tested = first if self.skips_hidden_water(frame) else end
+        draws = (("fs_sky", (0, first)), ("fs_water", (first, tested)), ("fs_sky", (end, frame.height)))
+        for entry, rows in draws:
+            self._draw_rows(rpass, pipelines[entry], frame, rows)
         rpass.end()
+        if end > tested:
+            depth = {"depth_stencil_attachment": {"view": targets.write("depth"), "depth_read_only": True}}
+            rpass = self._begin(encoder, targets, timer, group, depth)
+            rpass.set_pipeline(self.over_slab_pipeline(program, constants))
+            for row, band_end in slab_bands(tested, end):
+                rpass.set_scissor_rect(0, row, frame.width, band_end - row)
+                rpass.draw(3, 1, 0, band_end)
+            rpass.end()
+
+    def skips_hidden_water(self, frame) -> bool:
+        """Whether the water draw is depth-tested (over_slab_pipeline): in the pixel geometry, where
+        objects above the water can hide it and the eye is above the slab."""
+        return (self.depth_tests_water and frame.geometry == "pixel" and frame.objects_above_water
+                and slab_plane_drop(frame) < 0.0)
+
+    def _begin(self, encoder, targets, timer, group, depth: dict):
+        rpass = encoder.begin_render_pass(
+            color_attachments=[{"view": targets.write("colour"), "load_op": "load", "store_op": "store"}],
+            timestamp_writes=timer.writes(self.name), **depth,
+        )
+        rpass.set_bind_group(0, group)
+        return rpass
+
+    @staticmethod
+    def _draw_rows(rpass, pipeline, frame, rows: tuple[int, int]) -> None:
+        if rows[1] > rows[0]:
+            rpass.set_pipeline(pipeline)
+            rpass.set_scissor_rect(0, rows[0], frame.width, rows[1] - rows[0])
+            rpass.draw(3)
 
     def record_depth(self, encoder, frame, targets, view) -> None:
         """Pixel geometry: the frame's depth (the water's where it is in front, else the objects')
