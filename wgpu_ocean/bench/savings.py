@@ -7,7 +7,7 @@ import contextlib
 from ..params import apply_overrides
 
 SAVINGS = ("sky cache", "unchanged passes kept", "zero-amplitude waves skipped", "no per-frame object creation",
-           "pass skipping")
+           "pass skipping", "hidden water skipped")
 
 
 @contextlib.contextmanager
@@ -52,8 +52,22 @@ def saving_off(renderer, name: str, scene):
         bare = apply_overrides(scene, ["terrain.enabled=false"])
         with always_running(renderer, {"reflection", "refraction", "depth_prepass"}):
             yield bare, bare, None
+    elif name == "hidden water skipped":
+        with shading_hidden_water(renderer):
+            yield scene, scene, None
     else:
         raise ValueError(name)
+
+
+@contextlib.contextmanager
+def shading_hidden_water(renderer):
+    """The composite's water drawn without its depth test: the water an object hides shaded too."""
+    composite = renderer.pass_named("composite")
+    composite.depth_tests_water = False
+    try:
+        yield
+    finally:
+        composite.depth_tests_water = True
 
 
 def _rebind_every_frame(renderer) -> None:
