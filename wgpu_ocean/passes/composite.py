@@ -155,7 +155,6 @@ class CompositePass(Pass):
     runs = "when the view shows the scene: the water's layers, and the sky where nothing is"
     shows = SCENE_VIEWS
     writes = (COLOUR,)
-    render_passes = 2  # pixel geometry: the depth-tested water draw begins a second
     depth_tests_water = True  # the saving "hidden water skipped" (bench --savings turns it off)
 
     def __init__(self, shared, layers=LAYERS):
@@ -192,41 +191,31 @@ class CompositePass(Pass):
         # One program per set of layers too (the bench's --layers leaves each out in turn).
         return geometry if self.layers == LAYERS else f"{geometry} layers {','.join(layer.name for layer in self.layers)}"
 
-    def pipelines_for(self, program, constants: dict, geometry: str) -> dict:
+    def pipelines_for(self, program, constants: dict, geometry: str, tested: bool = False) -> dict:
         """The sky and water draws (by entry name) for the surface's pipeline constants, built on
         first use. Grid: the full-screen triangle lies at depth 0, "greater-equal" keeps the cleared
-        (empty) pixels, "less" every pixel the main pass drew into. Pixel: no depth attachment."""
-        key = tuple(sorted(constants.items()))
+        (empty) pixels, "less" every pixel the main pass drew into. Pixel: no depth attachment, or
+        where ``tested`` (skips_hidden_water) the objects' depth attached read-only: the sky drawn
+        whatever it holds, the water on the plane over the slab (vs_view_rays_over_slab), only where
+        nothing nearer than that was drawn (greater-equal, reversed Z)."""
+        key = (tested, *sorted(constants.items()))
         if key not in program.pipelines:
-            compares = {"fs_sky": "greater-equal", "fs_water": "less"}
+            compares = ({"fs_sky": "always", "fs_water": "greater-equal"} if tested else
+                        {"fs_sky": "greater-equal", "fs_water": "less"} if geometry == "grid" else {"fs_sky": None, "fs_water": None})
+            vertices = {"fs_sky": "vs_view_rays", "fs_water": "vs_view_rays_over_slab" if tested else "vs_view_rays"}
             over_clear = geometry == "pixel" and not constants["eye_underwater"]
             blends = {"fs_sky": SKY_OVER_CLEAR if over_clear else ALPHA_BLEND, "fs_water": ALPHA_BLEND}
             program.pipelines[key] = {
                 entry: self.device.create_render_pipeline(
-                    label=f"composite {entry} ({geometry})", layout=program.layout,
-                    vertex={"module": program.module, "entry_point": "vs_view_rays"},
+                    label=f"composite {entry} ({geometry}{', depth-tested' if tested else ''})", layout=program.layout,
+                    vertex={"module": program.module, "entry_point": vertices[entry]},
                     fragment={"module": program.module, "entry_point": entry, "constants": constants,
                               "targets": [{"format": self.shared.color_format, "blend": blends[entry]}]},
                     primitive={"topology": "triangle-list"},
-                    depth_stencil=depth_state(False, compare) if geometry == "grid" else None,
+                    depth_stencil=None if compare is None else depth_state(False, compare),
                 )
                 for entry, compare in compares.items()
             }
-        return program.pipelines[key]
-
-    def over_slab_pipeline(self, program, constants: dict):
-        """Pixel geometry, eye above the water: fs_water on the plane over the slab, depth-tested
-        against the objects' (read-only), so that the pixels they hide are not shaded; drawn by
-        bands of rows (record), the instance index the band's end."""
-        key = ("over slab", *sorted(constants.items()))
-        if key not in program.pipelines:
-            program.pipelines[key] = self.device.create_render_pipeline(
-                label="composite fs_water (pixel, over the slab)", layout=program.layout,
-                vertex={"module": program.module, "entry_point": "vs_view_rays_over_slab"},
-                fragment={"module": program.module, "entry_point": "fs_water", "constants": constants,
-                          "targets": [{"format": self.shared.color_format, "blend": ALPHA_BLEND}]},
-                primitive={"topology": "triangle-list"},
-                depth_stencil=depth_state(False, "greater-equal"))
         return program.pipelines[key]
 
     def depth_pipeline(self, program, constants: dict):
@@ -250,55 +239,39 @@ class CompositePass(Pass):
         geometry = frame.geometry
         program = self.program_for(frame.surface_model, geometry)
         self.device.queue.write_buffer(self.buffer, 0, shading_uniforms(frame).tobytes())
-        depth = {"depth_stencil_attachment": {"view": targets.write("depth"), "depth_read_only": True}} if geometry == "grid" else {}
+        tested = self.skips_hidden_water(frame)
+        attached = geometry == "grid" or tested
+        depth = {"depth_stencil_attachment": {"view": targets.write("depth"), "depth_read_only": True}} if attached else {}
         # The objects are the main pass's, which it keeps while nothing moves: drawn over a copy.
         encoder.copy_texture_to_texture({"texture": targets.texture("objects_colour")}, {"texture": targets.texture("colour")},
                                         (frame.width, frame.height, 1))
-        group = self._group(program, frame, targets)
-        constants = pipeline_constants(frame, self.layers)
-        pipelines = self.pipelines_for(program, constants, geometry)
-        rpass = self._begin(encoder, targets, timer, group, depth)
-        if geometry == "grid":
-            for pipeline in pipelines.values():
-                rpass.set_pipeline(pipeline)
-                rpass.draw(3)
-            rpass.end()
-            return
-        first, end = frame.water_rows
-        tested = first if self.skips_hidden_water(frame) else end
-        draws = (("fs_sky", (0, first)), ("fs_water", (first, tested)), ("fs_sky", (end, frame.height)))
-        for entry, rows in draws:
-            self._draw_rows(rpass, pipelines[entry], frame, rows)
-        rpass.end()
-        if end > tested:
-            depth = {"depth_stencil_attachment": {"view": targets.write("depth"), "depth_read_only": True}}
-            rpass = self._begin(encoder, targets, timer, group, depth)
-            rpass.set_pipeline(self.over_slab_pipeline(program, constants))
-            for row, band_end in slab_bands(tested, end):
-                rpass.set_scissor_rect(0, row, frame.width, band_end - row)
-                rpass.draw(3, 1, 0, band_end)
-            rpass.end()
-
-    def skips_hidden_water(self, frame) -> bool:
-        """Whether the water draw is depth-tested (over_slab_pipeline): in the pixel geometry, where
-        objects above the water can hide it and the eye is above the slab."""
-        return (self.depth_tests_water and frame.geometry == "pixel" and frame.objects_above_water
-                and slab_plane_drop(frame) < 0.0)
-
-    def _begin(self, encoder, targets, timer, group, depth: dict):
         rpass = encoder.begin_render_pass(
             color_attachments=[{"view": targets.write("colour"), "load_op": "load", "store_op": "store"}],
             timestamp_writes=timer.writes(self.name), **depth,
         )
-        rpass.set_bind_group(0, group)
-        return rpass
+        rpass.set_bind_group(0, self._group(program, frame, targets))
+        pipelines = self.pipelines_for(program, pipeline_constants(frame, self.layers), geometry, tested)
+        if geometry == "grid":
+            for pipeline in pipelines.values():
+                rpass.set_pipeline(pipeline)
+                rpass.draw(3)
+        else:
+            first, end = frame.water_rows
+            # Depth-tested, the water is drawn in bands (slab_bands), the instance index each one's end.
+            water = slab_bands(first, end) if tested else [(first, end)]
+            for entry, bands in (("fs_sky", [(0, first), (end, frame.height)]), ("fs_water", water)):
+                rpass.set_pipeline(pipelines[entry])
+                for row, band_end in bands:
+                    if band_end > row:
+                        rpass.set_scissor_rect(0, row, frame.width, band_end - row)
+                        rpass.draw(3, 1, 0, band_end)
+        rpass.end()
 
-    @staticmethod
-    def _draw_rows(rpass, pipeline, frame, rows: tuple[int, int]) -> None:
-        if rows[1] > rows[0]:
-            rpass.set_pipeline(pipeline)
-            rpass.set_scissor_rect(0, rows[0], frame.width, rows[1] - rows[0])
-            rpass.draw(3)
+    def skips_hidden_water(self, frame) -> bool:
+        """Whether the water draw is depth-tested (pipelines_for): in the pixel geometry, where
+        objects above the water can hide it and the eye is above the slab."""
+        return (self.depth_tests_water and frame.geometry == "pixel" and frame.objects_above_water
+                and slab_plane_drop(frame) < 0.0)
 
     def record_depth(self, encoder, frame, targets, view) -> None:
         """Pixel geometry: the frame's depth (the water's where it is in front, else the objects')
