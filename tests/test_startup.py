@@ -45,9 +45,10 @@ def test_a_renderer_builds_only_what_its_frames_draw(gpu):
         first = list(labels)
         renderer.render(default_scene())
         assert labels == first  # a second frame builds nothing
-        # The default scene: Gerstner waves solved per pixel, so no spectrum, water grid or target view.
+        # The default scene: Gerstner waves solved per pixel, so no spectrum, water grid or target view;
+        # the island above the water, so the water draw depth-tested (composite.skips_hidden_water).
         assert not [label for label in first if label.startswith(("spectrum", "water", "debug"))]
-        assert {"sky cube", "objects main", "composite fs_water (pixel)"} <= set(first)
+        assert {"sky cube", "objects main", "composite fs_water (pixel, depth-tested)"} <= set(first)
         renderer.render(apply_overrides(default_scene(), ["water.geometry=grid"]))
         grid = labels[len(first):]
         assert "water" in grid and not [label for label in grid if label.startswith(("spectrum", "debug"))]
