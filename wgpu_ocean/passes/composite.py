@@ -29,6 +29,7 @@ import numpy as np
 import wgpu
 
 from .. import views
+from ..constants import RAY_SLAB_MARGIN
 from ..bindings import FRAGMENT, VERTEX, Bindings, sampler, texture, uniform
 from ..shaders import struct_dtype
 from .base import ALPHA_BLEND, COLOUR, MOVING, SCENE_VIEWS, Pass, depth_state
@@ -52,6 +53,16 @@ FOAM_LACE_CELL = 0.25
 WHITECAP_LACE_CELL = 1.5
 FOAM_LACE_PERIOD = LACE_CELLS * FOAM_LACE_CELL
 WHITECAP_LACE_PERIOD = LACE_CELLS * WHITECAP_LACE_CELL
+# The depth-tested water draw's plane (composite_pixel.wgsl's vs_view_rays_over_slab) lies this
+# fraction of the eye's height over the slab above it, beyond the solve's own margin, so that no
+# rounding of its depth or the objects' skips a pixel whose ray can reach the water: a part in a
+# thousand of the view depth, against float32's few in ten million.
+SLAB_PLANE_GAP = 1e-3
+# The depth-tested water draw's bands of rows, each at its nearest row's depth, on multiples of this
+# many rows: shorter bands skip more of what the objects hide. Lavapipe bins in 64-pixel tiles and
+# shades a tile the draw covers whole faster than one it covers in part: bands of 16 rows not on
+# tile edges cost the default frame 7 ms (in 105), of 16, 32 or 64 on them about 1.
+SLAB_BAND_ROWS = 32
 
 
 def lace_constants() -> str:
@@ -93,6 +104,22 @@ def pipeline_constants(frame, layers=LAYERS) -> dict:
     return constants
 
 
+def slab_plane_drop(frame) -> float:
+    """The height of the depth-tested water draw's plane (just over the water's slab) less the
+    eye's: negative where the eye is above it, which is where that draw can apply."""
+    low, high = frame.surface.height_range
+    eye_y = float(frame.camera.position[1])
+    top = high + RAY_SLAB_MARGIN * (1.0 + abs(eye_y - 0.5 * (low + high)))
+    return top + SLAB_PLANE_GAP * (eye_y - top) - eye_y
+
+
+def slab_bands(first: int, end: int) -> list[tuple[int, int]]:
+    """The depth-tested water draw's bands of rows [row, band_end) over [first, end), their inner
+    edges on multiples of SLAB_BAND_ROWS."""
+    edges = list(range(first - first % SLAB_BAND_ROWS + SLAB_BAND_ROWS, end, SLAB_BAND_ROWS))
+    return list(zip([first, *edges], [*edges, end])) if end > first else []
+
+
 def shading_uniforms(frame) -> np.ndarray:
     u = np.zeros((), dtype=struct_dtype("Shading", "composite.wgsl"))
     water = frame.scene.water
@@ -109,6 +136,7 @@ def shading_uniforms(frame) -> np.ndarray:
     # A crest lets the most light through from this high up: two standard deviations of the spectrum
     # sea's height, Hs / 2 (a third of its 6-sigma reach); a third of the Gerstner waves' reach.
     u["subsurface"], u["crest_height"] = water.subsurface, frame.surface.vertical / 3.0
+    u["slab_plane_drop"] = slab_plane_drop(frame)
     return u
 
 
@@ -127,6 +155,7 @@ class CompositePass(Pass):
     runs = "when the view shows the scene: the water's layers, and the sky where nothing is"
     shows = SCENE_VIEWS
     writes = (COLOUR,)
+    depth_tests_water = True  # the saving "hidden water skipped" (bench --savings turns it off)
 
     def __init__(self, shared, layers=LAYERS):
         super().__init__(shared)
@@ -162,23 +191,28 @@ class CompositePass(Pass):
         # One program per set of layers too (the bench's --layers leaves each out in turn).
         return geometry if self.layers == LAYERS else f"{geometry} layers {','.join(layer.name for layer in self.layers)}"
 
-    def pipelines_for(self, program, constants: dict, geometry: str) -> dict:
+    def pipelines_for(self, program, constants: dict, geometry: str, tested: bool = False) -> dict:
         """The sky and water draws (by entry name) for the surface's pipeline constants, built on
         first use. Grid: the full-screen triangle lies at depth 0, "greater-equal" keeps the cleared
-        (empty) pixels, "less" every pixel the main pass drew into. Pixel: no depth attachment."""
-        key = tuple(sorted(constants.items()))
+        (empty) pixels, "less" every pixel the main pass drew into. Pixel: no depth attachment, or
+        where ``tested`` (skips_hidden_water) the objects' depth attached read-only: the sky drawn
+        whatever it holds, the water on the plane over the slab (vs_view_rays_over_slab), only where
+        nothing nearer than that was drawn (greater-equal, reversed Z)."""
+        key = (tested, *sorted(constants.items()))
         if key not in program.pipelines:
-            compares = {"fs_sky": "greater-equal", "fs_water": "less"}
+            compares = ({"fs_sky": "always", "fs_water": "greater-equal"} if tested else
+                        {"fs_sky": "greater-equal", "fs_water": "less"} if geometry == "grid" else {"fs_sky": None, "fs_water": None})
+            vertices = {"fs_sky": "vs_view_rays", "fs_water": "vs_view_rays_over_slab" if tested else "vs_view_rays"}
             over_clear = geometry == "pixel" and not constants["eye_underwater"]
             blends = {"fs_sky": SKY_OVER_CLEAR if over_clear else ALPHA_BLEND, "fs_water": ALPHA_BLEND}
             program.pipelines[key] = {
                 entry: self.device.create_render_pipeline(
-                    label=f"composite {entry} ({geometry})", layout=program.layout,
-                    vertex={"module": program.module, "entry_point": "vs_view_rays"},
+                    label=f"composite {entry} ({geometry}{', depth-tested' if tested else ''})", layout=program.layout,
+                    vertex={"module": program.module, "entry_point": vertices[entry]},
                     fragment={"module": program.module, "entry_point": entry, "constants": constants,
                               "targets": [{"format": self.shared.color_format, "blend": blends[entry]}]},
                     primitive={"topology": "triangle-list"},
-                    depth_stencil=depth_state(False, compare) if geometry == "grid" else None,
+                    depth_stencil=None if compare is None else depth_state(False, compare),
                 )
                 for entry, compare in compares.items()
             }
@@ -205,7 +239,9 @@ class CompositePass(Pass):
         geometry = frame.geometry
         program = self.program_for(frame.surface_model, geometry)
         self.device.queue.write_buffer(self.buffer, 0, shading_uniforms(frame).tobytes())
-        depth = {"depth_stencil_attachment": {"view": targets.write("depth"), "depth_read_only": True}} if geometry == "grid" else {}
+        tested = self.skips_hidden_water(frame)
+        attached = geometry == "grid" or tested
+        depth = {"depth_stencil_attachment": {"view": targets.write("depth"), "depth_read_only": True}} if attached else {}
         # The objects are the main pass's, which it keeps while nothing moves: drawn over a copy.
         encoder.copy_texture_to_texture({"texture": targets.texture("objects_colour")}, {"texture": targets.texture("colour")},
                                         (frame.width, frame.height, 1))
@@ -214,19 +250,28 @@ class CompositePass(Pass):
             timestamp_writes=timer.writes(self.name), **depth,
         )
         rpass.set_bind_group(0, self._group(program, frame, targets))
-        pipelines = self.pipelines_for(program, pipeline_constants(frame, self.layers), geometry)
+        pipelines = self.pipelines_for(program, pipeline_constants(frame, self.layers), geometry, tested)
         if geometry == "grid":
             for pipeline in pipelines.values():
                 rpass.set_pipeline(pipeline)
                 rpass.draw(3)
         else:
             first, end = frame.water_rows
-            for entry, rows in (("fs_sky", (0, first)), ("fs_water", (first, end)), ("fs_sky", (end, frame.height))):
-                if rows[1] > rows[0]:
-                    rpass.set_pipeline(pipelines[entry])
-                    rpass.set_scissor_rect(0, rows[0], frame.width, rows[1] - rows[0])
-                    rpass.draw(3)
+            # Depth-tested, the water is drawn in bands (slab_bands), the instance index each one's end.
+            water = slab_bands(first, end) if tested else [(first, end)]
+            for entry, bands in (("fs_sky", [(0, first), (end, frame.height)]), ("fs_water", water)):
+                rpass.set_pipeline(pipelines[entry])
+                for row, band_end in bands:
+                    if band_end > row:
+                        rpass.set_scissor_rect(0, row, frame.width, band_end - row)
+                        rpass.draw(3, 1, 0, band_end)
         rpass.end()
+
+    def skips_hidden_water(self, frame) -> bool:
+        """Whether the water draw is depth-tested (pipelines_for): in the pixel geometry, where
+        objects above the water can hide it and the eye is above the slab."""
+        return (self.depth_tests_water and frame.geometry == "pixel" and frame.objects_above_water
+                and slab_plane_drop(frame) < 0.0)
 
     def record_depth(self, encoder, frame, targets, view) -> None:
         """Pixel geometry: the frame's depth (the water's where it is in front, else the objects')
