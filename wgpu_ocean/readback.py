@@ -96,12 +96,14 @@ class SurfaceReadback(_Readback):
 
 class NormalReadback(_Readback):
     SHADER = "normal_readback.wgsl"
-    INPUT = "array<vec2<f32>>"
 
-    def normals(self, scene, xz_world) -> np.ndarray:
-        """Unit shading normals (N, 3) at world rest positions ``xz_world`` (N, 2), full detail, as the GPU computes them."""
+    def normals(self, scene, xz_world, footprint=0.0) -> np.ndarray:
+        """Unit shading normals (N, 3) at world rest positions ``xz_world`` (N, 2) for a pixel of
+        ``footprint`` world units (one or N; 0: full detail), as the GPU computes them."""
         local = np.asarray(xz_world, dtype=np.float64) - self.renderer.camera(scene).origin[[0, 2]]
-        return self.run(scene, local, len(local), len(local))[:, :3].astype(np.float64)
+        queries = np.zeros((len(local), 4))
+        queries[:, :2], queries[:, 2] = local, footprint
+        return self.run(scene, queries, len(local), len(local))[:, :3].astype(np.float64)
 
 
 class RayReadback(_Readback):

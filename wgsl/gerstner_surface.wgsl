@@ -49,12 +49,16 @@ fn gerstner_tangents(xz: vec2<f32>, footprint: f32) -> array<vec3<f32>, 2> {
     var dz = vec3<f32>(0.0, 0.0, 1.0);
     for (var i = 0u; i < wave_count; i++) {
         let a = surface.wave_a[i];
-        let theta = wave_theta(i, xz);
-        let wa = a.w * a.z * resolvable(2.0 * PI / a.w, footprint);
-        let qs = surface.wave_b[i].x * wa * sin(theta);
-        let c = wa * cos(theta);
-        dx += vec3<f32>(-qs * a.x * a.x, c * a.x, -qs * a.x * a.y);
-        dz += vec3<f32>(-qs * a.x * a.y, c * a.y, -qs * a.y * a.y);
+        let fade = resolvable(2.0 * PI / a.w, footprint);
+        // Faded to nothing: its sines are not worth evaluating (a block that agrees skips them).
+        if (fade > 0.0) {
+            let theta = wave_theta(i, xz);
+            let wa = a.w * a.z * fade;
+            let qs = surface.wave_b[i].x * wa * sin(theta);
+            let c = wa * cos(theta);
+            dx += vec3<f32>(-qs * a.x * a.x, c * a.x, -qs * a.x * a.y);
+            dz += vec3<f32>(-qs * a.x * a.y, c * a.y, -qs * a.y * a.y);
+        }
     }
     return array<vec3<f32>, 2>(dx, dz);
 }
@@ -125,12 +129,15 @@ fn surface_position(xz: vec2<f32>) -> vec3<f32> {
 fn surface_normal(xz: vec2<f32>, footprint: f32) -> vec3<f32> {
     let t = gerstner_tangents(xz, footprint);
     let texel = 1.0 / (f32(textureDimensions(heightmap).x) * max(surface.bump.z, 1e-6));
-    let h0 = bump_height(xz);
     let fade = resolvable(4.0 * texel, footprint);
-    let hx = fade * (bump_height(xz + vec2<f32>(texel, 0.0)) - h0) / texel;
-    let hz = fade * (bump_height(xz + vec2<f32>(0.0, texel)) - h0) / texel;
-    let dx = t[0] + vec3<f32>(0.0, hx, 0.0);
-    let dz = t[1] + vec3<f32>(0.0, hz, 0.0);
+    var dx = t[0];
+    var dz = t[1];
+    // Faded to nothing (the water beyond some 30 m in the default view): its three samples skipped.
+    if (fade > 0.0) {
+        let h0 = bump_height(xz);
+        dx.y += fade * (bump_height(xz + vec2<f32>(texel, 0.0)) - h0) / texel;
+        dz.y += fade * (bump_height(xz + vec2<f32>(0.0, texel)) - h0) / texel;
+    }
     return normalize(cross(dz, dx));
 }
 

@@ -121,12 +121,19 @@ def time_savings(renderer, scene, args, counter) -> dict:
                               counter=counter)
         on = time_frames(renderer, on_scene, args.frames, args.warmup, f"on: {name}", counter=counter)
         savings[name] = {"on_ms": on["frame_ms"]["median"], "off_ms": off["frame_ms"]["median"],
+                         "composite_on_ms": composite_ms(on), "composite_off_ms": composite_ms(off),
                          "created_on": on["created_per_frame"], "created_off": off["created_per_frame"]}
-    print("| saving | on: frame ms | off: frame ms | objects/frame on | off |")
-    print("| --- | --- | --- | --- | --- |")
+    print("| saving | on: frame ms | off: frame ms | on: composite ms | off: composite ms | objects/frame on | off |")
+    print("| --- | --- | --- | --- | --- | --- | --- |")
     for name, s in savings.items():
-        print(f"| {name} | {s['on_ms']:.1f} | {s['off_ms']:.1f} | {s['created_on']:.0f} | {s['created_off']:.0f} |")
+        print(f"| {name} | {s['on_ms']:.1f} | {s['off_ms']:.1f} | {s['composite_on_ms']:.1f} | {s['composite_off_ms']:.1f} "
+              f"| {s['created_on']:.0f} | {s['created_off']:.0f} |")
     return savings
+
+
+def composite_ms(timed: dict) -> float:
+    """The composite's GPU median of time_frames' result (nan where no timestamps were taken)."""
+    return timed["passes"].get("composite", {}).get("median", float("nan"))
 
 
 def compare_grid(renderer, scene, args) -> dict:
