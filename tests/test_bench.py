@@ -29,6 +29,18 @@ def test_bench_json_report(tmp_path, capsys):
     assert "frame / floor" in capsys.readouterr().out
 
 
+def test_bench_savings_time_the_frame_and_the_composite_on_and_off(tmp_path, capsys):
+    out = tmp_path / "savings.json"
+    assert cli.main(["bench", "--size", "32x32", "--frames", "1", "--warmup", "0", "--savings", "--json", str(out)]) == 0
+    report = json.loads(out.read_text())
+    savings, timed = report["savings"], report["timing"] != "cpu"
+    assert list(savings) == list(bench.SAVINGS)
+    for s in savings.values():
+        assert s["on_ms"] > 0 and s["off_ms"] > 0
+        assert not timed or (s["composite_on_ms"] > 0 and s["composite_off_ms"] > 0)
+    assert "| on: composite ms | off: composite ms |" in capsys.readouterr().out
+
+
 def test_bench_sweep_rows_have_errors(tmp_path):
     out = tmp_path / "sweep.json"
     assert cli.main(["bench", "--size", "48x48", "--frames", "1", "--warmup", "0", "--sweep", "local_scale",
