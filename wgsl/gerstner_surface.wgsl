@@ -132,7 +132,7 @@ fn surface_normal(xz: vec2<f32>, footprint: f32) -> vec3<f32> {
     let fade = resolvable(4.0 * texel, footprint);
     var dx = t[0];
     var dz = t[1];
-    // Faded to nothing (the water beyond some 30 m in the default view): its three samples skipped.
+    // Faded to nothing (beyond about 33 m in the default view at 1024x1024): its samples skipped.
     if (fade > 0.0) {
         let h0 = bump_height(xz);
         dx.y += fade * (bump_height(xz + vec2<f32>(texel, 0.0)) - h0) / texel;
