@@ -514,9 +514,10 @@ def test_a_still_frame_records_nothing_and_h0_is_made_only_on_change(fft):
         fft.record(encoder, p, t)
         fft.device.queue.submit([encoder.finish()])
         counts.append((encoder.passes, encoder.dispatches, encoder.copies))
-    # One pass: two steps of each transform per cascade (the last writes mip levels 0 and 1), then
-    # the 5 further mip levels of 64^2; nothing copied.
-    moving = (1, 4 * 3 + 5, 0)
+    # Two steps of each transform per cascade (the last writes mip levels 0 and 1), then the 5 further
+    # mip levels of 64^2; a pass ends at each step that stores points for the next (POINTS), whose
+    # buffers, halves a and b, are copied into the textures the next loads (every cascade's in one copy).
+    moving = (4, 4 * 3 + 5, 3 * 2)
     assert counts == [moving, (0, 0, 0), moving, moving, (0, 0, 0)]
     assert fft.update(dataclasses.replace(params, choppiness=0.9)) is False, "choppiness is a uniform, not a new h0"
     assert fft.update(dataclasses.replace(params, wind_speed=7.0)) is True

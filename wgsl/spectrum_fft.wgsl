@@ -184,15 +184,20 @@ fn load_points(z: u32, n2: u32) -> Points16 {
     return p;
 }
 
+// Texel (x, y) of the cascade's layer in a points buffer (`*_out`): the layout of the texture it is
+// copied into after its step.
+fn point_index(x: u32, y: u32) -> u32 {
+    return (of_cascade.cascade * N + y) * N + x;
+}
+
 // Step one's results Y[n2][k1] of line y times W_N^(n2 k1) at texel (k1 M + n2, y). The twiddles
 // are powers of W_N^n2 (one sin/cos per 16 points; the error grows to ~16 ulp).
 fn store_twiddled(y: u32, n2: u32, p: Points16) {
     let q = dft_points_16(p);
-    let c = of_cascade.cascade;
     let angle = TAU * f32(n2) / f32(N);
     let step = vec2<f32>(cos(angle), sin(angle));
     var w = vec2<f32>(1.0, 0.0);
-    //unroll 16: textureStore(stage_a_out, vec2<u32>({i} * M + n2, y), c, cmul2(q.a[{i}], w)); if (all_fields()) { textureStore(stage_b_out, vec2<u32>({i} * M + n2, y), c, cmul2(q.b[{i}], w)); } w = cmul(w, step);
+    //unroll 16: stage_a_out[point_index({i} * M + n2, y)] = cmul2(q.a[{i}], w); if (all_fields()) { stage_b_out[point_index({i} * M + n2, y)] = cmul2(q.b[{i}], w); } w = cmul(w, step);
 }
 
 // Step two of line y, k1: the M-point DFT over n2 of the twiddled Y[n2][k1]; output i is the
@@ -205,8 +210,7 @@ fn second_step(y: u32, k1: u32) -> PointsM {
 }
 
 fn store_column(kx: u32, k1: u32, x: PointsM) {
-    let c = of_cascade.cascade;
-    //unroll M: textureStore(along_z_a_out, vec2<u32>(kx, k1 + 16 * {i}), c, x.a[{i}]); if (all_fields()) { textureStore(along_z_b_out, vec2<u32>(kx, k1 + 16 * {i}), c, x.b[{i}]); }
+    //unroll M: along_z_a_out[point_index(kx, k1 + 16 * {i})] = x.a[{i}]; if (all_fields()) { along_z_b_out[point_index(kx, k1 + 16 * {i})] = x.b[{i}]; }
 }
 
 // Level-0 texel (x, z) of the cascade from its two vec4 of fields, and with foam its whitecap

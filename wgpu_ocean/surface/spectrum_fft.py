@@ -56,6 +56,11 @@ FIRST_MIP = 2  # the first mip level spectrum_mips.wgsl makes: the row transform
 UNIFORM_OFFSET_ALIGNMENT = 256
 TEXEL_BYTES = {wgpu.TextureFormat.rgba32float: 16, wgpu.TextureFormat.rgba16float: 8}
 NO_CASCADE = 0xFFFFFFFF  # spectrum_foam.wgsl's SpectrumFoam.cascade when no crest breaks
+# The points between the transforms' steps (spectrum_fft.wgsl's stage_*, along_z_*), by the binding a
+# step stores them to (a buffer) and the one the next step loads them from (a texture, which the buffer
+# is copied into between them): on lavapipe a store to a storage buffer costs half one to a storage
+# texture and the copy a quarter, while a texel load costs a tenth of a buffer load.
+POINTS = {"stage_a_out": "stage_a", "stage_b_out": "stage_b", "along_z_a_out": "along_z_a", "along_z_b_out": "along_z_b"}
 def per_line(step: str, n: int) -> int:
     """Invocations a line of transform step ``step`` (a STEPS key): one per n2 in step one, per k1 in
     step two along z, and along x one per two k1 of two rows (each writes a texel of mip level 1)."""
@@ -238,20 +243,74 @@ class SpectrumFFT:
         slots["block"]["tick"] = [tick, *lattice_ticks]
         slots["block"]["choppiness"] = choppiness
         self.device.queue.write_buffer(self.evolve_uniforms, 0, slots.tobytes())
-        writes = timer.writes(self.name) if timer is not None else None
-        cpass = encoder.begin_compute_pass(label=self.name, timestamp_writes=writes)
         breaking = {} if foam is None or foam.breaking.cascade is None else {foam.breaking.cascade: "fold only"}
-        for slot in range(1, len(slots)):
-            self._transform(cpass, slot, breaking)
+        steps = [step for slot in range(1, len(slots)) for step in self._transform(slot, breaking)]
         # The foam is made on its one layer (the chunk samples no other): the breaking cascade's.
         foam_layer = None if foam is None else foam.breaking.cascade or 0
         if foam is not None and foam_layer != self._foam_layer:
             self._clear_foam_layer()
             self._foam_layer = foam_layer
-        self._transform(cpass, 0, {c: "texels and foam" if c == foam_layer else "texels only" for c in range(cascades)})
+        steps += self._transform(0, {c: "texels and foam" if c == foam_layer else "texels only" for c in range(cascades)})
         mip_chains = [(self.mip_pipeline, self._mip_groups, cascades)]
         if foam is not None:
             mip_chains.append((self.foam_mip_pipeline, self._foam_mip_groups[foam_layer], 1))
+        steps.append((lambda cpass: self._record_mips(cpass, mip_chains), ()))
+        self._record_passes(encoder, steps, timer.writes(self.name) if timer is not None else None)
+        self._recorded_state = state
+        return True
+
+    def _record_passes(self, encoder, steps: list, writes: dict | None) -> None:
+        """``steps`` (each: a function recording its dispatches into a compute pass, and the copies
+        after it) in compute passes, a pass ending at each step with copies; ``writes`` (the timer's
+        timestamp_writes) stamps the first pass's start and the last's end."""
+        passes, dispatches = [], []  # (the dispatches of a compute pass, the copies after it)
+        for record, copies in steps:
+            dispatches.append(record)
+            if copies:
+                passes.append((dispatches, copies))
+                dispatches = []
+        if dispatches:
+            passes.append((dispatches, ()))
+        for i, (dispatches, copies) in enumerate(passes):
+            ends = {"beginning_of_pass_write_index": i == 0, "end_of_pass_write_index": i == len(passes) - 1}
+            stamps = None if writes is None or not any(ends.values()) else {
+                key: value for key, value in writes.items() if ends.get(key, True)}
+            cpass = encoder.begin_compute_pass(label=self.name, timestamp_writes=stamps)
+            for record in dispatches:
+                record(cpass)
+            cpass.end()
+            for copy in copies:
+                encoder.copy_buffer_to_texture(*copy)
+
+    def _transform(self, slot: int, foam_steps: dict) -> list:
+        """Evolve + FFT along z (wavenumber columns that hold waves), then along x, of the cascades
+        (indices, consecutive) of ``foam_steps``, to the time of evolve slot ``slot``: level 0 of the
+        textures and the foam as each one's foam step (a FOAM_STEPS key) says. Returns the steps
+        (record their dispatches into a compute pass, the copies of their points after it)."""
+        n = self.resolution
+        first, layers = min(foam_steps, default=0), len(foam_steps)
+        both_halves = any(foam_step != "fold only" for foam_step in foam_steps.values())
+
+        def dispatches(step: str, over_columns: bool):
+            def record(cpass):
+                for c, foam_step in foam_steps.items():
+                    cpass.set_pipeline(self._cascade_pipelines[c][step][foam_step])
+                    cpass.set_bind_group(0, self._step_groups[step][c],
+                                         [slot * UNIFORM_OFFSET_ALIGNMENT] if step == "columns_first" else [])
+                    lines = self._live_column_counts[c] if over_columns else n
+                    cpass.dispatch_workgroups(lines * per_line(step, n) // WORKGROUP)
+            return record
+
+        def copies(names):  # the layers of foam_steps, the b half only where a cascade makes texels
+            return tuple(({"buffer": self._points_buffers[name], "offset": first * n * n * 16, "bytes_per_row": n * 16,
+                           "rows_per_image": n}, {"texture": self._points_textures[name], "origin": (0, 0, first)},
+                          (n, n, layers))
+                         for name in names if name in POINTS and (both_halves or not name.endswith("_b_out")))
+
+        return [(dispatches(step, over_columns), copies(names)) for step, (over_columns, names) in STEPS.items()]
+
+    def _record_mips(self, cpass, mip_chains: list) -> None:
+        """Each (pipeline, its bind groups by level from FIRST_MIP, layers) of ``mip_chains``, level by level."""
         n = self.resolution
         for pipeline, groups, layers in mip_chains:
             cpass.set_pipeline(pipeline)
@@ -259,21 +318,6 @@ class SpectrumFFT:
                 size = -(-(n >> level) // MIP_WORKGROUP)
                 cpass.set_bind_group(0, group)
                 cpass.dispatch_workgroups(size, size, layers)
-        cpass.end()
-        self._recorded_state = state
-        return True
-
-    def _transform(self, cpass, slot: int, foam_steps: dict) -> None:
-        """Evolve + FFT along z (wavenumber columns that hold waves), then along x, of the cascades
-        (indices) of ``foam_steps``, to the time of evolve slot ``slot``: level 0 of the textures
-        and the foam as each one's foam step (a FOAM_STEPS key) says."""
-        n = self.resolution
-        for step, (over_columns, _) in STEPS.items():
-            for c, foam_step in foam_steps.items():
-                cpass.set_pipeline(self._cascade_pipelines[c][step][foam_step])
-                cpass.set_bind_group(0, self._step_groups[step][c], [slot * UNIFORM_OFFSET_ALIGNMENT] if step == "columns_first" else [])
-                lines = self._live_column_counts[c] if over_columns else n
-                cpass.dispatch_workgroups(lines * per_line(step, n) // WORKGROUP)
 
     def _advance_history(self, encoder, params, t: float, cascades: int, foam: Foam) -> list[int]:
         """Bring the foam history to ``t`` (foam.py): write the foam uniforms, clear the history when
@@ -303,11 +347,13 @@ class SpectrumFFT:
         storage = wgpu.BufferUsage.STORAGE
         self._modes = device.create_texture(label="spectrum modes", size=(2 * n, n, cascades), format="rgba32uint",
                                             usage=wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_DST)
-        # The points between the transforms' steps (spectrum_fft.wgsl): step one's, then along z, each (a, b).
-        points_usage = wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.STORAGE_BINDING | wgpu.TextureUsage.COPY_DST
-        stage, self._along_z = ([device.create_texture(label=f"spectrum {name} {half}", size=(n, n, cascades),
-                                                       format="rgba32float", usage=points_usage).create_view(dimension="2d-array")
-                                 for half in "ab"] for name in ("stage", "along z"))
+        # The points between the transforms' steps (POINTS): each stored to a buffer, copied into a texture.
+        self._points_buffers = {stored: device.create_buffer(label=f"spectrum {stored}", size=points * 16,
+                                                             usage=storage | wgpu.BufferUsage.COPY_SRC | wgpu.BufferUsage.COPY_DST)
+                                for stored in POINTS}
+        self._points_textures = {stored: device.create_texture(
+            label=f"spectrum {loaded}", size=(n, n, cascades), format="rgba32float",
+            usage=wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_DST) for stored, loaded in POINTS.items()}
         self._live_columns = device.create_buffer(label="spectrum live columns", size=cascades * n * 4,
                                                   usage=storage | wgpu.BufferUsage.COPY_DST)
         self._history_buffer = device.create_buffer(label="spectrum foam history", size=points * 4,
@@ -323,9 +369,8 @@ class SpectrumFFT:
         self._resources = {
             "evolve": {"buffer": self.evolve_uniforms, "offset": 0, "size": self._evolve_dtype.itemsize},
             "modes": self._modes.create_view(dimension="2d-array"), "live_columns": self._live_columns,
-            "stage_a_out": stage[0], "stage_b_out": stage[1], "stage_a": stage[0], "stage_b": stage[1],
-            "along_z_a_out": self._along_z[0], "along_z_b_out": self._along_z[1],
-            "along_z_a": self._along_z[0], "along_z_b": self._along_z[1],
+            **self._points_buffers, **{loaded: self._points_textures[stored].create_view(dimension="2d-array")
+                                       for stored, loaded in POINTS.items()},
             "foam": self.foam_uniforms, "history": self._history_buffer}
         self._shape = (n, cascades)
         self._textures = None
@@ -377,8 +422,8 @@ class SpectrumFFT:
 
     def _upload_live_columns(self) -> None:
         """Each cascade's wavenumber columns (kx) that hold a wave, padded to whole workgroups by
-        repeating the last (recomputed to the same values); the along-z points are cleared so that
-        the others read zero."""
+        repeating the last (recomputed to the same values); the along-z points' buffers are cleared so
+        that the others read zero (each step copies whole layers)."""
         n = self.model.params.resolution
         lines = WORKGROUP // math.gcd(WORKGROUP, n // FIRST_RADIX)  # columns a dispatch's count is a multiple of
         table = np.zeros((len(self.model.cascades), n), dtype=np.uint32)
@@ -393,9 +438,8 @@ class SpectrumFFT:
         self.device.queue.write_buffer(self._live_columns, 0, table.tobytes())
         self._cascade_pipelines = [self._fft_pipelines(n, live_blocks(c, n)) for c in self.model.cascades]
         zeros = np.zeros((len(self.model.cascades), n, n, 4), dtype=np.float32).tobytes()
-        for half in self._along_z:
-            self.device.queue.write_texture({"texture": half.texture}, zeros, {"bytes_per_row": n * 16, "rows_per_image": n},
-                                            (n, n, len(self.model.cascades)))
+        for stored in ("along_z_a_out", "along_z_b_out"):
+            self.device.queue.write_buffer(self._points_buffers[stored], 0, zeros)
 
     def _fft_pipelines(self, n: int, blocks: int) -> dict:
         """The transforms' steps by foam step, for N = ``n`` and ``blocks`` live blocks, made once

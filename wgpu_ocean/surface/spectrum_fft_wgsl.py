@@ -31,12 +31,13 @@ FOAM_STEPS = {"texels only": 0, "texels and foam": 1, "fold only": 2}
 def fft_bindings(fmt: str) -> Bindings:
     """spectrum_fft.wgsl's bindings (spectrum_foam.wgsl's with them), declared and numbered here alone:
     the WGSL's declarations and each step's layout and bind group come from this. ``fmt``: the
-    spectrum textures' format; the points between steps are rgba32float, read by textureLoad."""
+    spectrum textures' format; the points between steps are stored to buffers and read, once copied
+    into rgba32float textures, by textureLoad."""
     def points_in(name):
         return texture(name, "2d-array", "unfilterable-float")
 
-    def points_out(name):
-        return storage_texture(name, "rgba32float", "2d-array")
+    def points_out(name):  # copied into the texture points_in reads after the step (spectrum_fft.POINTS)
+        return storage(name, "array<vec4<f32>>", writable=True)
 
     def texels(name):  # one mip level of a spectrum texture
         return storage_texture(name, fmt, "2d-array")
