@@ -501,8 +501,8 @@ class CountingEncoder:
         self.copies += 1
         self.encoder.copy_buffer_to_texture(*args)
 
-    def finish(self):
-        return self.encoder.finish()
+    def __getattr__(self, name):  # the rest, uncounted (clear_buffer)
+        return getattr(self.encoder, name)
 
 
 def test_a_still_frame_records_nothing_and_h0_is_made_only_on_change(fft):
@@ -515,12 +515,31 @@ def test_a_still_frame_records_nothing_and_h0_is_made_only_on_change(fft):
         fft.device.queue.submit([encoder.finish()])
         counts.append((encoder.passes, encoder.dispatches, encoder.copies))
     # Two steps of each transform per cascade (the last writes mip levels 0 and 1), then the 5 further
-    # mip levels of 64^2; a pass ends at each step that stores points for the next (POINTS), whose
-    # buffers, halves a and b, are copied into the textures the next loads (every cascade's in one copy).
-    moving = (4, 4 * 3 + 5, 3 * 2)
+    # mip levels of 64^2; a pass ends at each step that stores to buffers, each copied after it into
+    # what the next step or the mips load (every cascade's layer in one copy): the three points
+    # steps' halves a and b (POINTS), then the levels 0 and 1 of both textures (TEXEL_LEVELS).
+    moving = (5, 4 * 3 + 5, 3 * 2 + 4)
     assert counts == [moving, (0, 0, 0), moving, moving, (0, 0, 0)]
     assert fft.update(dataclasses.replace(params, choppiness=0.9)) is False, "choppiness is a uniform, not a new h0"
     assert fft.update(dataclasses.replace(params, wind_speed=7.0)) is True
+
+
+@pytest.mark.parametrize("fmt, texel_copies", [("rgba32float", 2 * 2 + 2), ("rgba16float", 0)])
+def test_each_step_copies_what_it_stored_to_buffers(gpu, fmt, texel_copies):
+    # A foam lattice time's transform (fold only) copies half a of its points alone; the frame's its
+    # points' both halves and, where the textures are rgba32float, the levels 0 and 1 of displacement,
+    # derivatives and foam (with rgba16float the texels are storage-texture stores, the device converting).
+    fft = SpectrumFFT(gpu.device, fmt=fmt)
+    params = spectrum(resolution=64, cascades=2, wind_speed=20.0, choppiness=1.5)
+    fft.update(params)
+    foam = Foam.of(FoamParams(), fft.model)
+    assert foam.breaking.cascade is not None
+    lattice_times = len(foam.lattice.steps_to(3.0, None)[1])
+    encoder = CountingEncoder(fft.device.create_command_encoder())
+    fft.record(encoder, params, 3.0, foam=foam)
+    fft.device.queue.submit([encoder.finish()])
+    passes = 3 * lattice_times + 3 + (2 if texel_copies else 1)  # the last step's pass is the mips' without copies
+    assert (encoder.passes, encoder.copies) == (passes, 3 * lattice_times + 3 * 2 + texel_copies)
 
 
 def test_choppiness_scales_the_horizontal_displacement(fft):

@@ -86,6 +86,13 @@ fn block_live(i: u32) -> bool {
 // (C3, C4) in b; along_z_*: the spectra transformed along z at texel (kx, z), likewise.
 {{BINDINGS}}
 
+// store_displacement(texel, value), store_derivatives_1, ...: a texel of the cascade's layer at one
+// mip level of a spectrum texture, into the binding of that name (spectrum_fft_wgsl.TEXEL_LEVELS):
+// with rgba32float textures a buffer laid out as the level, copied into it after the step (a buffer
+// store costs half a storage-texture store on lavapipe); else a storage texture, the store's
+// conversion to rgba16float the device's.
+{{TEXEL_STORES}}
+
 #include "spectrum_foam.wgsl"
 
 // What the transforms make: TEXELS_ONLY, TEXELS_AND_FOAM, FOLD_ONLY (spectrum_fft.FOAM_STEPS says
@@ -223,8 +230,8 @@ fn store_texel(x: u32, z: u32, a: vec4<f32>, b: vec4<f32>) -> f32 {
         advance_history(i, fold(vec4<f32>(0.0, 0.0, 0.0, a.z), vec4<f32>(0.0, 0.0, a.x, a.y)));
         return 0.0;
     }
-    textureStore(displacement, vec2<u32>(x, z), c, a);
-    textureStore(derivatives, vec2<u32>(x, z), c, b);
+    store_displacement(vec2<u32>(x, z), a);
+    store_derivatives(vec2<u32>(x, z), b);
     if (foam_step == TEXELS_AND_FOAM) {
         // The fields as computed: what an rgba32float texel holds, within a half float's rounding of
         // what an rgba16float one does (the store's conversion is the device's).
@@ -251,8 +258,7 @@ fn store_texels(z: u32, k1: u32, v: PointsM, sums: LevelOne, first: bool) -> Lev
 }
 
 fn store_level_one(z: u32, k1: u32, s: LevelOne) {
-    let c = of_cascade.cascade;
-    //unroll M: textureStore(displacement_1, vec2<u32>(k1 / 2u + 8u * {i}, z / 2u), c, 0.25 * s.a[{i}]); textureStore(derivatives_1, vec2<u32>(k1 / 2u + 8u * {i}, z / 2u), c, 0.25 * s.b[{i}]); if (foam_step == TEXELS_AND_FOAM) { textureStore(foam_texture_1, vec2<u32>(k1 / 2u + 8u * {i}, z / 2u), c, 0.25 * vec4<f32>(s.foam[{i}], 0.0, 0.0, 0.0)); }
+    //unroll M: { let at = vec2<u32>(k1 / 2u + 8u * {i}, z / 2u); store_displacement_1(at, 0.25 * s.a[{i}]); store_derivatives_1(at, 0.25 * s.b[{i}]); if (foam_step == TEXELS_AND_FOAM) { store_foam_texture_1(at, 0.25 * vec4<f32>(s.foam[{i}], 0.0, 0.0, 0.0)); } }
 }
 
 // The invocation's line (a live column's place in live_columns, or a row) and its place in it

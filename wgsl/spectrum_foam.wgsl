@@ -47,6 +47,6 @@ fn advance_history(i: u32, fold_now: u32) {
 fn compose_foam(texel: vec2<u32>, i: u32, fold_now: u32) -> f32 {
     let trail = max(f32(history[i]) - foam.decay_now, 0.0);
     let coverage = max(trail, f32(fold_now)) / FOAM_ONE;
-    textureStore(foam_texture, texel, of_cascade.cascade, vec4<f32>(coverage, 0.0, 0.0, 0.0));
+    store_foam_texture(texel, vec4<f32>(coverage, 0.0, 0.0, 0.0));
     return coverage;
 }

@@ -47,8 +47,8 @@ from ..shaders import load_wgsl, struct_dtype
 from ..targets import TargetSpec
 from ..spectrum import SpectrumModel
 from ..spectrum.foam import MAX_STEPS, Foam
-from .spectrum_fft_wgsl import (FIRST_RADIX, FOAM_STEPS, MIP_ENTRIES, STEPS, WORKGROUP, fft_bindings, fft_source,
-                                mip_bindings, mip_entry_bindings)
+from .spectrum_fft_wgsl import (FIRST_RADIX, FOAM_STEPS, MIP_ENTRIES, STEPS, TEXEL_LEVELS, WORKGROUP, fft_bindings,
+                                fft_source, mip_bindings, mip_entry_bindings, stores_texels_to_buffers)
 from .sum import surface_part
 
 MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side (its @workgroup_size, written from this)
@@ -67,6 +67,16 @@ def per_line(step: str, n: int) -> int:
     if step.endswith("first"):
         return n // FIRST_RADIX
     return FIRST_RADIX // 4 if step == "rows_second" else FIRST_RADIX
+
+
+def _stores_to(binding: str, foam_step: str) -> bool:
+    """Whether a transform step of foam step ``foam_step`` stores to ``binding`` (spectrum_fft.wgsl): a
+    foam lattice time (fold only) neither half b of the points nor texels, only the foam's cascade its foam."""
+    if binding.startswith("foam_texture"):
+        return foam_step == "texels and foam"
+    if binding.endswith("_b_out") or binding in TEXEL_LEVELS:
+        return foam_step != "fold only"
+    return True
 
 
 def live_blocks(cascade, n: int) -> int:
@@ -288,8 +298,6 @@ class SpectrumFFT:
         textures and the foam as each one's foam step (a FOAM_STEPS key) says. Returns the steps
         (record their dispatches into a compute pass, the copies of their points after it)."""
         n = self.resolution
-        first, layers = min(foam_steps, default=0), len(foam_steps)
-        both_halves = any(foam_step != "fold only" for foam_step in foam_steps.values())
 
         def dispatches(step: str, over_columns: bool):
             def record(cpass):
@@ -301,11 +309,17 @@ class SpectrumFFT:
                     cpass.dispatch_workgroups(lines * per_line(step, n) // WORKGROUP)
             return record
 
-        def copies(names):  # the layers of foam_steps, the b half only where a cascade makes texels
-            return tuple(({"buffer": self._points_buffers[name], "offset": first * n * n * 16, "bytes_per_row": n * 16,
-                           "rows_per_image": n}, {"texture": self._points_textures[name], "origin": (0, 0, first)},
-                          (n, n, layers))
-                         for name in names if name in POINTS and (both_halves or not name.endswith("_b_out")))
+        def copies(names):  # of each buffer stored to, the layers of the cascades that store to it
+            made = []
+            for name in names:
+                layers = [c for c, foam_step in foam_steps.items() if name in self._copies and _stores_to(name, foam_step)]
+                if layers:
+                    buffer, texture, level = self._copies[name]
+                    side = n >> level
+                    made.append(({"buffer": buffer, "offset": layers[0] * side * side * 16, "bytes_per_row": side * 16,
+                                  "rows_per_image": side}, {"texture": texture, "mip_level": level, "origin": (0, 0, layers[0])},
+                                 (side, side, len(layers))))
+            return tuple(made)
 
         return [(dispatches(step, over_columns), copies(names)) for step, (over_columns, names) in STEPS.items()]
 
@@ -354,6 +368,11 @@ class SpectrumFFT:
         self._points_textures = {stored: device.create_texture(
             label=f"spectrum {loaded}", size=(n, n, cascades), format="rgba32float",
             usage=wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_DST) for stored, loaded in POINTS.items()}
+        # The texels of TEXEL_LEVELS, where they are stored to buffers: one per level, copied into it.
+        self._texel_buffers = {} if not stores_texels_to_buffers(self.format) else {
+            name: device.create_buffer(label=f"spectrum {name}", size=points * 16 >> 2 * level,
+                                       usage=storage | wgpu.BufferUsage.COPY_SRC)
+            for name, (_, level) in TEXEL_LEVELS.items()}
         self._live_columns = device.create_buffer(label="spectrum live columns", size=cascades * n * 4,
                                                   usage=storage | wgpu.BufferUsage.COPY_DST)
         self._history_buffer = device.create_buffer(label="spectrum foam history", size=points * 4,
@@ -371,7 +390,9 @@ class SpectrumFFT:
             "modes": self._modes.create_view(dimension="2d-array"), "live_columns": self._live_columns,
             **self._points_buffers, **{loaded: self._points_textures[stored].create_view(dimension="2d-array")
                                        for stored, loaded in POINTS.items()},
-            "foam": self.foam_uniforms, "history": self._history_buffer}
+            **self._texel_buffers, "foam": self.foam_uniforms, "history": self._history_buffer}
+        # What each buffer a step stores to is copied into: (buffer, texture, mip level), the texels' given their textures.
+        self._copies = {stored: (buffer, self._points_textures[stored], 0) for stored, buffer in self._points_buffers.items()}
         self._shape = (n, cascades)
         self._textures = None
         if self.own_textures:
@@ -397,9 +418,12 @@ class SpectrumFFT:
         def level(texture, index: int = 0):
             return texture.create_view(dimension="2d-array", base_mip_level=index, mip_level_count=1)
 
-        resources = {**self._resources, "displacement": level(self.displacement), "derivatives": level(self.derivatives),
-                     "displacement_1": level(self.displacement, 1), "derivatives_1": level(self.derivatives, 1),
-                     "foam_texture": level(self.foam), "foam_texture_1": level(self.foam, 1)}
+        if self._texel_buffers:
+            resources = self._resources
+            self._copies.update({name: (buffer, textures[TEXEL_LEVELS[name][0]], TEXEL_LEVELS[name][1])
+                                 for name, buffer in self._texel_buffers.items()})
+        else:
+            resources = {**self._resources, **{name: level(textures[key], index) for name, (key, index) in TEXEL_LEVELS.items()}}
         self._step_groups = {step: [self.bindings.group(self.device, self._step_layouts[step],
                                                         {**resources, "of_cascade": block}, only=names)
                                     for block in self._cascade_blocks] for step, (_, names) in STEPS.items()}

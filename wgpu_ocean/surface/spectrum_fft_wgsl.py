@@ -39,7 +39,9 @@ def fft_bindings(fmt: str) -> Bindings:
     def points_out(name):  # copied into the texture points_in reads after the step (spectrum_fft.POINTS)
         return storage(name, "array<vec4<f32>>", writable=True)
 
-    def texels(name):  # one mip level of a spectrum texture
+    def texels(name):  # one mip level of a spectrum texture (TEXEL_LEVELS)
+        if stores_texels_to_buffers(fmt):
+            return storage(name, "array<vec4<f32>>", writable=True)
         return storage_texture(name, fmt, "2d-array")
 
     return Bindings(
@@ -50,6 +52,31 @@ def fft_bindings(fmt: str) -> Bindings:
         texels("displacement"), texels("derivatives"), texels("displacement_1"), texels("derivatives_1"),
         uniform("foam", "SpectrumFoam"), storage("history", "array<u32>", writable=True),
         texels("foam_texture"), texels("foam_texture_1"), visibility=COMPUTE)
+
+
+# The bindings the row transform's last step stores the spectrum textures' first mip levels to: the
+# texture (a spectrum_fft.TEXTURES key) and level of each.
+TEXEL_LEVELS = {"displacement": ("displacement", 0), "derivatives": ("derivatives", 0),
+                "displacement_1": ("displacement", 1), "derivatives_1": ("derivatives", 1),
+                "foam_texture": ("foam", 0), "foam_texture_1": ("foam", 1)}
+
+
+def stores_texels_to_buffers(fmt: str) -> bool:
+    """Whether the texels of TEXEL_LEVELS are stored to buffers (copied into the levels after the
+    step) rather than to storage textures: where the texture's format is the shader's rgba32float (a
+    buffer can't convert to rgba16float as the device's store does)."""
+    return fmt == "rgba32float"
+
+
+def texel_stores(n: int, fmt: str) -> str:
+    """spectrum_fft.wgsl's ``store_NAME(texel, value)`` for each binding NAME of TEXEL_LEVELS."""
+    def body(name, level):
+        if not stores_texels_to_buffers(fmt):
+            return f"textureStore({name}, at, of_cascade.cascade, v);"
+        side = n >> level
+        return f"{name}[(of_cascade.cascade * {side}u + at.y) * {side}u + at.x] = v;"
+    return "\n".join(f"fn store_{name}(at: vec2<u32>, v: vec4<f32>) {{ {body(name, level)} }}"
+                     for name, (_, level) in TEXEL_LEVELS.items())
 
 
 # The transforms' steps in order (spectrum_fft.wgsl's entry points): whether each runs over the live
@@ -140,6 +167,7 @@ def fft_source(n: int, fmt: str) -> str:
     layout = fft_layout(n)
     functions = dft_wgsl("dft_16", FIRST_RADIX) + "\n" + dft_wgsl("dft_m", layout["M"])
     source = load_wgsl("spectrum_fft.wgsl", {**{k: str(v) for k, v in layout.items()}, "DFT_FUNCTIONS": functions,
-                                              "BINDINGS": fft_bindings(fmt).wgsl(), "FOAM_STEP_CONSTANTS": foam_step_constants(),
+                                              "BINDINGS": fft_bindings(fmt).wgsl(), "TEXEL_STORES": texel_stores(n, fmt),
+                                              "FOAM_STEP_CONSTANTS": foam_step_constants(),
                                               "TICK_MASK": hex(TICKS_PER_LOOP - 1), "TICKS_PER_LOOP": f"{float(TICKS_PER_LOOP)!r}"})
     return expand_unrolled(source, layout)
