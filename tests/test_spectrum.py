@@ -16,8 +16,8 @@ import pytest
 
 from wgpu_ocean.params import FoamParams, ParamError, SpectrumParams, apply_overrides, default_scene, param_specs
 from wgpu_ocean.spectrum.foam import Foam
-from wgpu_ocean.surface.spectrum_fft import SpectrumFFT, live_blocks
-from wgpu_ocean.surface.spectrum_fft_wgsl import STEPS, expand_unrolled, fft_bindings, fft_source
+from wgpu_ocean.surface.spectrum_fft import SpectrumFFT
+from wgpu_ocean.surface.spectrum_fft_wgsl import STEPS, expand_unrolled, fft_bindings, fft_source, live_blocks
 from wgpu_ocean.spectrum import SpectrumModel, band_edges, jacobian, surface_normals, tick
 from wgpu_ocean.spectrum.cascades import patch_lengths
 from wgpu_ocean.bench import spectrum as spectrum_bench

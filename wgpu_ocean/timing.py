@@ -7,6 +7,8 @@ After the frame is submitted, ``read()`` waits for the GPU (a small buffer read-
 end - begin per name (the sky cube's six faces add up to one entry). The stamps are nanoseconds
 (WebGPU's unit; on lavapipe the tick period is 1 ns, checked against a CPU clock by
 tests/test_local_effects.py). The query set and buffers are made once; a frame creates nothing.
+A pass that is several compute passes with copies between them (record_compute_passes) is one
+span: its first pass's begin stamp to its last's end.
 """
 
 from __future__ import annotations
@@ -62,3 +64,28 @@ class PassTimer:
         for name, (begin, end) in zip(self.names, stamps):
             ms[name] = ms.get(name, 0.0) + (int(end) - int(begin)) * TICK_NS / 1e6
         return ms
+
+
+def record_compute_passes(encoder, label: str, steps: list, writes: dict | None) -> None:
+    """``steps`` (each: a function recording its dispatches into a compute pass, and the
+    copy_buffer_to_texture arguments of the copies after it) as compute passes labelled ``label``,
+    one ending at each step with copies (a copy cannot be recorded inside a pass), timed as one
+    pass: ``writes`` (a PassTimer's, or None) stamps the first pass's start and the last's end."""
+    passes, dispatches = [], []  # (the dispatches of a compute pass, the copies after it)
+    for record, copies in steps:
+        dispatches.append(record)
+        if copies:
+            passes.append((dispatches, copies))
+            dispatches = []
+    if dispatches:
+        passes.append((dispatches, ()))
+    for i, (dispatches, copies) in enumerate(passes):
+        ends = {"beginning_of_pass_write_index": i == 0, "end_of_pass_write_index": i == len(passes) - 1}
+        stamps = None if writes is None or not any(ends.values()) else {
+            key: value for key, value in writes.items() if ends.get(key, True)}
+        cpass = encoder.begin_compute_pass(label=label, timestamp_writes=stamps)
+        for record in dispatches:
+            record(cpass)
+        cpass.end()
+        for copy in copies:
+            encoder.copy_buffer_to_texture(*copy)

@@ -7,21 +7,21 @@ dDx/dx, dDz/dz), the choppiness lambda already applied, foam texel (whitecap cov
 on the breaking cascade's layer (the chunk samples no other, the others hold 0);
 texel (i, j) of layer c is the field at x = i L_c / N, z = j L_c / N, repeating with period L_c.
 wgsl/spectrum_surface.wgsl samples them.
-Runs: when the time, the spectrum, the cascades drawn or the foam changed since the last call: a
-compute pass of the transforms (per cascade, each in two dispatches, STEPS: evolve + FFT along z
+Runs: when the time, the spectrum, the cascades drawn or the foam changed since the last call:
+compute passes of the transforms (per cascade, each in two dispatches, STEPS: evolve + FFT along z
 over its wavenumber columns that hold waves, then FFT along x, whose second step writes levels 0
-and 1 of the textures as storage textures (an invocation two rows by two outputs: each 2x2 block
-of level 0 summed as the mip pass would) and, with foam, the frame's foam on the breaking
-cascade's layer; before that, with foam, the same transforms at the foam history's new lattice
-times, each folded into the history (spectrum/foam.py) by the FFT along x itself), then in the same
-pass the further mips (one dispatch per level from FIRST_MIP, reading the level above as a
-texture, writing its own as a storage texture). The WGSL is generated for the size, its bindings
-declared once (spectrum_fft_wgsl.py: each step's layout binds its part of them). Only the leading
-cascades the frame draws are updated. The initial spectrum h0 is made (on the CPU, float64, by
-spectrum.SpectrumModel) and uploaded only when a parameter other than the choppiness changes; a
-new size or cascade count also remakes the buffers. The textures are TARGETS: in a renderer the
-registry (targets.py) makes them and record() is given them; alone (tests, the bench) the FFT
-makes its own from the same specs.
+and 1 of the textures (an invocation two rows by two outputs: each 2x2 block of level 0 summed as
+the mip pass would) and, with foam, the frame's foam on the breaking cascade's layer; before that,
+with foam, the same transforms at the foam history's new lattice times, each folded into the
+history (spectrum/foam.py) by the FFT along x itself), then the further mips (one dispatch per
+level from FIRST_MIP, reading the level above as a texture, writing its own as a storage texture).
+A step stores to buffers, copied after its pass into the textures the next step loads (POINTS,
+TEXEL_LEVELS). The WGSL is generated for the size, its bindings declared once (spectrum_fft_wgsl.py).
+Only the leading cascades the frame draws are updated. The initial spectrum h0 is made (on the
+CPU, float64, by spectrum.SpectrumModel) and uploaded only when a parameter other than the
+choppiness changes; a new size or cascade count also remakes the buffers. The textures are
+TARGETS: in a renderer the registry (targets.py) makes them and record() is given them; alone
+(tests, the bench) the FFT makes its own from the same specs.
 Why a pass of its own: it is compute work whose result outlives the frame (a still frame reuses
 it), and both water passes sample it.
 
@@ -29,9 +29,9 @@ The textures are rgba32float where the device can filter it (``float32-filterabl
 rgba16float: a half float is off by up to one unit in its last place (lavapipe truncates when it
 stores one), about 1e-3 of the height itself, which is the whole error budget against the float64
 twin; float32 keeps the GPU within 1e-6 of it. The mip chain (2x2 means) is the anti-aliasing:
-the sampling chunk picks each cascade's level from a pixel's footprint. Loads come from textures
-(on lavapipe a storage-buffer or workgroup-memory load reads each 32-bit word in a loop over the
-SIMD lanes, several times a texel load: spectrum_fft.wgsl), stores go to storage textures.
+the sampling chunk picks each cascade's level from a pixel's footprint. Loads come from textures,
+stores go to buffers (on lavapipe a texel load costs a tenth of a storage-buffer load, a buffer store
+half a storage-texture store: spectrum_fft_wgsl.POINTS).
 """
 
 from __future__ import annotations
@@ -45,10 +45,12 @@ import wgpu
 
 from ..shaders import load_wgsl, struct_dtype
 from ..targets import TargetSpec
+from ..timing import record_compute_passes
 from ..spectrum import SpectrumModel
 from ..spectrum.foam import MAX_STEPS, Foam
-from .spectrum_fft_wgsl import (FIRST_RADIX, FOAM_STEPS, MIP_ENTRIES, STEPS, TEXEL_LEVELS, WORKGROUP, fft_bindings,
-                                fft_source, mip_bindings, mip_entry_bindings, stores_texels_to_buffers)
+from .spectrum_fft_wgsl import (FIRST_RADIX, FOAM_STEPS, MIP_ENTRIES, POINTS, STEPS, TEXEL_LEVELS, WORKGROUP, fft_bindings,
+                                fft_source, live_blocks, mip_bindings, mip_entry_bindings, mode_table, per_line, stores_to,
+                                stores_texels_to_buffers)
 from .sum import surface_part
 
 MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side (its @workgroup_size, written from this)
@@ -56,38 +58,6 @@ FIRST_MIP = 2  # the first mip level spectrum_mips.wgsl makes: the row transform
 UNIFORM_OFFSET_ALIGNMENT = 256
 TEXEL_BYTES = {wgpu.TextureFormat.rgba32float: 16, wgpu.TextureFormat.rgba16float: 8}
 NO_CASCADE = 0xFFFFFFFF  # spectrum_foam.wgsl's SpectrumFoam.cascade when no crest breaks
-# The points between the transforms' steps (spectrum_fft.wgsl's stage_*, along_z_*), by the binding a
-# step stores them to (a buffer) and the one the next step loads them from (a texture, which the buffer
-# is copied into between them): on lavapipe a store to a storage buffer costs half one to a storage
-# texture and the copy a quarter, while a texel load costs a tenth of a buffer load.
-POINTS = {"stage_a_out": "stage_a", "stage_b_out": "stage_b", "along_z_a_out": "along_z_a", "along_z_b_out": "along_z_b"}
-def per_line(step: str, n: int) -> int:
-    """Invocations a line of transform step ``step`` (a STEPS key): one per n2 in step one, per k1 in
-    step two along z, and along x one per two k1 of two rows (each writes a texel of mip level 1)."""
-    if step.endswith("first"):
-        return n // FIRST_RADIX
-    return FIRST_RADIX // 4 if step == "rows_second" else FIRST_RADIX
-
-
-def _stores_to(binding: str, foam_step: str) -> bool:
-    """Whether a transform step of foam step ``foam_step`` stores to ``binding`` (spectrum_fft.wgsl): a
-    foam lattice time (fold only) neither half b of the points nor texels, only the foam's cascade its foam."""
-    if binding.startswith("foam_texture"):
-        return foam_step == "texels and foam"
-    if binding.endswith("_b_out") or binding in TEXEL_LEVELS:
-        return foam_step != "fold only"
-    return True
-
-
-def live_blocks(cascade, n: int) -> int:
-    """spectrum_fft.wgsl's live_blocks for ``cascade``: how many blocks of M = n / 16 wavenumbers
-    from each end of a line (FFT order: index 0 up, index n - 1 down) can hold its modes, along
-    either axis; FIRST_RADIX / 2 (every block) when its band reaches that far."""
-    m = n // FIRST_RADIX
-    index = np.abs(np.round(np.fft.fftfreq(n, d=1.0 / n))).astype(int)  # |wavenumber index| per position
-    rows, columns = np.nonzero(cascade.live)
-    reach = int(max(index[rows].max(), index[columns].max())) if len(rows) else 0
-    return min(reach // m + 1, FIRST_RADIX // 2)
 
 
 def texture_format(device) -> str:
@@ -115,21 +85,6 @@ TARGETS = tuple(TargetSpec(name, texture_format, spectrum_extent, view_dimension
                            usage=(wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.STORAGE_BINDING
                                   | wgpu.TextureUsage.COPY_SRC | wgpu.TextureUsage.COPY_DST),
                            mip_levels=lambda extent: extent[0].bit_length()) for name in TEXTURES.values())
-
-
-def mode_table(model: SpectrumModel) -> np.ndarray:
-    """(cascades, N, N, 8) float32 per mode, [cascade][kx index][kz index] (the first transform runs
-    along kz): h0(k), conj(h0(-k)), kx, kz, 1/|k|, frequency index (bits)."""
-    n = model.params.resolution
-    table = np.zeros((len(model.cascades), n, n, 8), dtype=np.float32)
-    for c in model.cascades:
-        k = np.hypot(c.kx, c.kz)
-        table[c.index, ..., 0], table[c.index, ..., 1] = c.h0.real, c.h0.imag
-        table[c.index, ..., 2], table[c.index, ..., 3] = c.h0_mirror.real, c.h0_mirror.imag
-        table[c.index, ..., 4], table[c.index, ..., 5] = c.kx, c.kz
-        table[c.index, ..., 6] = np.divide(1.0, k, out=np.zeros_like(k), where=k > 0.0)
-        table[c.index, ..., 7] = c.frequency_index.astype(np.uint32).view(np.float32)
-    return np.ascontiguousarray(table.transpose(0, 2, 1, 3))  # the cascades' arrays are [kz][kx]
 
 
 def _h0_key(params):
@@ -265,32 +220,9 @@ class SpectrumFFT:
         if foam is not None:
             mip_chains.append((self.foam_mip_pipeline, self._foam_mip_groups[foam_layer], 1))
         steps.append((lambda cpass: self._record_mips(cpass, mip_chains), ()))
-        self._record_passes(encoder, steps, timer.writes(self.name) if timer is not None else None)
+        record_compute_passes(encoder, self.name, steps, timer.writes(self.name) if timer is not None else None)
         self._recorded_state = state
         return True
-
-    def _record_passes(self, encoder, steps: list, writes: dict | None) -> None:
-        """``steps`` (each: a function recording its dispatches into a compute pass, and the copies
-        after it) in compute passes, a pass ending at each step with copies; ``writes`` (the timer's
-        timestamp_writes) stamps the first pass's start and the last's end."""
-        passes, dispatches = [], []  # (the dispatches of a compute pass, the copies after it)
-        for record, copies in steps:
-            dispatches.append(record)
-            if copies:
-                passes.append((dispatches, copies))
-                dispatches = []
-        if dispatches:
-            passes.append((dispatches, ()))
-        for i, (dispatches, copies) in enumerate(passes):
-            ends = {"beginning_of_pass_write_index": i == 0, "end_of_pass_write_index": i == len(passes) - 1}
-            stamps = None if writes is None or not any(ends.values()) else {
-                key: value for key, value in writes.items() if ends.get(key, True)}
-            cpass = encoder.begin_compute_pass(label=self.name, timestamp_writes=stamps)
-            for record in dispatches:
-                record(cpass)
-            cpass.end()
-            for copy in copies:
-                encoder.copy_buffer_to_texture(*copy)
 
     def _transform(self, slot: int, foam_steps: dict) -> list:
         """Evolve + FFT along z (wavenumber columns that hold waves), then along x, of the cascades
@@ -312,7 +244,7 @@ class SpectrumFFT:
         def copies(names):  # of each buffer stored to, the layers of the cascades that store to it
             made = []
             for name in names:
-                layers = [c for c, foam_step in foam_steps.items() if name in self._copies and _stores_to(name, foam_step)]
+                layers = [c for c, foam_step in foam_steps.items() if name in self._copies and stores_to(name, foam_step)]
                 if layers:
                     buffer, texture, level = self._copies[name]
                     side = n >> level

@@ -13,6 +13,8 @@ from __future__ import annotations
 import math
 import re
 
+import numpy as np
+
 from ..bindings import COMPUTE, Bindings, storage, storage_texture, texture, uniform
 from ..shaders import load_wgsl
 from ..spectrum.cascades import TICKS_PER_LOOP
@@ -88,6 +90,56 @@ STEPS = {
     "rows_second": (False, ("of_cascade", "stage_a", "stage_b", "displacement", "derivatives", "displacement_1",
                             "derivatives_1", "foam", "history", "foam_texture", "foam_texture_1")),
 }
+
+
+# The points between the transforms' steps (spectrum_fft.wgsl's stage_*, along_z_*), by the binding a
+# step stores them to (a buffer) and the one the next step loads them from (a texture, which the buffer
+# is copied into between them): on lavapipe a store to a storage buffer costs half one to a storage
+# texture and the copy a quarter, while a texel load costs a tenth of a buffer load.
+POINTS = {"stage_a_out": "stage_a", "stage_b_out": "stage_b", "along_z_a_out": "along_z_a", "along_z_b_out": "along_z_b"}
+def per_line(step: str, n: int) -> int:
+    """Invocations a line of transform step ``step`` (a STEPS key): one per n2 in step one, per k1 in
+    step two along z, and along x one per two k1 of two rows (each writes a texel of mip level 1)."""
+    if step.endswith("first"):
+        return n // FIRST_RADIX
+    return FIRST_RADIX // 4 if step == "rows_second" else FIRST_RADIX
+
+
+def stores_to(binding: str, foam_step: str) -> bool:
+    """Whether a transform step of foam step ``foam_step`` stores to ``binding`` (spectrum_fft.wgsl): a
+    foam lattice time (fold only) neither half b of the points nor texels, only the foam's cascade its foam."""
+    if binding.startswith("foam_texture"):
+        return foam_step == "texels and foam"
+    if binding.endswith("_b_out") or binding in TEXEL_LEVELS:
+        return foam_step != "fold only"
+    return True
+
+
+def live_blocks(cascade, n: int) -> int:
+    """spectrum_fft.wgsl's live_blocks for ``cascade``: how many blocks of M = n / 16 wavenumbers
+    from each end of a line (FFT order: index 0 up, index n - 1 down) can hold its modes, along
+    either axis; FIRST_RADIX / 2 (every block) when its band reaches that far."""
+    m = n // FIRST_RADIX
+    index = np.abs(np.round(np.fft.fftfreq(n, d=1.0 / n))).astype(int)  # |wavenumber index| per position
+    rows, columns = np.nonzero(cascade.live)
+    reach = int(max(index[rows].max(), index[columns].max())) if len(rows) else 0
+    return min(reach // m + 1, FIRST_RADIX // 2)
+
+
+def mode_table(model) -> np.ndarray:
+    """The modes texture's texels (spectrum_fft.wgsl's Mode) of ``model``, a SpectrumModel: (cascades,
+    N, N, 8) float32 per mode, [cascade][kx index][kz index] (the first transform runs along kz):
+    h0(k), conj(h0(-k)), kx, kz, 1/|k|, frequency index (bits)."""
+    n = model.params.resolution
+    table = np.zeros((len(model.cascades), n, n, 8), dtype=np.float32)
+    for c in model.cascades:
+        k = np.hypot(c.kx, c.kz)
+        table[c.index, ..., 0], table[c.index, ..., 1] = c.h0.real, c.h0.imag
+        table[c.index, ..., 2], table[c.index, ..., 3] = c.h0_mirror.real, c.h0_mirror.imag
+        table[c.index, ..., 4], table[c.index, ..., 5] = c.kx, c.kz
+        table[c.index, ..., 6] = np.divide(1.0, k, out=np.zeros_like(k), where=k > 0.0)
+        table[c.index, ..., 7] = c.frequency_index.astype(np.uint32).view(np.float32)
+    return np.ascontiguousarray(table.transpose(0, 2, 1, 3))  # the cascades' arrays are [kz][kx]
 
 
 # spectrum_mips.wgsl's entry points and the textures each makes a level of.
