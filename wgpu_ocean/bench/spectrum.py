@@ -4,9 +4,10 @@
 [--sweep] [--json FILE.json]`` (to be hooked into ``wgpu-ocean bench``):
 
 - the update (``SpectrumFFT.record`` to a new time) timed over ``--updates`` frames after a warm-up:
-  the compute pass's GPU time from timestamp queries, and the CPU time from submit until the GPU is
-  done (the submit and the wait included); median, p10, p90;
-- a still frame (the same time again): the compute passes it records (0) and so its GPU time (0);
+  its compute passes' GPU time from timestamp queries (the first's start to the last's end), and
+  the CPU time from submit until the GPU is done (the submit and the wait included); median, p10,
+  p90;
+- a still frame (the same time again): the updates it records (0) and so its GPU time (0);
 - with ``--pass``: the renderer's ``spectrum_fft`` pass alone as a frame of the scene records it
   (its foam and the cascades its camera shows at ``--size``), over ``--updates`` animated frames:
   the pass's GPU time and the process's CPU time from submit to done (all of lavapipe's threads;
@@ -72,7 +73,7 @@ def wait_for_gpu(fft: SpectrumFFT) -> None:
 
 
 def timed_update(fft: SpectrumFFT, timer: PassTimer, params, t: float) -> tuple[float, float | None, int]:
-    """(CPU submit-to-done ms, GPU ms of the pass or None, compute passes recorded) of one update to ``t``."""
+    """(CPU submit-to-done ms, GPU ms of the update or None, 1 if it recorded one else 0) of one update to ``t``."""
     device = fft.device
     timer.begin()
     encoder = device.create_command_encoder()
@@ -90,7 +91,7 @@ def timed_update(fft: SpectrumFFT, timer: PassTimer, params, t: float) -> tuple[
 def time_updates(ctx, params, updates: int = 30, warmup: int = 3, fft: SpectrumFFT | None = None) -> dict:
     """The update's cost over ``updates`` animated frames, and a still frame's."""
     fft = fft or SpectrumFFT(ctx.device)
-    timer = PassTimer(ctx, capacity=1)  # the update is one compute pass
+    timer = PassTimer(ctx, capacity=1)  # the update's passes are timed as one (timing.record_compute_passes)
     fft.update(params)
     for i in range(warmup):
         timed_update(fft, timer, params, i * FRAME_DT)
