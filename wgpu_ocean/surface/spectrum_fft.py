@@ -7,21 +7,21 @@ dDx/dx, dDz/dz), the choppiness lambda already applied, foam texel (whitecap cov
 on the breaking cascade's layer (the chunk samples no other, the others hold 0);
 texel (i, j) of layer c is the field at x = i L_c / N, z = j L_c / N, repeating with period L_c.
 wgsl/spectrum_surface.wgsl samples them.
-Runs: when the time, the spectrum, the cascades drawn or the foam changed since the last call: a
-compute pass of the transforms (per cascade, each in two dispatches, STEPS: evolve + FFT along z
+Runs: when the time, the spectrum, the cascades drawn or the foam changed since the last call:
+compute passes of the transforms (per cascade, each in two dispatches, STEPS: evolve + FFT along z
 over its wavenumber columns that hold waves, then FFT along x, whose second step writes levels 0
-and 1 of the textures as storage textures (an invocation two rows by two outputs: each 2x2 block
-of level 0 summed as the mip pass would) and, with foam, the frame's foam on the breaking
-cascade's layer; before that, with foam, the same transforms at the foam history's new lattice
-times, each folded into the history (spectrum/foam.py) by the FFT along x itself), then in the same
-pass the further mips (one dispatch per level from FIRST_MIP, reading the level above as a
-texture, writing its own as a storage texture). The WGSL is generated for the size, its bindings
-declared once (spectrum_fft_wgsl.py: each step's layout binds its part of them). Only the leading
-cascades the frame draws are updated. The initial spectrum h0 is made (on the CPU, float64, by
-spectrum.SpectrumModel) and uploaded only when a parameter other than the choppiness changes; a
-new size or cascade count also remakes the buffers. The textures are TARGETS: in a renderer the
-registry (targets.py) makes them and record() is given them; alone (tests, the bench) the FFT
-makes its own from the same specs.
+and 1 of the textures (an invocation two rows by two outputs: each 2x2 block of level 0 summed as
+the mip pass would) and, with foam, the frame's foam on the breaking cascade's layer; before that,
+with foam, the same transforms at the foam history's new lattice times, each folded into the
+history (spectrum/foam.py) by the FFT along x itself), then the further mips (one dispatch per
+level from FIRST_MIP, reading the level above as a texture, writing its own as a storage texture).
+A step stores to buffers, copied after its pass into the textures the next step loads (POINTS,
+TEXEL_LEVELS). The WGSL is generated for the size, its bindings declared once (spectrum_fft_wgsl.py).
+Only the leading cascades the frame draws are updated. The initial spectrum h0 is made (on the
+CPU, float64, by spectrum.SpectrumModel) and uploaded only when a parameter other than the
+choppiness changes; a new size or cascade count also remakes the buffers. The textures are
+TARGETS: in a renderer the registry (targets.py) makes them and record() is given them; alone
+(tests, the bench) the FFT makes its own from the same specs.
 Why a pass of its own: it is compute work whose result outlives the frame (a still frame reuses
 it), and both water passes sample it.
 
@@ -29,9 +29,9 @@ The textures are rgba32float where the device can filter it (``float32-filterabl
 rgba16float: a half float is off by up to one unit in its last place (lavapipe truncates when it
 stores one), about 1e-3 of the height itself, which is the whole error budget against the float64
 twin; float32 keeps the GPU within 1e-6 of it. The mip chain (2x2 means) is the anti-aliasing:
-the sampling chunk picks each cascade's level from a pixel's footprint. Loads come from textures
-(on lavapipe a storage-buffer or workgroup-memory load reads each 32-bit word in a loop over the
-SIMD lanes, several times a texel load: spectrum_fft.wgsl), stores go to storage textures.
+the sampling chunk picks each cascade's level from a pixel's footprint. Loads come from textures,
+stores go to buffers (on lavapipe a texel load costs a tenth of a storage-buffer load, a buffer store
+half a storage-texture store: spectrum_fft_wgsl.POINTS).
 """
 
 from __future__ import annotations
@@ -45,10 +45,12 @@ import wgpu
 
 from ..shaders import load_wgsl, struct_dtype
 from ..targets import TargetSpec
+from ..timing import record_compute_passes
 from ..spectrum import SpectrumModel
 from ..spectrum.foam import MAX_STEPS, Foam
-from .spectrum_fft_wgsl import (FIRST_RADIX, FOAM_STEPS, MIP_ENTRIES, STEPS, WORKGROUP, fft_bindings, fft_source,
-                                mip_bindings, mip_entry_bindings)
+from .spectrum_fft_wgsl import (FIRST_RADIX, FOAM_STEPS, MIP_ENTRIES, POINTS, STEPS, TEXEL_LEVELS, WORKGROUP, fft_bindings,
+                                fft_source, live_blocks, mip_bindings, mip_entry_bindings, mode_table, per_line, stores_to,
+                                stores_texels_to_buffers)
 from .sum import surface_part
 
 MIP_WORKGROUP = 8  # spectrum_mips.wgsl's workgroup side (its @workgroup_size, written from this)
@@ -56,23 +58,6 @@ FIRST_MIP = 2  # the first mip level spectrum_mips.wgsl makes: the row transform
 UNIFORM_OFFSET_ALIGNMENT = 256
 TEXEL_BYTES = {wgpu.TextureFormat.rgba32float: 16, wgpu.TextureFormat.rgba16float: 8}
 NO_CASCADE = 0xFFFFFFFF  # spectrum_foam.wgsl's SpectrumFoam.cascade when no crest breaks
-def per_line(step: str, n: int) -> int:
-    """Invocations a line of transform step ``step`` (a STEPS key): one per n2 in step one, per k1 in
-    step two along z, and along x one per two k1 of two rows (each writes a texel of mip level 1)."""
-    if step.endswith("first"):
-        return n // FIRST_RADIX
-    return FIRST_RADIX // 4 if step == "rows_second" else FIRST_RADIX
-
-
-def live_blocks(cascade, n: int) -> int:
-    """spectrum_fft.wgsl's live_blocks for ``cascade``: how many blocks of M = n / 16 wavenumbers
-    from each end of a line (FFT order: index 0 up, index n - 1 down) can hold its modes, along
-    either axis; FIRST_RADIX / 2 (every block) when its band reaches that far."""
-    m = n // FIRST_RADIX
-    index = np.abs(np.round(np.fft.fftfreq(n, d=1.0 / n))).astype(int)  # |wavenumber index| per position
-    rows, columns = np.nonzero(cascade.live)
-    reach = int(max(index[rows].max(), index[columns].max())) if len(rows) else 0
-    return min(reach // m + 1, FIRST_RADIX // 2)
 
 
 def texture_format(device) -> str:
@@ -100,21 +85,6 @@ TARGETS = tuple(TargetSpec(name, texture_format, spectrum_extent, view_dimension
                            usage=(wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.STORAGE_BINDING
                                   | wgpu.TextureUsage.COPY_SRC | wgpu.TextureUsage.COPY_DST),
                            mip_levels=lambda extent: extent[0].bit_length()) for name in TEXTURES.values())
-
-
-def mode_table(model: SpectrumModel) -> np.ndarray:
-    """(cascades, N, N, 8) float32 per mode, [cascade][kx index][kz index] (the first transform runs
-    along kz): h0(k), conj(h0(-k)), kx, kz, 1/|k|, frequency index (bits)."""
-    n = model.params.resolution
-    table = np.zeros((len(model.cascades), n, n, 8), dtype=np.float32)
-    for c in model.cascades:
-        k = np.hypot(c.kx, c.kz)
-        table[c.index, ..., 0], table[c.index, ..., 1] = c.h0.real, c.h0.imag
-        table[c.index, ..., 2], table[c.index, ..., 3] = c.h0_mirror.real, c.h0_mirror.imag
-        table[c.index, ..., 4], table[c.index, ..., 5] = c.kx, c.kz
-        table[c.index, ..., 6] = np.divide(1.0, k, out=np.zeros_like(k), where=k > 0.0)
-        table[c.index, ..., 7] = c.frequency_index.astype(np.uint32).view(np.float32)
-    return np.ascontiguousarray(table.transpose(0, 2, 1, 3))  # the cascades' arrays are [kz][kx]
 
 
 def _h0_key(params):
@@ -238,20 +208,55 @@ class SpectrumFFT:
         slots["block"]["tick"] = [tick, *lattice_ticks]
         slots["block"]["choppiness"] = choppiness
         self.device.queue.write_buffer(self.evolve_uniforms, 0, slots.tobytes())
-        writes = timer.writes(self.name) if timer is not None else None
-        cpass = encoder.begin_compute_pass(label=self.name, timestamp_writes=writes)
         breaking = {} if foam is None or foam.breaking.cascade is None else {foam.breaking.cascade: "fold only"}
-        for slot in range(1, len(slots)):
-            self._transform(cpass, slot, breaking)
+        steps = [step for slot in range(1, len(slots)) for step in self._transform(slot, breaking)]
         # The foam is made on its one layer (the chunk samples no other): the breaking cascade's.
         foam_layer = None if foam is None else foam.breaking.cascade or 0
         if foam is not None and foam_layer != self._foam_layer:
             self._clear_foam_layer()
             self._foam_layer = foam_layer
-        self._transform(cpass, 0, {c: "texels and foam" if c == foam_layer else "texels only" for c in range(cascades)})
+        steps += self._transform(0, {c: "texels and foam" if c == foam_layer else "texels only" for c in range(cascades)})
         mip_chains = [(self.mip_pipeline, self._mip_groups, cascades)]
         if foam is not None:
             mip_chains.append((self.foam_mip_pipeline, self._foam_mip_groups[foam_layer], 1))
+        steps.append((lambda cpass: self._record_mips(cpass, mip_chains), ()))
+        record_compute_passes(encoder, self.name, steps, timer.writes(self.name) if timer is not None else None)
+        self._recorded_state = state
+        return True
+
+    def _transform(self, slot: int, foam_steps: dict) -> list:
+        """Evolve + FFT along z (wavenumber columns that hold waves), then along x, of the cascades
+        (indices, consecutive) of ``foam_steps``, to the time of evolve slot ``slot``: level 0 of the
+        textures and the foam as each one's foam step (a FOAM_STEPS key) says. Returns the steps
+        (record their dispatches into a compute pass, the copies of their points after it)."""
+        n = self.resolution
+
+        def dispatches(step: str, over_columns: bool):
+            def record(cpass):
+                for c, foam_step in foam_steps.items():
+                    cpass.set_pipeline(self._cascade_pipelines[c][step][foam_step])
+                    cpass.set_bind_group(0, self._step_groups[step][c],
+                                         [slot * UNIFORM_OFFSET_ALIGNMENT] if step == "columns_first" else [])
+                    lines = self._live_column_counts[c] if over_columns else n
+                    cpass.dispatch_workgroups(lines * per_line(step, n) // WORKGROUP)
+            return record
+
+        def copies(names):  # of each buffer stored to, the layers of the cascades that store to it
+            made = []
+            for name in names:
+                layers = [c for c, foam_step in foam_steps.items() if name in self._copies and stores_to(name, foam_step)]
+                if layers:
+                    buffer, texture, level = self._copies[name]
+                    side = n >> level
+                    made.append(({"buffer": buffer, "offset": layers[0] * side * side * 16, "bytes_per_row": side * 16,
+                                  "rows_per_image": side}, {"texture": texture, "mip_level": level, "origin": (0, 0, layers[0])},
+                                 (side, side, len(layers))))
+            return tuple(made)
+
+        return [(dispatches(step, over_columns), copies(names)) for step, (over_columns, names) in STEPS.items()]
+
+    def _record_mips(self, cpass, mip_chains: list) -> None:
+        """Each (pipeline, its bind groups by level from FIRST_MIP, layers) of ``mip_chains``, level by level."""
         n = self.resolution
         for pipeline, groups, layers in mip_chains:
             cpass.set_pipeline(pipeline)
@@ -259,21 +264,6 @@ class SpectrumFFT:
                 size = -(-(n >> level) // MIP_WORKGROUP)
                 cpass.set_bind_group(0, group)
                 cpass.dispatch_workgroups(size, size, layers)
-        cpass.end()
-        self._recorded_state = state
-        return True
-
-    def _transform(self, cpass, slot: int, foam_steps: dict) -> None:
-        """Evolve + FFT along z (wavenumber columns that hold waves), then along x, of the cascades
-        (indices) of ``foam_steps``, to the time of evolve slot ``slot``: level 0 of the textures
-        and the foam as each one's foam step (a FOAM_STEPS key) says."""
-        n = self.resolution
-        for step, (over_columns, _) in STEPS.items():
-            for c, foam_step in foam_steps.items():
-                cpass.set_pipeline(self._cascade_pipelines[c][step][foam_step])
-                cpass.set_bind_group(0, self._step_groups[step][c], [slot * UNIFORM_OFFSET_ALIGNMENT] if step == "columns_first" else [])
-                lines = self._live_column_counts[c] if over_columns else n
-                cpass.dispatch_workgroups(lines * per_line(step, n) // WORKGROUP)
 
     def _advance_history(self, encoder, params, t: float, cascades: int, foam: Foam) -> list[int]:
         """Bring the foam history to ``t`` (foam.py): write the foam uniforms, clear the history when
@@ -303,11 +293,18 @@ class SpectrumFFT:
         storage = wgpu.BufferUsage.STORAGE
         self._modes = device.create_texture(label="spectrum modes", size=(2 * n, n, cascades), format="rgba32uint",
                                             usage=wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_DST)
-        # The points between the transforms' steps (spectrum_fft.wgsl): step one's, then along z, each (a, b).
-        points_usage = wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.STORAGE_BINDING | wgpu.TextureUsage.COPY_DST
-        stage, self._along_z = ([device.create_texture(label=f"spectrum {name} {half}", size=(n, n, cascades),
-                                                       format="rgba32float", usage=points_usage).create_view(dimension="2d-array")
-                                 for half in "ab"] for name in ("stage", "along z"))
+        # The points between the transforms' steps (POINTS): each stored to a buffer, copied into a texture.
+        self._points_buffers = {stored: device.create_buffer(label=f"spectrum {stored}", size=points * 16,
+                                                             usage=storage | wgpu.BufferUsage.COPY_SRC | wgpu.BufferUsage.COPY_DST)
+                                for stored in POINTS}
+        self._points_textures = {stored: device.create_texture(
+            label=f"spectrum {loaded}", size=(n, n, cascades), format="rgba32float",
+            usage=wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_DST) for stored, loaded in POINTS.items()}
+        # The texels of TEXEL_LEVELS, where they are stored to buffers: one per level, copied into it.
+        self._texel_buffers = {} if not stores_texels_to_buffers(self.format) else {
+            name: device.create_buffer(label=f"spectrum {name}", size=points * 16 >> 2 * level,
+                                       usage=storage | wgpu.BufferUsage.COPY_SRC)
+            for name, (_, level) in TEXEL_LEVELS.items()}
         self._live_columns = device.create_buffer(label="spectrum live columns", size=cascades * n * 4,
                                                   usage=storage | wgpu.BufferUsage.COPY_DST)
         self._history_buffer = device.create_buffer(label="spectrum foam history", size=points * 4,
@@ -323,10 +320,11 @@ class SpectrumFFT:
         self._resources = {
             "evolve": {"buffer": self.evolve_uniforms, "offset": 0, "size": self._evolve_dtype.itemsize},
             "modes": self._modes.create_view(dimension="2d-array"), "live_columns": self._live_columns,
-            "stage_a_out": stage[0], "stage_b_out": stage[1], "stage_a": stage[0], "stage_b": stage[1],
-            "along_z_a_out": self._along_z[0], "along_z_b_out": self._along_z[1],
-            "along_z_a": self._along_z[0], "along_z_b": self._along_z[1],
-            "foam": self.foam_uniforms, "history": self._history_buffer}
+            **self._points_buffers, **{loaded: self._points_textures[stored].create_view(dimension="2d-array")
+                                       for stored, loaded in POINTS.items()},
+            **self._texel_buffers, "foam": self.foam_uniforms, "history": self._history_buffer}
+        # What each buffer a step stores to is copied into: (buffer, texture, mip level), the texels' given their textures.
+        self._copies = {stored: (buffer, self._points_textures[stored], 0) for stored, buffer in self._points_buffers.items()}
         self._shape = (n, cascades)
         self._textures = None
         if self.own_textures:
@@ -352,9 +350,12 @@ class SpectrumFFT:
         def level(texture, index: int = 0):
             return texture.create_view(dimension="2d-array", base_mip_level=index, mip_level_count=1)
 
-        resources = {**self._resources, "displacement": level(self.displacement), "derivatives": level(self.derivatives),
-                     "displacement_1": level(self.displacement, 1), "derivatives_1": level(self.derivatives, 1),
-                     "foam_texture": level(self.foam), "foam_texture_1": level(self.foam, 1)}
+        if self._texel_buffers:
+            resources = self._resources
+            self._copies.update({name: (buffer, textures[TEXEL_LEVELS[name][0]], TEXEL_LEVELS[name][1])
+                                 for name, buffer in self._texel_buffers.items()})
+        else:
+            resources = {**self._resources, **{name: level(textures[key], index) for name, (key, index) in TEXEL_LEVELS.items()}}
         self._step_groups = {step: [self.bindings.group(self.device, self._step_layouts[step],
                                                         {**resources, "of_cascade": block}, only=names)
                                     for block in self._cascade_blocks] for step, (_, names) in STEPS.items()}
@@ -377,8 +378,8 @@ class SpectrumFFT:
 
     def _upload_live_columns(self) -> None:
         """Each cascade's wavenumber columns (kx) that hold a wave, padded to whole workgroups by
-        repeating the last (recomputed to the same values); the along-z points are cleared so that
-        the others read zero."""
+        repeating the last (recomputed to the same values); the along-z points' buffers are cleared so
+        that the others read zero (each step copies whole layers)."""
         n = self.model.params.resolution
         lines = WORKGROUP // math.gcd(WORKGROUP, n // FIRST_RADIX)  # columns a dispatch's count is a multiple of
         table = np.zeros((len(self.model.cascades), n), dtype=np.uint32)
@@ -393,9 +394,8 @@ class SpectrumFFT:
         self.device.queue.write_buffer(self._live_columns, 0, table.tobytes())
         self._cascade_pipelines = [self._fft_pipelines(n, live_blocks(c, n)) for c in self.model.cascades]
         zeros = np.zeros((len(self.model.cascades), n, n, 4), dtype=np.float32).tobytes()
-        for half in self._along_z:
-            self.device.queue.write_texture({"texture": half.texture}, zeros, {"bytes_per_row": n * 16, "rows_per_image": n},
-                                            (n, n, len(self.model.cascades)))
+        for stored in ("along_z_a_out", "along_z_b_out"):
+            self.device.queue.write_buffer(self._points_buffers[stored], 0, zeros)
 
     def _fft_pipelines(self, n: int, blocks: int) -> dict:
         """The transforms' steps by foam step, for N = ``n`` and ``blocks`` live blocks, made once
