@@ -495,3 +495,41 @@ def _refused(animation, t) -> bool:
     except ParamError:
         return True
     return False
+
+
+FINALISER_INTERRUPTED = """
+import os, signal, sys, time
+from argparse import Namespace
+from wgpu_ocean import cli
+
+class Finaliser:  # as a wgpu object's __del__ that the garbage collector runs where a Ctrl-C lands
+    def __del__(self):
+        os.kill(os.getpid(), signal.{signal})
+        for _ in range(200):
+            time.sleep(0.001)  # the interrupt's exception is raised here, inside the finaliser
+
+def command(args):
+    Finaliser()
+    for _ in range(500):
+        time.sleep(0.01)
+    print("ran to the end")
+    return 0
+
+class Parser:
+    def parse_args(self, argv):
+        return Namespace(run=command)
+
+cli.build_parser = Parser
+cli.program([])
+"""
+
+
+@pytest.mark.parametrize("signum", ["SIGINT", "SIGTERM"])
+def test_an_interrupt_landing_in_a_finaliser_still_ends_the_command(signum):
+    """Python prints an exception raised in a finaliser and drops it; an interrupt there would be a
+    traceback, then lost (the command ran to its end, status 0): it ends the command all the same."""
+    result = subprocess.run([sys.executable, "-c", FINALISER_INTERRUPTED.format(signal=signum)], capture_output=True,
+                            text=True, timeout=60, env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    lines = own_lines(result.stderr)
+    assert result.returncode == 130 and "ran to the end" not in result.stdout, (result.returncode, result.stderr)
+    assert lines == ["wgpu-ocean: interrupted: nothing written (any earlier file is as it was)"], result.stderr

@@ -9,7 +9,10 @@ command modules form no import cycle.
 from __future__ import annotations
 
 import argparse
+import os
 import signal
+import sys
+import threading
 from pathlib import Path
 
 from .gpu import ADAPTER_CHOICES
@@ -18,6 +21,8 @@ from .params import apply_overrides, default_scene, load_scene
 EXIT_USAGE = 2
 EXIT_FAILURE = 1  # the machine failed the work (a disk filled, a folder went read-only)
 EXIT_INTERRUPTED = 130  # as a shell reports a process a Ctrl-C ended
+# An interrupt that landed in a finaliser is sent again this long after, once the finaliser is left.
+REDELIVER_S = 0.05
 
 
 class UsageError(Exception):
@@ -33,6 +38,22 @@ class DefaultsHelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
         return super()._get_help_string(action)
 class Terminated(Exception):
     """SIGTERM, raised (by cli.main's handler) where the process is, so that it ends as a Ctrl-C does."""
+
+
+def interrupts_leave_finalisers(previous_hook):
+    """A sys.unraisablehook for a command's run: an interrupt (Ctrl-C, SIGTERM) whose exception was
+    raised inside a finaliser (a wgpu object's ``__del__`` that the garbage collector ran where the
+    signal landed) would be printed as "Exception ignored" with a traceback and then lost, the
+    command running on to the end; it is sent to the process again instead, to land outside it
+    (measured: about 1 in 50 Ctrl-Cs during an animation). Anything else goes to ``previous_hook``."""
+    def hook(unraisable):
+        kind = unraisable.exc_type
+        if kind is not None and issubclass(kind, (KeyboardInterrupt, Terminated)):
+            signum = signal.SIGINT if issubclass(kind, KeyboardInterrupt) else signal.SIGTERM
+            threading.Timer(REDELIVER_S, os.kill, (os.getpid(), signum)).start()
+            return
+        previous_hook(unraisable)
+    return hook
 
 
 def ending() -> None:

@@ -16,7 +16,8 @@ from pathlib import Path
 
 from . import IMPORTED_AT, __version__
 from .arguments import (EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_USAGE, OneLineParser, Terminated, UsageError,
-                        add_scene_arguments, add_size_argument, at_least, ending, scene_from_args)
+                        add_scene_arguments, add_size_argument, at_least, ending, interrupts_leave_finalisers,
+                        scene_from_args)
 from .extras import MissingExtra
 from .gpu import AdapterError, own_the_instance
 from .io import check_output, write_png, write_text
@@ -217,6 +218,8 @@ def main(argv: list[str] | None = None) -> int:
     args.started, args.imports_s = started, _imports_before_main(started)
     previous = {signum: signal.getsignal(signum) for signum in (signal.SIGINT, signal.SIGTERM)}
     signal.signal(signal.SIGTERM, _terminate)
+    previous_hook = sys.unraisablehook
+    sys.unraisablehook = interrupts_leave_finalisers(previous_hook)
     own_the_instance()  # the command line's process is the renderer's alone
     try:
         return args.run(args)
@@ -237,6 +240,7 @@ def main(argv: list[str] | None = None) -> int:
               f"(set {TRACEBACK_ENV}=1 for the traceback)", file=sys.stderr)
         return EXIT_FAILURE
     finally:
+        sys.unraisablehook = previous_hook
         for signum, handler in previous.items():
             signal.signal(signum, handler)
 
