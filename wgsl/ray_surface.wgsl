@@ -2,9 +2,10 @@
 // the projected grid. Include after the surface model's chunk; it asks only the contract every
 // model keeps (surface/__init__.py): surface_probe(rest, footprint), and the Frame's surface_bounds
 // and pixel_angle. Each probe passes the ray's footprint on the water where it is (a pixel at that
-// distance, stretched by the grazing angle, as the shading's), so a model whose detail goes below a
-// pixel in the distance (the spectrum sea) is met at the detail the pixel can show: solved at full
-// detail, neighbouring rays there met crests finer than a pixel at random, a field of speckles.
+// distance, stretched by the grazing angle, as the shading's, but at most by 1/RAY_FACE_SLOPE), so a
+// model whose detail goes below a pixel in the distance (the spectrum sea) is met at the detail the
+// pixel can show: solved at full detail, neighbouring rays there met crests finer than a pixel at
+// random, a field of speckles.
 //
 // The surface lies between surface_bounds.x and .y (camera-relative heights), so only the ray's
 // stretch inside that slab is searched. One loop of probes: each evaluates the surface once at a
@@ -16,7 +17,11 @@
 //   grow with it, the same on screen). The first change of side brackets the first crossing, so a
 //   crest hides the water behind it. Where the ray leaves the slab on the other side of the
 //   surface from where it started (always, from outside), the march's last probe goes to the
-//   slab's far side, where the ray is past the surface: every such ray brackets.
+//   slab's far side, where the ray is past the surface: every such ray brackets. From inside the
+//   slab (an eye low enough for crests to rise above it), a probe that sees the ray past the
+//   surface but is not trusted (a grazing ray under a crest tip, where the rest position carried
+//   by the tangents slips) is repeated once at the same distance from its corrected rest position,
+//   instead of marching on past a crossing it cannot confirm.
 // - Refine: Newton on the tangent plane (t and the rest position together, the model's exact
 //   tangents) while it stays inside the bracket, else the bracket's secant; done when a step is
 //   below ray_tolerance pixels at that distance, or when what it leaves is predicted to be (from
@@ -44,7 +49,16 @@ override ray_tolerance: f32 = 0.8;
 // fixed fraction of the distance travelled).
 const RAY_MARCH_COVER: f32 = 96.0;
 // From inside the slab, the march's least step is at most this fraction of the distance travelled.
-const RAY_MAX_GROWTH: f32 = 0.25;
+// A ray grazing a crest that stands a pixel or two above it stays beneath the crest for a few
+// percent of its distance only (issue 20, the storm from its 6 m deck at t = 120: rays -2 to +3
+// mrad from level first cross the 7.33 m crest 353-364 m away): least steps of 0.25 (60-80 m there)
+// stepped over it.
+const RAY_MAX_GROWTH: f32 = 0.06;
+// A grazing ray meets the faces that turn towards it, not the mean plane: the probe's footprint is
+// stretched by the grazing angle as on the mean plane, but no more than on faces this steep. Stretched
+// to 1/1e-3, a level ray's footprint at 360 m from the storm's deck was 690 m, which filtered flat
+// crests standing 1.3 m (two pixels) above the eye.
+const RAY_FACE_SLOPE: f32 = 0.1;
 // A first-order clearance is trusted where it is this many slips of the rest position (times the
 // surface's slope bound) clear of zero: the bilinear bumps' slope jumps at texel edges.
 const RAY_TRUST: f32 = 2.0;
@@ -125,8 +139,10 @@ fn surface_hit(eye: vec3<f32>, dir: vec3<f32>, t_near: f32, t_far: f32) -> Surfa
     var n = vec3<f32>(0.0, 1.0, 0.0);
     // The Newton step that brought the solve to this probe (0 where the last step was not one).
     var last_newton = 0.0;
+    // Whether this probe repeats the one before (an untrusted crossing is probed again once).
+    var held = false;
     let trust = RAY_TRUST * frame.surface_bounds.z;
-    let footprint_per_t = frame.pixel_angle / max(abs(dir.y), 1e-3);
+    let footprint_per_t = frame.pixel_angle / max(abs(dir.y), RAY_FACE_SLOPE);
     for (var k = 0u; k < ray_steps; k++) {
         let s = surface_probe(rest, t * footprint_per_t);
         let point = eye + t * dir;
@@ -172,12 +188,14 @@ fn surface_hit(eye: vec3<f32>, dir: vec3<f32>, t_near: f32, t_far: f32) -> Surfa
         let step = abs(newton - t);
         let left = select(step, step * step / last_newton, last_newton > step);
         converged = in_bracket && min(step, left * RAY_PREDICT_SAFETY) <= close && slip <= close;
-        // Until a probe tells the start's side (inside the slab), the same point is probed again
-        // from the better rest position.
+        let doubted = inside && !bracketed && !converged && !give_up && !trusted && clearance * side < 0.0 && !held;
+        held = doubted;
+        // Until a probe tells the start's side (inside the slab), or while an untrusted one says
+        // the ray is past the surface, the same point is probed again from the better rest position.
         let t_next = select(select(select(marched, select(secant, newton, in_bracket), bracketed), newton, converged),
-                            t, side == 0.0);
+                            t, side == 0.0 || doubted);
         let newton_taken = select(newton > t && !give_up && newton - t >= grow * t && newton - t <= cap && newton < t_end,
-                                  in_bracket, bracketed) && side != 0.0;
+                                  in_bracket, bracketed) && side != 0.0 && !doubted;
         last_newton = select(0.0, step, newton_taken);
         rest += slide + rest_step(s.dx, s.dz, (t_next - t) * dir.xz);
         let settled = bracketed && abs(t_next - t) <= close;
