@@ -88,6 +88,36 @@ def test_the_pixel_solve_meets_the_folded_sea_first(renderer, name):
     assert (crossings[water] > 1).any()
 
 
+# The storm from its deck (6 m, level) at t = 120: the twin's highest crest within 400 m, 7.33 m,
+# stands there (camera-relative x, z), 368 m away (1.3 m, two pixels of a 640-row view, above the eye).
+CREST_TIME = 120.0
+CREST_AT = np.array([-330.0, -162.0])
+CREST_HEIGHT = 640
+# Elevations from level (rad) of rays towards it: below level the sea behind lies 3-6 km away,
+# above it nothing. The twin meets all four at 353-359 m; the solve at most 1.7 m off (+2 mrad
+# and up pass within a pixel of the tip, which the footprint's filtering legitimately lowers).
+CREST_ELEVATIONS = np.array([-2e-3, -1e-3, 0.0, 1e-3])
+
+
+def test_rays_towards_a_crest_above_the_eye_meet_it(renderer):
+    """From an eye inside the slab, grazing rays meet a crest standing above the eye (issue 20: from
+    the deck the solve missed it, so no crest broke the horizon line)."""
+    scene = apply_overrides(load_scene(SCENES / "storm.toml"), ["camera.pitch=0", f"time={CREST_TIME}"])
+    renderer.render(scene)
+    camera = renderer.camera(scene)
+    state = renderer.frame(scene).surface
+    eye = camera.local_position
+    towards = np.array([CREST_AT[0], 0.0, CREST_AT[1]]) / np.linalg.norm(CREST_AT)
+    dirs = towards * np.cos(CREST_ELEVATIONS)[:, None] + np.outer(np.sin(CREST_ELEVATIONS), [0.0, 1.0, 0.0])
+    t_near = np.full(len(dirs), camera.near)
+    exact, _, _, _ = folded_first_crossing(GridSea(state), state.height_range, eye, dirs, t_near, 1000.0,
+                                           state.horizontal)
+    crest = np.linalg.norm(CREST_AT)
+    assert (np.abs(exact - crest) < 0.05 * crest).all(), f"the twin's crossings {exact}"
+    hit, t, _, _ = RayReadback(renderer).hits(scene, eye, dirs, t_near, height=CREST_HEIGHT)
+    assert hit.all() and (np.abs(t - exact) < 5.0).all(), f"solve {t} against the twin's {exact}"
+
+
 def test_the_grid_sea_is_the_spectrum_drawn():
     """GridSea (the FFT's grid, bilinear) against the exact Fourier sum: within the textures'
     sampling error (storm: 0.09 m at most of a 7 m sea over 12 points)."""
