@@ -9,10 +9,9 @@ measure) for the per-pixel solve (wgsl/ray_surface.wgsl, read back) and the proj
 depth it draws). Measured (16x16 rays, lavapipe): storm pixel median 0.03 px, p90 3.0, grid median
 21 px, p90 48; breeze pixel 0.04 / 0.41, grid 0.06 / 0.74; at this 10x10 lattice the storm's p90
 was 7.9 px, and 12.4 with the bound waves (issue 20: taller, sharper crests, whose tips 2 to 8 rows
-below the horizon the solve's footprint-filtered probes miss where the full-detail reference meets
-them), while the storm's grid, on the bound waves' taller slab, came to median 0.06 px, p90 1.1
-(21.8 and 58 on the linear sea's slab); on no ray was the first crossing met in
-rest order behind a nearer one (a fold in front), on 11 % (storm) and 3 % (breeze) the ray crosses
+below the horizon the solve missed), 1.11 since it meets grazing crests (breeze 1.14 then 0.44),
+while the storm's grid, on the bound waves' taller slab, came to median 0.06 px, p90 1.1 (21.8 and
+58 on the linear sea's slab); on no ray was the first crossing met in rest order behind a nearer one (a fold in front), on 11 % (storm) and 3 % (breeze) the ray crosses
 the sea more than once.
 """
 
@@ -34,7 +33,7 @@ SCENES = Path(__file__).resolve().parent.parent / "scenes"
 SIZE = 512
 LATTICE = 10
 # name: (pixel median, pixel p90) bounds, from the figures above at this lattice.
-BOUNDS = {"storm": (0.1, 16.0), "breeze": (0.1, 3.0)}
+BOUNDS = {"storm": (0.1, 3.0), "breeze": (0.1, 1.5)}
 
 
 @pytest.fixture(scope="module")
