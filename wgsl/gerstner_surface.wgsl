@@ -50,7 +50,8 @@ fn gerstner_tangents(xz: vec2<f32>, footprint: f32) -> array<vec3<f32>, 2> {
     for (var i = 0u; i < wave_count; i++) {
         let a = surface.wave_a[i];
         let fade = resolvable(2.0 * PI / a.w, footprint);
-        // Faded to nothing: its sines are not worth evaluating (a block that agrees skips them).
+        // Faded to nothing: its sines are not worth evaluating where a GPU skips a branch no pixel
+        // of a group takes (lavapipe 22.3 runs it anyway: docs/performance.md, the water's shading).
         if (fade > 0.0) {
             let theta = wave_theta(i, xz);
             let wa = a.w * a.z * fade;
@@ -132,7 +133,8 @@ fn surface_normal(xz: vec2<f32>, footprint: f32) -> vec3<f32> {
     let fade = resolvable(4.0 * texel, footprint);
     var dx = t[0];
     var dz = t[1];
-    // Faded to nothing (beyond about 33 m in the default view at 1024x1024): its samples skipped.
+    // Faded to nothing beyond about 33 m in the default view at 1024x1024: its samples are skipped
+    // where the GPU skips a branch no pixel of a group takes (not lavapipe 22.3).
     if (fade > 0.0) {
         let h0 = bump_height(xz);
         dx.y += fade * (bump_height(xz + vec2<f32>(texel, 0.0)) - h0) / texel;
