@@ -29,7 +29,7 @@ ATTACH = wgpu.TextureUsage.RENDER_ATTACHMENT
 SAMPLED = wgpu.TextureUsage.RENDER_ATTACHMENT | wgpu.TextureUsage.TEXTURE_BINDING
 DEPTH_FORMAT = wgpu.TextureFormat.depth32float
 TEXEL_BYTES = {"rgba8unorm": 4, "rgba8unorm-srgb": 4, "bgra8unorm": 4, "bgra8unorm-srgb": 4, "rgba16float": 8,
-               "rgba32float": 16, "depth32float": 4}
+               "rgba32float": 16, "depth32float": 4, "r32float": 4}
 # Software rasterisers lay textures out in tiles: llvmpipe pads the width of a render target to
 # 64 pixels and its height to a few; a texture's memory is estimated with both sides padded to 64.
 TILE = 64

@@ -4,8 +4,20 @@
 // CPU, a scissor), the sky draw the others; a ray that misses, or meets the water behind an
 // object, shows what lies behind (background()).
 
+// Screen pixels a side of the cone pre-pass's tiles (passes/cone.py: CONE_TILE).
+override cone_tile: f32 = 8.0;
+
+// The distance along the pixel's ray up to which its tile's cone is above the water (the cone
+// pre-pass, passes/cone.py); 0 where the pass did not run (its 1x1 stand-in).
+fn cone_clear_at(pixel: vec2<f32>) -> f32 {
+    let last = vec2<i32>(textureDimensions(cone_distance)) - 1;
+    return textureLoad(cone_distance, min(vec2<i32>(pixel / cone_tile), last), 0).x;
+}
+
 // The water in front of the objects, as the depth test would keep it: the search ends at the
-// objects' distance along the ray, so any hit it finds is nearer than they are.
+// objects' distance along the ray, so any hit it finds is nearer than they are; it starts where
+// the pixel's tile is known to be clear of the water (from above the slab, where the side the ray
+// starts on is known whatever the start).
 struct WaterInFront {
     hit: SurfaceHit,
     ray: ViewRay,
@@ -19,7 +31,7 @@ fn water_in_front(pixel: vec2<f32>, to_near: vec3<f32>) -> WaterInFront {
     out.object_depth = scene_depth_at(pixel);
     // Nothing is searched behind an object: the object's distance along this ray.
     let object_t = view_distance(frame, out.object_depth) * out.ray.t_near / frame.near;
-    out.hit = surface_hit(frame.eye.xyz, out.ray.dir, out.ray.t_near, object_t);
+    out.hit = surface_hit(frame.eye.xyz, out.ray.dir, max(out.ray.t_near, cone_clear_at(pixel)), object_t);
     let point = frame.eye.xyz + out.hit.t * out.ray.dir;
     out.depth = select(0.0, frame.near / max(view_depth(point), 1e-30), out.hit.hit);
     return out;

@@ -7,7 +7,7 @@ import contextlib
 from ..params import apply_overrides
 
 SAVINGS = ("sky cache", "unchanged passes kept", "zero-amplitude waves skipped", "no per-frame object creation",
-           "pass skipping", "hidden water skipped")
+           "pass skipping", "hidden water skipped", "solve started past the clear cone")
 
 
 @contextlib.contextmanager
@@ -55,6 +55,9 @@ def saving_off(renderer, name: str, scene):
     elif name == "hidden water skipped":
         with shading_hidden_water(renderer):
             yield scene, scene, None
+    elif name == "solve started past the clear cone":
+        with marching_from_the_slab(renderer):
+            yield scene, scene, None
     else:
         raise ValueError(name)
 
@@ -68,6 +71,17 @@ def shading_hidden_water(renderer):
         yield
     finally:
         composite.depth_tests_water = True
+
+
+@contextlib.contextmanager
+def marching_from_the_slab(renderer):
+    """The cone pre-pass off: every pixel's solve marches from its entry into the slab."""
+    cone = renderer.pass_named("cone")
+    cone.enabled = False
+    try:
+        yield
+    finally:
+        cone.enabled = True
 
 
 def _rebind_every_frame(renderer) -> None:

@@ -6,6 +6,7 @@ a line here.
 """
 
 from .composite import CompositePass
+from .cone import ConePass
 from .debug import TargetViewPass
 from .depth_prepass import DepthPrepass
 from .local import LocalPass
@@ -18,6 +19,7 @@ PASSES = (
     LocalPass.variant("refraction"),          # local_refraction  when an object reaches below it
     DepthPrepass,                             # scene_depth       when there are objects and the grid draws the water
     MainPass,                                 # colour, water_surface, depth: the objects (and the water grid)
+    ConePass,                                 # cone_distance     where each pixel solves: how far each tile is clear
     CompositePass,                            # colour: the water's layers and the sky, once per pixel
     TargetViewPass,                           # colour: a target instead of the frame (target views)
 )

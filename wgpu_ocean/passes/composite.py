@@ -33,6 +33,7 @@ from ..constants import RAY_SLAB_MARGIN
 from ..bindings import FRAGMENT, VERTEX, Bindings, sampler, texture, uniform
 from ..shaders import struct_dtype
 from .base import ALPHA_BLEND, COLOUR, MOVING, SCENE_VIEWS, Pass, depth_state
+from . import cone
 
 # Renderer.read_depth's target where the composite solves the water: one float a pixel.
 DEPTH_READBACK_FORMAT = wgpu.TextureFormat.r32float
@@ -101,6 +102,7 @@ def pipeline_constants(frame, layers=LAYERS) -> dict:
                  "eye_underwater": float(frame.underwater)}
     if frame.geometry == "pixel":
         constants["ray_steps"] = frame.scene.water.ray_steps
+        constants["cone_tile"] = float(cone.CONE_TILE)
     return constants
 
 
@@ -166,16 +168,17 @@ class CompositePass(Pass):
     @property
     def reads(self) -> tuple[str, ...]:
         # MOVING: the surface at the frame's time, into the frame's colour (the caller's view).
-        return (MOVING, "objects_colour", "sky_cube", "scene_depth", "water_surface", "depth",
+        return (MOVING, "objects_colour", "sky_cube", "scene_depth", "water_surface", "depth", "cone_distance",
                 *(b.name for layer in self.layers for b in layer.bindings))
 
     def program_for(self, surface, geometry: str):
         """The composite's shader for a surface model and a water geometry ("grid" or "pixel")."""
-        source = (texture("water_surface", sample="unfilterable-float"),) if geometry == "grid" else ()
+        # Grid: the projected grid's G-buffer; pixel: where each tile's rays start (passes/cone.py).
+        source = texture("water_surface" if geometry == "grid" else "cone_distance", sample="unfilterable-float")
         bindings = Bindings(
             uniform("frame", "Frame"), uniform("shading", "Shading"), surface.bindings,
             sampler("sky_sampler"), texture("sky_cube", "cube"), texture("scene_depth", sample="depth"),
-            *source, *(layer.bindings for layer in self.layers),
+            source, *(layer.bindings for layer in self.layers),
             visibility=VERTEX | FRAGMENT,  # the vertex stage reads the frame's view rays
         )
         return self.program(surface, "composite.wgsl", bindings, {
