@@ -18,7 +18,7 @@ def test_bench_json_report(tmp_path, capsys):
     assert report["size"] == [64, 48] and report["frames"] == 3 and report["adapter"]
     frame = report["frame_ms"]
     assert 0 < frame["p10"] <= frame["median"] <= frame["p90"]
-    assert report["timing"] == "cpu" or set(report["passes"]) == {"composite"}
+    assert report["timing"] == "cpu" or set(report["passes"]) == {"cone", "composite"}  # drawn every frame
     assert report["kept"] == ["sky_cubemap", "reflection", "refraction", "main"]
     # The camera turning: everything that depends on the view is drawn every frame, the sky kept.
     turning = report["camera_turning"]

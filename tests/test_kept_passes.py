@@ -18,6 +18,7 @@ from wgpu_ocean.targets import SAMPLED, TargetSpec
 
 SIZE = 64
 VIEW_PASSES = ["reflection", "refraction", "main"]  # what the default scene draws that depends on the view
+MOVING_PASSES = {"cone", "composite"}  # what it draws every frame: the surface at the frame's time
 BOX = str(Path(__file__).parent / "data" / "box.obj")
 
 
@@ -55,7 +56,7 @@ def test_a_still_frame_keeps_what_did_not_change_and_equals_a_fresh_one(renderer
     for what, overrides, drawn in changes():
         scene = apply_overrides(scene, overrides)
         image = renderer.render(scene)
-        assert set(renderer.stats.passes) == {*drawn, "composite"}, (what, renderer.stats)
+        assert set(renderer.stats.passes) == {*drawn, *MOVING_PASSES}, (what, renderer.stats)
         assert set(renderer.stats.kept) == {"sky_cubemap", *VIEW_PASSES} - set(drawn), (what, renderer.stats)
         fresh = Renderer(SIZE, SIZE, ctx=gpu).render(scene)
         assert image.tobytes() == fresh.tobytes(), what
