@@ -115,7 +115,8 @@ def test_the_spectrum_sea_solve_started_at_the_tiles_meets_what_the_solve_alone_
     assert (tiles.start[alone[0]] < alone[1][alone[0]]).all()
     hit = alone[0]
     apart = np.abs(started[1][hit] - alone[1][hit]) / (alone[1][hit] * pixel_angle(tiles.camera, SIZE))
-    assert apart.max() < 1.0, f"{np.sum(apart >= 1.0)} of {hit.sum()} hits apart by up to {apart.max():.2f} px footprints"
+    assert apart.max() < 1.0, \
+        f"{np.sum(apart >= 1.0)} of {hit.sum()} hits apart by up to {apart.max():.2f} px footprints"
 
 
 @pytest.mark.parametrize("overrides", [

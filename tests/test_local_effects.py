@@ -193,14 +193,15 @@ def test_render_stats_file_lists_passes_and_times(tmp_path, capsys):
     report = json.loads(stats.read_text())
     # What made the image written: every pass it needed drew in it, none kept from before.
     assert {"sky_cubemap", "main", "composite"} <= set(report["passes"]) and report["kept"] == [], report
-    # The timed frame, a still one again: the sky cube and the objects (none, a still camera) kept.
+    # The timed frame, a still one again: the sky cube and the objects (none, a still camera) kept,
+    # the cone pre-pass and the composite drawn (the surface at the frame's time).
     timed = report["timed_frame"]
-    assert timed["passes"] == ["composite"] and timed["kept"] == ["sky_cubemap", "main"], report
+    assert timed["passes"] == ["cone", "composite"] and timed["kept"] == ["sky_cubemap", "main"], report
     assert report["timing"] in ("gpu-timestamps", "cpu")
     for times in (report["pass_ms"], timed["pass_ms"]):
         assert all(ms > 0 for ms in times.values()) and times
     if report["timing"] == "gpu-timestamps":
-        assert "sky_cubemap" in report["pass_ms"] and set(timed["pass_ms"]) == {"composite"}, report
+        assert "sky_cubemap" in report["pass_ms"] and set(timed["pass_ms"]) == {"cone", "composite"}, report
 
 
 def test_timestamp_ticks_are_nanoseconds(renderer):
