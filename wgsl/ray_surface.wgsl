@@ -14,7 +14,7 @@
 // - March (no crossing seen yet): step towards where the ray meets the tangent plane, but at most
 //   the clearance over an assumed approach rate (ray_slope: the surface is taken to rise towards a
 //   grazing ray no faster than that) and at least a fixed fraction of the distance (so the steps
-//   grow with it, the same on screen). The first change of side brackets the first crossing, so a
+//   grow with it, the same on screen), unless that crossing is nearer: then onto it. The first change of side brackets the first crossing, so a
 //   crest hides the water behind it. Where the ray leaves the slab on the other side of the
 //   surface from where it started (always, from outside), the march's last probe goes to the
 //   slab's far side, where the ray is past the surface: every such ray brackets. From inside the
@@ -45,6 +45,13 @@ override ray_slope: f32 = 0.2;
 override ray_steep: f32 = 0.4;
 // Converged: a refining step below this many pixels' footprint at the distance reached.
 override ray_tolerance: f32 = 0.8;
+// Whether the march steps onto a crossing its tangent plane predicts nearer than the least step
+// (off: the least step past it, and the refine back; the saving `bench --savings` times). The
+// least step overshot such a crossing by a median 33 tolerances in the calm scene's near water
+// (its eye 0.19 m above the slab, so a least step is 3.4 % of the distance), where Newton from the
+// far side of the bracket converged in 2 to 3 more probes; off, breeze's 4x4 blocks take 7.45 M
+// probes at 1024x1024, on 6.17 M.
+override ray_newton_near: bool = true;
 // The march covers the slab, from outside it, in at most this many of its least steps (each a
 // fixed fraction of the distance travelled).
 const RAY_MARCH_COVER: f32 = 96.0;
@@ -172,10 +179,11 @@ fn surface_hit(eye: vec3<f32>, dir: vec3<f32>, t_near: f32, t_far: f32) -> Surfa
         let in_bracket = newton > t_a && newton < t_b;
         // Refine: Newton inside the bracket, else its secant (f_a and f_b have opposite signs).
         let secant = mix(t_a, t_b, select(clamp(f_a / (f_a - f_b), 0.0, 1.0), 0.5, f_a == f_b));
-        // March: towards the tangent plane's crossing, at least the least step, at most the cap;
-        // on its last probe, to the slab's far side.
+        // March: towards the tangent plane's crossing, at least the least step (unless onto that
+        // crossing), at most the cap; on its last probe, to the slab's far side.
         let cap = max(abs(clearance) / approach, grow * t);
-        let forward = select(cap, clamp(newton - t, grow * t, cap), newton > t);
+        let least = select(grow * t, 0.0, ray_newton_near);
+        let forward = select(cap, clamp(newton - t, least, cap), newton > t);
         let give_up = heads_out && k + 1u + ray_refine_steps >= ray_steps;
         let marched = select(min(t + forward, t_end), t_end, give_up);
         // Done where Newton's step is below the tolerance from a probe that was where the ray is:
@@ -194,7 +202,7 @@ fn surface_hit(eye: vec3<f32>, dir: vec3<f32>, t_near: f32, t_far: f32) -> Surfa
         // the ray is past the surface, the same point is probed again from the better rest position.
         let t_next = select(select(select(marched, select(secant, newton, in_bracket), bracketed), newton, converged),
                             t, side == 0.0 || doubted);
-        let newton_taken = select(newton > t && !give_up && newton - t >= grow * t && newton - t <= cap && newton < t_end,
+        let newton_taken = select(newton > t && !give_up && newton - t >= least && newton - t <= cap && newton < t_end,
                                   in_bracket, bracketed) && side != 0.0 && !doubted;
         last_newton = select(0.0, step, newton_taken);
         rest += slide + rest_step(s.dx, s.dz, (t_next - t) * dir.xz);
