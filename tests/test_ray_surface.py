@@ -8,6 +8,8 @@ bound is set from are in the comments (lavapipe, the solver's default pipeline c
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -15,12 +17,14 @@ from wgpu_ocean import waves as wavemath
 from wgpu_ocean.bench.memory import resident_mb
 from wgpu_ocean.camera import Camera
 from wgpu_ocean.params import apply_overrides, default_scene
+from wgpu_ocean.params.toml_io import load_scene
 from wgpu_ocean.readback import RayReadback
 from wgpu_ocean.reference import first_crossing, pixel_angle, pixel_error, pixel_rays
 from wgpu_ocean.renderer import Renderer
 from wgpu_ocean.surface import twin
 
 HEIGHT = 1024  # the view the pixel errors are measured in
+SCENES = Path(__file__).resolve().parent.parent / "scenes"
 LATTICE = 24  # rays per side of a pose's pixel lattice
 P90_PX = 0.25  # the issue's bound
 # Where a ray grazes the waves, its first crossing may be a crest tip it passes a hair's breadth
@@ -210,6 +214,33 @@ def test_first_hit_where_a_crest_hides_the_water_behind_it(renderer, readback):
     assert hidden.sum() >= 20
     assert (solve.hit[hidden] & (solve.t[hidden] < out[hidden])).all()
     solve.check(max_px=1.5)
+
+
+def test_the_march_steps_onto_a_near_crossing(renderer, readback):
+    """Calm's eye is 0.19 m over its slab, so the march's least step is 3.4 % of the distance: in
+    its near water the least step overshot the crossing the tangent plane predicted (by a median
+    33 tolerances) and the refine came back in 2 or 3 probes. Stepping onto that crossing
+    (ray_newton_near) took the rays 64 or more rows under the horizon from 6.63 probes to 5.83
+    (a 32-ray lattice every 16 rows), each within 0.16 px of the crossing met without it."""
+    scene = apply_overrides(load_scene(SCENES / "calm.toml"), ["terrain.enabled=false"])
+    renderer.render(scene)  # the spectrum's textures at the scene's time
+    camera = Camera.from_params(scene.camera, 1.0)
+    x, y = below_horizon(camera, np.arange(64.0, HEIGHT - camera.horizon_row(HEIGHT), 16.0))
+    dirs = pixel_rays(camera, HEIGHT, HEIGHT, x, y)
+    t_near = camera.near / (dirs @ camera.forward)
+    solves = {}
+    for onto in (True, False):
+        constants = {"ray_newton_near": onto}
+        hit, t, _, normal = readback.hits(scene, camera.local_position, dirs, t_near, constants, HEIGHT)
+        solves[onto] = hit, t, normal, readback.probes(scene, camera.local_position, dirs, t_near, constants, HEIGHT)
+    assert solves[True][0].all() and solves[False][0].all()
+    assert solves[True][3].mean() < 0.93 * solves[False][3].mean(), \
+        f"probes a ray {solves[True][3].mean():.2f}, {solves[False][3].mean():.2f} without stepping onto the crossing"
+    # The distance between the two crossings on screen (reference.pixel_error's measure).
+    t_off, normal = solves[False][1], solves[False][2]
+    cos = np.abs(np.sum(normal * dirs, axis=1))
+    moved = np.abs(solves[True][1] - t_off) * cos * np.sqrt(1.0 - cos ** 2) / (t_off * pixel_angle(camera, HEIGHT))
+    assert moved.max() < 0.5, f"moved up to {moved.max():.2f} px"
 
 
 def test_reference_first_crossing_is_exact():

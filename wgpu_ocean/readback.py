@@ -117,6 +117,16 @@ class RayReadback(_Readback):
         pixels; the renderer's height unless given): hit (N,) bool, t (N,), camera-relative rest
         position (N, 2), normal (N, 3), float64. ``constants``: the solver's pipeline constants
         (ray_steps, ...), else the scene's (water.ray_steps) and the shader's defaults."""
+        out = self._solve(scene, eye, dirs, t_near, constants, height, t_far)
+        return out[:, 0, 0] > 0.5, out[:, 0, 1], out[:, 0, 2:], out[:, 1, :3]
+
+    def probes(self, scene, eye, dirs, t_near, constants: dict | None = None, height: int | None = None,
+               t_far=None) -> np.ndarray:
+        """The probes surface_hit() takes for each ray (N,) int, the rays and settings as hits()'s."""
+        return self._solve(scene, eye, dirs, t_near, constants, height, t_far)[:, 1, 3].astype(int)
+
+    def _solve(self, scene, eye, dirs, t_near, constants, height, t_far) -> np.ndarray:
+        """(N, 2, 4) float64: the read-back's two vec4s a ray (hit, t, rest; normal, probes)."""
         dirs = np.asarray(dirs, dtype=np.float64)
         rays = np.zeros((len(dirs), 2, 4))
         rays[:, 0, :3], rays[:, 0, 3] = eye, t_near
@@ -124,5 +134,4 @@ class RayReadback(_Readback):
         rays[:, 1, 3] = 0.0 if t_far is None else t_far
         constants = {"ray_steps": scene.water.ray_steps, **(constants or {})}
         out = self.run(scene, rays.reshape(-1, 4), 2 * len(dirs), len(dirs), constants, height).astype(np.float64)
-        out = out.reshape(-1, 2, 4)
-        return out[:, 0, 0] > 0.5, out[:, 0, 1], out[:, 0, 2:], out[:, 1, :3]
+        return out.reshape(-1, 2, 4)

@@ -83,6 +83,7 @@ struct SurfaceHit {
     rest: vec2<f32>,    // camera-relative rest position of the hit: shade surface_normal(rest, ...)
     normal: vec3<f32>,  // the upward unit normal of the surface the solve meets, at its last probe
                         // (within a Newton step of the hit), exact: nothing faded
+    probes: u32,        // the probes it took (the read-back's: tests hold the solve to its cost)
 }
 
 // The rest position `along` (horizontally) from the surface point of a probe, to first order: the
@@ -101,6 +102,7 @@ fn surface_hit(eye: vec3<f32>, dir: vec3<f32>, t_near: f32, t_far: f32) -> Surfa
     result.t = RAY_FAR;
     result.rest = eye.xz + RAY_FAR * dir.xz;
     result.normal = vec3<f32>(0.0, 1.0, 0.0);
+    result.probes = 0u;
 
     // The stretch of the ray inside the slab (a hair thicker, so flat water is a slab too); a
     // level ray is kept off zero so the bounds stay finite.
@@ -152,6 +154,7 @@ fn surface_hit(eye: vec3<f32>, dir: vec3<f32>, t_near: f32, t_far: f32) -> Surfa
     let footprint_per_t = frame.pixel_angle / max(abs(dir.y), RAY_FACE_SLOPE);
     for (var k = 0u; k < ray_steps; k++) {
         let s = surface_probe(rest, t * footprint_per_t);
+        result.probes += 1u;
         let point = eye + t * dir;
         // The rest position under the ray point, and the clearance there, to first order.
         let slide = rest_step(s.dx, s.dz, point.xz - s.position.xz);

@@ -7,7 +7,7 @@ import contextlib
 from ..params import apply_overrides
 
 SAVINGS = ("sky cache", "unchanged passes kept", "zero-amplitude waves skipped", "no per-frame object creation",
-           "pass skipping", "hidden water skipped")
+           "pass skipping", "hidden water skipped", "march onto near crossings")
 
 
 @contextlib.contextmanager
@@ -55,6 +55,9 @@ def saving_off(renderer, name: str, scene):
     elif name == "hidden water skipped":
         with shading_hidden_water(renderer):
             yield scene, scene, None
+    elif name == "march onto near crossings":
+        with marching_past_near_crossings(renderer):
+            yield scene, scene, None
     else:
         raise ValueError(name)
 
@@ -68,6 +71,18 @@ def shading_hidden_water(renderer):
         yield
     finally:
         composite.depth_tests_water = True
+
+
+@contextlib.contextmanager
+def marching_past_near_crossings(renderer):
+    """The per-pixel solve's march taking its least step past a crossing its tangent plane predicts
+    nearer, and refining back (ray_surface.wgsl's ray_newton_near off)."""
+    composite = renderer.pass_named("composite")
+    composite.marches_onto_near_crossings = False
+    try:
+        yield
+    finally:
+        composite.marches_onto_near_crossings = True
 
 
 def _rebind_every_frame(renderer) -> None:

@@ -156,6 +156,8 @@ class CompositePass(Pass):
     shows = SCENE_VIEWS
     writes = (COLOUR,)
     depth_tests_water = True  # the saving "hidden water skipped" (bench --savings turns it off)
+    # The saving "march onto near crossings" (ray_surface.wgsl's ray_newton_near; bench --savings turns it off).
+    marches_onto_near_crossings = True
 
     def __init__(self, shared, layers=LAYERS):
         super().__init__(shared)
@@ -250,7 +252,7 @@ class CompositePass(Pass):
             timestamp_writes=timer.writes(self.name), **depth,
         )
         rpass.set_bind_group(0, self._group(program, frame, targets))
-        pipelines = self.pipelines_for(program, pipeline_constants(frame, self.layers), geometry, tested)
+        pipelines = self.pipelines_for(program, self.constants(frame), geometry, tested)
         if geometry == "grid":
             for pipeline in pipelines.values():
                 rpass.set_pipeline(pipeline)
@@ -267,6 +269,14 @@ class CompositePass(Pass):
                         rpass.draw(3, 1, 0, band_end)
         rpass.end()
 
+    def constants(self, frame) -> dict:
+        """This frame's pipeline_constants, the solve's saving "march onto near crossings" off where
+        bench --savings turns it off."""
+        constants = pipeline_constants(frame, self.layers)
+        if frame.geometry == "pixel" and not self.marches_onto_near_crossings:
+            constants["ray_newton_near"] = 0.0
+        return constants
+
     def skips_hidden_water(self, frame) -> bool:
         """Whether the water draw is depth-tested (pipelines_for): in the pixel geometry, where
         objects above the water can hide it and the eye is above the slab."""
@@ -281,7 +291,7 @@ class CompositePass(Pass):
         rpass = encoder.begin_render_pass(color_attachments=[{"view": view, "load_op": "clear", "store_op": "store",
                                                               "clear_value": (0, 0, 0, 0)}])
         rpass.set_bind_group(0, self._group(program, frame, targets))
-        rpass.set_pipeline(self.depth_pipeline(program, pipeline_constants(frame, self.layers)))
+        rpass.set_pipeline(self.depth_pipeline(program, self.constants(frame)))
         first, end = frame.water_rows
         if end > first:
             rpass.set_scissor_rect(0, first, frame.width, end - first)
