@@ -14,10 +14,11 @@
 // - March (no crossing seen yet): step towards where the ray meets the tangent plane, but at most
 //   the clearance over an assumed approach rate (ray_slope: the surface is taken to rise towards a
 //   grazing ray no faster than that) and at least a fixed fraction of the distance (so the steps
-//   grow with it, the same on screen), unless that crossing is nearer: then onto it. The first change of side brackets the first crossing, so a
-//   crest hides the water behind it. Where the ray leaves the slab on the other side of the
-//   surface from where it started (always, from outside), the march's last probe goes to the
-//   slab's far side, where the ray is past the surface: every such ray brackets. From inside the
+//   grow with it, the same on screen), unless that crossing is nearer: then onto it (from where
+//   Newton on the near side often ends the solve). The first change of side brackets the first
+//   crossing, so a crest hides the water behind it. Where the ray leaves the slab on the other
+//   side of the surface from where it started (always, from outside), the march's last probe goes
+//   to the slab's far side, where the ray is past the surface: every such ray brackets. From inside the
 //   slab (an eye low enough for crests to rise above it), a probe that sees the ray past the
 //   surface but is not trusted (a grazing ray under a crest tip, where the rest position carried
 //   by the tangents slips) is repeated once at the same distance from its corrected rest position,
