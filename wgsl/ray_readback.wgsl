@@ -1,5 +1,5 @@
-// Read-back of the per-pixel water solve: surface_hit() for given rays (and the probes it took), so tests and the bench
-// compare the GPU's own hits with the float64 first crossings (reference.py).
+// Read-back of the per-pixel water solve: surface_hit() for given rays (and the probes it took),
+// so tests and the bench compare the GPU's own hits with the float64 first crossings (reference.py).
 #include "common.wgsl"
 
 {{BINDINGS}}
