@@ -15,11 +15,11 @@ from .sky_cube import SkyCubePass
 
 PASSES = (
     SkyCubePass,                              # sky_cube          when the sky or fog changed
+    ConePass,                                 # cone_distance     where each pixel solves: how far each tile is clear
     LocalPass.variant("reflection"),          # local_reflection  when an object rises above the water
     LocalPass.variant("refraction"),          # local_refraction  when an object reaches below it
     DepthPrepass,                             # scene_depth       when there are objects and the grid draws the water
     MainPass,                                 # colour, water_surface, depth: the objects (and the water grid)
-    ConePass,                                 # cone_distance     where each pixel solves: how far each tile is clear
     CompositePass,                            # colour: the water's layers and the sky, once per pixel
     TargetViewPass,                           # colour: a target instead of the frame (target views)
 )
