@@ -15,6 +15,8 @@ from .sky_cube import SkyCubePass
 
 PASSES = (
     SkyCubePass,                              # sky_cube          when the sky or fog changed
+    # The cone reads only the surface; drawn between main and the composite it added 6-8 ms to the
+    # main pass on lavapipe (docs/performance.md, the solve started past the clear cone).
     ConePass,                                 # cone_distance     where each pixel solves: how far each tile is clear
     LocalPass.variant("reflection"),          # local_reflection  when an object rises above the water
     LocalPass.variant("refraction"),          # local_refraction  when an object reaches below it
