@@ -53,51 +53,34 @@ def saving_off(renderer, name: str, scene):
         bare = apply_overrides(scene, ["terrain.enabled=false"])
         with always_running(renderer, {"reflection", "refraction", "depth_prepass"}):
             yield bare, bare, None
-    elif name == "hidden water skipped":
-        with shading_hidden_water(renderer):
-            yield scene, scene, None
-    elif name == "solve started past the clear cone":
-        with marching_from_the_slab(renderer):
-            yield scene, scene, None
-    elif name == "march onto near crossings":
-        with marching_past_near_crossings(renderer):
+    elif name in PASS_SWITCHES:
+        with switched_off(renderer, *PASS_SWITCHES[name]):
             yield scene, scene, None
     else:
         raise ValueError(name)
 
 
-@contextlib.contextmanager
-def shading_hidden_water(renderer):
-    """The composite's water drawn without its depth test: the water an object hides shaded too."""
-    composite = renderer.pass_named("composite")
-    composite.depth_tests_water = False
-    try:
-        yield
-    finally:
-        composite.depth_tests_water = True
+# The savings a pass switches by one attribute, True while on (the pass's comment says what it saves):
+# the composite's water draw depth-tested (off: the water an object hides shaded too); the cone
+# pre-pass (off: every pixel's solve marches from its entry into the slab); the solve's march onto
+# a crossing its tangent plane predicts nearer than the least step (off: the least step past it and
+# the refine back, ray_surface.wgsl's ray_newton_near).
+PASS_SWITCHES = {
+    "hidden water skipped": ("composite", "depth_tests_water"),
+    "solve started past the clear cone": ("cone", "enabled"),
+    "march onto near crossings": ("composite", "marches_onto_near_crossings"),
+}
 
 
 @contextlib.contextmanager
-def marching_from_the_slab(renderer):
-    """The cone pre-pass off: every pixel's solve marches from its entry into the slab."""
-    cone = renderer.pass_named("cone")
-    cone.enabled = False
+def switched_off(renderer, pass_name: str, attribute: str):
+    """A pass's saving off (its switch ``attribute`` False) for the block, on again afterwards."""
+    owner = renderer.pass_named(pass_name)
+    setattr(owner, attribute, False)
     try:
         yield
     finally:
-        cone.enabled = True
-
-
-@contextlib.contextmanager
-def marching_past_near_crossings(renderer):
-    """The per-pixel solve's march taking its least step past a crossing its tangent plane predicts
-    nearer, and refining back (ray_surface.wgsl's ray_newton_near off)."""
-    composite = renderer.pass_named("composite")
-    composite.marches_onto_near_crossings = False
-    try:
-        yield
-    finally:
-        composite.marches_onto_near_crossings = True
+        setattr(owner, attribute, True)
 
 
 def _rebind_every_frame(renderer) -> None:
