@@ -161,6 +161,21 @@ class Pass:
                                     BindGroupCache(bindings, layout))
         return programs[key]
 
+    def flat_pipeline(self, program: Program, vertex_entry: str, fragment_entry: str, constants: dict,
+                      target_format) -> wgpu.GPURenderPipeline:
+        """``program``'s pipeline drawing ``fragment_entry`` into one ``target_format`` target with no
+        depth or blending (a value per pixel: the cone's distances, the depth read-back), one per entry
+        and constants, built on first use."""
+        key = (fragment_entry, *sorted(constants.items()))
+        if key not in program.pipelines:
+            program.pipelines[key] = self.device.create_render_pipeline(
+                label=f"{self.name} {fragment_entry}", layout=program.layout,
+                vertex={"module": program.module, "entry_point": vertex_entry},
+                fragment={"module": program.module, "entry_point": fragment_entry, "constants": constants,
+                          "targets": [{"format": target_format}]},
+                primitive={"topology": "triangle-list"})
+        return program.pipelines[key]
+
     def forget_bind_groups(self) -> None:
         """Drop every bind group made so far (the bench's "naive frame": built again each frame)."""
         for cache in [getattr(self, "groups", None), *(p.groups for p in self.__dict__.get("_programs", {}).values())]:

@@ -223,18 +223,6 @@ class CompositePass(Pass):
             }
         return program.pipelines[key]
 
-    def depth_pipeline(self, program, constants: dict):
-        """Pixel geometry: fs_depth, the depth the frame shows, into an r32float target (read-backs)."""
-        key = ("depth", *sorted(constants.items()))
-        if key not in program.pipelines:
-            program.pipelines[key] = self.device.create_render_pipeline(
-                label="composite fs_depth", layout=program.layout,
-                vertex={"module": program.module, "entry_point": "vs_view_rays"},
-                fragment={"module": program.module, "entry_point": "fs_depth", "constants": constants,
-                          "targets": [{"format": DEPTH_READBACK_FORMAT}]},
-                primitive={"topology": "triangle-list"})
-        return program.pipelines[key]
-
     def _group(self, program, frame, targets):
         # Pixel geometry: what lies behind the water is the main pass's depth (objects only).
         behind = {} if frame.geometry == "grid" else {"scene_depth": targets.read("depth")}
@@ -294,7 +282,9 @@ class CompositePass(Pass):
         rpass = encoder.begin_render_pass(color_attachments=[{"view": view, "load_op": "clear", "store_op": "store",
                                                               "clear_value": (0, 0, 0, 0)}])
         rpass.set_bind_group(0, self._group(program, frame, targets))
-        rpass.set_pipeline(self.depth_pipeline(program, self.constants(frame)))
+        # Pixel geometry: fs_depth, the depth the frame shows, into an r32float target (read-backs).
+        rpass.set_pipeline(self.flat_pipeline(program, "vs_view_rays", "fs_depth", self.constants(frame),
+                                              DEPTH_READBACK_FORMAT))
         first, end = frame.water_rows
         if end > first:
             rpass.set_scissor_rect(0, first, frame.width, end - first)

@@ -63,19 +63,11 @@ class ConePass(Pass):
         program = self.program(surface, "cone.wgsl", Bindings(uniform("frame", "Frame"), surface.bindings,
                                                               visibility=FRAGMENT))
         constants = {**surface.constants(frame.surface), "cone_tile": float(CONE_TILE)}
-        key = tuple(sorted(constants.items()))
-        if key not in program.pipelines:
-            program.pipelines[key] = self.device.create_render_pipeline(
-                label="cone", layout=program.layout,
-                vertex={"module": program.module, "entry_point": "vs_fullscreen"},
-                fragment={"module": program.module, "entry_point": "fs_cone", "constants": constants,
-                          "targets": [{"format": CONE_DISTANCE_FORMAT}]},
-                primitive={"topology": "triangle-list"})
         rpass = encoder.begin_render_pass(
             color_attachments=[{"view": targets.write("cone_distance"), "load_op": "clear", "store_op": "store",
                                 "clear_value": (0, 0, 0, 0)}],
             timestamp_writes=timer.writes(self.name))
-        rpass.set_pipeline(program.pipelines[key])
+        rpass.set_pipeline(self.flat_pipeline(program, "vs_fullscreen", "fs_cone", constants, CONE_DISTANCE_FORMAT))
         rpass.set_bind_group(0, self.surface_group(program, frame, targets))
         # Only the tiles of the rows the composite solves (Frame.water_rows; the others stay 0).
         first, end = frame.water_rows
