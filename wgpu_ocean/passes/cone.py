@@ -6,9 +6,9 @@ time: MOVING). Writes: ``cone_distance`` (r32float, one texel a tile of CONE_TIL
 pixels, ceil(width / CONE_TILE) x ceil(height / CONE_TILE), rebuilt with the screen): the distance
 along the tile's centre ray up to which a cone around it holding every pixel ray of the tile is
 above the surface (wgsl/cone.wgsl says how it is marched and why that is sound). Runs: where the
-composite solves the water per pixel (water.geometry = pixel) and the eye is above the water's slab,
-every frame the composite runs; elsewhere (the grid, or an eye inside the slab, where the side a ray
-starts on is not known) it is skipped and the composite reads the 1x1 stand-in (0: the solve starts
+composite solves the water per pixel (water.geometry = pixel), the eye is above the water's slab and
+the sea does not fold, every frame the composite runs; elsewhere (the grid; an eye inside the slab,
+where the side a ray starts on is not known; a folding sea, whose slope no bound holds) it is skipped and the composite reads the 1x1 stand-in (0: the solve starts
 where it did). A pass of its own because one cone a tile marches the stretch of clear air that
 every pixel of the tile would march again, at a sixteenth (or less) of the rays.
 """
@@ -45,7 +45,8 @@ def eye_above_slab(frame) -> bool:
 
 class ConePass(Pass):
     name = "cone"
-    runs = "where the composite solves the water per pixel and the eye is above its slab: every frame the composite runs"
+    runs = ("where the composite solves the water per pixel, the eye is above its slab and the sea does not fold: "
+            "every frame the composite runs")
     shows = SCENE_VIEWS
     # COPY_SRC: the tests read the distances back.
     writes = (TargetSpec("cone_distance", CONE_DISTANCE_FORMAT, tiles, SAMPLED | wgpu.TextureUsage.COPY_SRC),)
