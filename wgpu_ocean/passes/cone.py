@@ -8,9 +8,10 @@ along the tile's centre ray up to which a cone around it holding every pixel ray
 above the surface (wgsl/cone.wgsl says how it is marched and why that is sound). Runs: where the
 composite solves the water per pixel (water.geometry = pixel), the eye is above the water's slab and
 the sea does not fold, every frame the composite runs; elsewhere (the grid; an eye inside the slab,
-where the side a ray starts on is not known; a folding sea, whose slope no bound holds) it is skipped and the composite reads the 1x1 stand-in (0: the solve starts
-where it did). A pass of its own because one cone a tile marches the stretch of clear air that
-every pixel of the tile would march again, at a sixteenth (or less) of the rays.
+where the side a ray starts on is not known; a folding sea, whose slope no bound holds) it is
+skipped and the composite reads the 1x1 stand-in (0: the solve starts where it did). A pass of its
+own because one cone a tile marches the stretch of clear air that every pixel of the tile would
+march again, at a 64th of the rays.
 """
 
 from __future__ import annotations
