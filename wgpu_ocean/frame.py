@@ -15,6 +15,7 @@ from functools import cached_property
 import numpy as np
 
 from .camera import Camera
+from .constants import RAY_SLAB_MARGIN
 from .shaders import struct_dtype
 from .views import View
 
@@ -56,6 +57,14 @@ class Frame:
     def uniforms(self) -> np.ndarray:
         """The Frame block of common.wgsl (:func:`frame_uniforms`), worked out once."""
         return frame_uniforms(self)
+
+    @cached_property
+    def slab_top(self) -> float:
+        """The top of the slab the per-pixel solve searches (ray_surface.wgsl: the surface's highest
+        reach and a hair, relative to the eye's height over it), in camera-relative height."""
+        low, high = self.surface.height_range
+        eye_y = float(self.camera.local_position[1])
+        return high + RAY_SLAB_MARGIN * (1.0 + abs(eye_y - 0.5 * (low + high)))
 
     @cached_property
     def view_key(self) -> bytes:

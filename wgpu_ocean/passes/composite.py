@@ -29,7 +29,6 @@ import numpy as np
 import wgpu
 
 from .. import views
-from ..constants import RAY_SLAB_MARGIN
 from ..bindings import FRAGMENT, VERTEX, Bindings, sampler, texture, uniform
 from ..shaders import struct_dtype
 from .base import ALPHA_BLEND, COLOUR, MOVING, SCENE_VIEWS, Pass, depth_state
@@ -109,10 +108,8 @@ def pipeline_constants(frame, layers=LAYERS) -> dict:
 def slab_plane_drop(frame) -> float:
     """The height of the depth-tested water draw's plane (just over the water's slab) less the
     eye's: negative where the eye is above it, which is where that draw can apply."""
-    low, high = frame.surface.height_range
-    eye_y = float(frame.camera.position[1])
-    top = high + RAY_SLAB_MARGIN * (1.0 + abs(eye_y - 0.5 * (low + high)))
-    return top + SLAB_PLANE_GAP * (eye_y - top) - eye_y
+    eye_y = float(frame.camera.local_position[1])
+    return frame.slab_top + SLAB_PLANE_GAP * (eye_y - frame.slab_top) - eye_y
 
 
 def slab_bands(first: int, end: int) -> list[tuple[int, int]]:

@@ -21,7 +21,6 @@ import math
 import wgpu
 
 from ..bindings import FRAGMENT, Bindings, uniform
-from ..constants import RAY_SLAB_MARGIN
 from ..targets import SAMPLED, TargetSpec
 from .base import SCENE_VIEWS, MOVING, Pass
 
@@ -39,9 +38,7 @@ def tiles(frame) -> tuple[int, int, int]:
 def eye_above_slab(frame) -> bool:
     """Whether the eye lies above the slab the per-pixel solve searches (ray_surface.wgsl's
     ``inside`` test, the other way round): there every ray starts above the surface."""
-    low, high = frame.surface.height_range
-    eye_y = float(frame.camera.local_position[1])
-    return eye_y > high + RAY_SLAB_MARGIN * (1.0 + abs(eye_y - 0.5 * (low + high)))
+    return float(frame.camera.local_position[1]) > frame.slab_top
 
 
 class ConePass(Pass):
